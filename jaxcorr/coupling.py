@@ -1,0 +1,78 @@
+"""Vertical and rotational coupling: P1 from the receptances (eq 31), the wheel-inertia coupling of
+Q1, Omega1 and W1 (eqs 25–28) with exact limits, and the dissipation-lag option (DESIGN.md §3.6).
+
+Afferrante & Ciavarella (2009) equation numbers throughout. All functions broadcast over their array
+arguments and are differentiable in every parameter.
+"""
+
+from typing import Any, NamedTuple
+
+import jax.numpy as jnp
+
+from . import contact
+from .params import LAG_OPTIONS
+from .receptance import receptance, wheel_receptance
+
+
+def normal_load_amplitude(system, omega, k_hertz):
+    """P1 = Delta / (H_rail + H_w + 1/k_H), eq 31 (N, complex). omega: angular frequency (rad/s)."""
+    h = receptance(system.track, omega) + wheel_receptance(system.wheel, omega) + 1 / k_hertz
+    return system.ripple.amplitude / h
+
+
+def inertia_factor(system, omega, q_omega):
+    """g = 1 / (i omega I_w / R - Q_Omega), so that Omega1 = Q_P g P1 and W1 = (W_P + W_Omega Q_P g) P1.
+
+    Exact at both limits: I_w = inf gives g = 0 (constant creepage, Grassie–Johnson); I_w = 0 gives
+    g = -1/Q_Omega (constant tangential force). The gradient with respect to I_w is finite at both
+    (zero at inf).
+    """
+    inertia = jnp.asarray(system.wheel.inertia)
+    infinite = jnp.isinf(inertia)
+    inertia_safe = jnp.where(infinite, jnp.ones_like(inertia), inertia)
+    g = 1 / (1j * omega * inertia_safe / system.wheel.radius - q_omega)
+    return jnp.where(infinite, jnp.zeros_like(g), g)
+
+
+def lag_phase(zeta, tractive_ratio):
+    """phi = (zeta/2)(1 - tau/2): the lag overestimate of placing the dissipation at the wheel position,
+    zeta/2 in full stick (tau = 0) and zeta/4 in full sliding (tau = 1), linear in between (Sec 3)."""
+    return zeta / 2 * (1 - tractive_ratio / 2)
+
+
+def lag_factor(lag, zeta, tractive_ratio):
+    """Multiplier of W1 for the ``model.lag`` option: ``"paper"`` exp(-i phi) (default; it reproduces the
+    paper's quoted ~500 Hz results), ``"none"`` 1, ``"trailing_edge"`` exp(+i phi). See DESIGN.md §3.6."""
+    if lag not in LAG_OPTIONS:
+        raise ValueError(f"model.lag = {lag!r} is not one of {', '.join(LAG_OPTIONS)}")
+    if lag == "none":
+        return jnp.ones_like(zeta) + 0j
+    phi = lag_phase(zeta, tractive_ratio)
+    return jnp.exp(-1j * phi) if lag == "paper" else jnp.exp(1j * phi)
+
+
+class Response(NamedTuple):
+    """First-order response to the ripple Delta exp(i k x): complex amplitudes of the normal force P1 (N),
+    tangential force Q1 (N), wheel angular speed Omega1 (rad/s) and dissipated power W1 (W, including
+    the lag option), plus omega (rad/s) and zeta (-)."""
+    p1: Any
+    q1: Any
+    omega1: Any
+    w1: Any
+    omega: Any
+    zeta: Any
+
+
+def response(system, speed, wavelength):
+    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together."""
+    g = contact.geometry(system)
+    omega = 2 * jnp.pi * speed / wavelength
+    zeta = contact.dimensionless_frequency(g.a0, wavelength)
+    c = contact.coefficients(system, speed, wavelength)
+    p1 = normal_load_amplitude(system, omega, g.k_hertz)
+    gi = inertia_factor(system, omega, c.q_omega)
+    omega1 = c.q_p * gi * p1                     # from eqs 6 and 25
+    q1 = c.q_p * (1 + c.q_omega * gi) * p1       # eq 26
+    w1 = (c.w_p + c.w_omega * c.q_p * gi) * p1   # eq 28
+    w1 = w1 * lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
+    return Response(p1=p1, q1=q1, omega1=omega1, w1=w1, omega=omega, zeta=zeta)

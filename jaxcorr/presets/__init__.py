@@ -1,0 +1,122 @@
+"""Shipped presets (one TOML file per published system) and the TOML loader/writer.
+
+A preset file has top-level ``name`` and ``description`` strings and one table per parameter group,
+keyed by the dotted paths of :mod:`jaxcorr.params` (``[rail]``, ``[wheel]``, ``[contact]``, ``[ripple]``,
+``[model]``, and ``[track]`` whose ``model`` key names the track model).
+"""
+
+import dataclasses
+import difflib
+import math
+import os
+import tomllib
+from importlib import resources
+
+from ..params import (Contact, EulerTail, Model, ParameterError, Rail, Ripple, System, Wheel,
+                      get, parameter_paths, replace, validate)
+
+TRACK_MODELS = {"euler_tail": EulerTail}
+_GROUPS = {"rail": Rail, "wheel": Wheel, "contact": Contact, "ripple": Ripple, "model": Model}
+
+
+def list_presets():
+    """Names of the presets shipped with jaxcorr, sorted."""
+    return sorted(p.name[:-5] for p in resources.files(__package__).iterdir() if p.name.endswith(".toml"))
+
+
+def _group(cls, table, where):
+    names = [f.name for f in dataclasses.fields(cls)]
+    for key in table:
+        if key not in names:
+            close = difflib.get_close_matches(key, names, n=3, cutoff=0.5)
+            hint = f" (did you mean {', '.join(where + '.' + c for c in close)}?)" if close else ""
+            raise ParameterError(f"unknown parameter '{where}.{key}'{hint}; known: "
+                                 f"{', '.join(where + '.' + n for n in names)}")
+    required = [f.name for f in dataclasses.fields(cls)
+                if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
+    missing = [n for n in required if n not in table]
+    if missing:
+        raise ParameterError(f"missing parameter(s) {', '.join(where + '.' + n for n in missing)}")
+    values = {k: (float(v) if isinstance(v, int) and not isinstance(v, bool) else v)
+              for k, v in table.items()}
+    return cls(**values)
+
+
+def system_from_dict(data):
+    """Build and validate a System from a parsed preset table."""
+    unknown = set(data) - set(_GROUPS) - {"track", "name", "description"}
+    if unknown:
+        raise ParameterError(f"unknown preset section(s) {', '.join(sorted(unknown))}; "
+                             f"known: {', '.join(sorted(_GROUPS))}, track")
+    for key in ("rail", "wheel", "contact", "ripple", "track"):
+        if key not in data:
+            raise ParameterError(f"preset has no [{key}] section")
+    track_table = dict(data["track"])
+    kind = track_table.pop("model", None)
+    if kind not in TRACK_MODELS:
+        raise ParameterError(f"track.model = {kind!r} is not one of {', '.join(TRACK_MODELS)}")
+    rail = _group(Rail, data["rail"], "rail")
+    track_cls = TRACK_MODELS[kind]
+    track = _group(track_cls, {"rail": rail, **track_table}, "track")
+    system = System(track=track, wheel=_group(Wheel, data["wheel"], "wheel"),
+                    contact=_group(Contact, data["contact"], "contact"),
+                    ripple=_group(Ripple, data["ripple"], "ripple"),
+                    model=_group(Model, data.get("model", {}), "model"))
+    return validate(system)
+
+
+def load_preset(name_or_path, overrides=None):
+    """Load a shipped preset by name, or a preset TOML file by path, and apply ``overrides``.
+
+    name_or_path: a name from :func:`list_presets` or a path ending in ``.toml``.
+    overrides: optional ``{dotted_path: value}`` applied with :func:`jaxcorr.replace`.
+    Raises ``ParameterError`` (a ``ValueError``) for unknown names, bad files and invalid values.
+    """
+    text = _read(str(name_or_path))
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError(f"preset {name_or_path}: invalid TOML: {err}") from None
+    system = system_from_dict(data)
+    return replace(system, overrides) if overrides else system
+
+
+def _read(name_or_path):
+    if name_or_path.endswith(".toml") or os.sep in name_or_path:
+        if not os.path.isfile(name_or_path):
+            raise ParameterError(f"preset file '{name_or_path}' does not exist")
+        with open(name_or_path, encoding="utf-8") as fh:
+            return fh.read()
+    names = list_presets()
+    if name_or_path not in names:
+        close = difflib.get_close_matches(name_or_path, names, n=3, cutoff=0.4)
+        hint = f"; did you mean {', '.join(close)}?" if close else ""
+        raise ParameterError(f"unknown preset '{name_or_path}'{hint} (shipped: {', '.join(names)})")
+    return resources.files(__package__).joinpath(name_or_path + ".toml").read_text(encoding="utf-8")
+
+
+def _toml_value(value):
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    value = float(value)
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return repr(value)
+
+
+def preset_toml(system, name="custom", description=""):
+    """TOML text of ``system`` that :func:`load_preset` reads back to an equal System."""
+    track_kind = {cls: k for k, cls in TRACK_MODELS.items()}[type(system.track)]
+    lines = [f"name = {_toml_value(name)}", f"description = {_toml_value(description)}", ""]
+    groups = {"track": {"model": track_kind}}
+    for path in parameter_paths(system):
+        group, key = path.rsplit(".", 1)
+        groups.setdefault(group, {})[key] = get(system, path)
+    for group, table in groups.items():
+        lines.append(f"[{group}]")
+        lines += [f"{k} = {_toml_value(v)}" for k, v in table.items()]
+        lines.append("")
+    return "\n".join(lines)
+
