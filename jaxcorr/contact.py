@@ -9,7 +9,7 @@ from typing import Any, NamedTuple
 
 import jax.numpy as jnp
 
-from .bessel import j0, j1
+from .bessel import j0_j1
 
 
 class Geometry(NamedTuple):
@@ -132,7 +132,12 @@ def dimensionless_frequency(a0, wavelength):
 
 def carter_integral(p):
     """I1(p) = int_{-1}^{1} exp(i p s) sqrt((1+s)/(1-s)) ds = pi (J0(p) + i J1(p)), eq 11 (complex)."""
-    return jnp.pi * (j0(p) + 1j * j1(p))
+    j0p, j1p = j0_j1(p)
+    return jnp.pi * (j0p + 1j * j1p)
+
+
+def _d_from_bessel(zeta, log_alpha, j0p, i1):
+    return j0p - 1j * zeta / (2 * jnp.pi) * i1 * log_alpha
 
 
 def d_function(zeta, alpha):
@@ -140,8 +145,8 @@ def d_function(zeta, alpha):
 
     D never vanishes for real zeta (that would need J0 = J1 = 0), and D(0) = 1.
     """
-    p = zeta / 2
-    return j0(p) - 1j * zeta / (2 * jnp.pi) * carter_integral(p) * jnp.log(alpha)
+    j0p, j1p = j0_j1(zeta / 2)
+    return _d_from_bessel(zeta, jnp.log(alpha), j0p, jnp.pi * (j0p + 1j * j1p))
 
 
 def transient_functions(zeta, alpha):
@@ -149,11 +154,11 @@ def transient_functions(zeta, alpha):
 
     zeta: dimensionless frequency (array); alpha = a0/(2d). Returns four complex arrays of zeta's shape.
     """
-    p = zeta / 2
-    i1 = carter_integral(p)
-    j0p = j0(p)
-    d = d_function(zeta, alpha)
-    one_plus_log = 1 + jnp.log(alpha)
+    j0p, j1p = j0_j1(zeta / 2)
+    i1 = jnp.pi * (j0p + 1j * j1p)
+    log_alpha = jnp.log(alpha)
+    d = _d_from_bessel(zeta, log_alpha, j0p, i1)
+    one_plus_log = 1 + log_alpha
     hq_p = 1 + 1j * zeta * one_plus_log * i1 / (2 * jnp.pi * d)
     hq_omega = i1 / (jnp.pi * d)
     hw_p = 1 + 1j * zeta * one_plus_log * j0p / d

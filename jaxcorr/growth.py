@@ -89,11 +89,13 @@ def _refine(system, speed, wavelengths, row):
     lo = wavelengths[jnp.maximum(i - 1, 0)]
     hi = wavelengths[jnp.minimum(i + 1, n - 1)]
     fixed = jax.lax.stop_gradient(system)
-    x = wavelengths[i]
-    for _ in range(N_NEWTON):
+
+    def newton(_, x):
         d1, d2 = _derivatives(fixed, speed, x)
         step = jnp.where(d2 > 0, -d1 / jnp.where(d2 > 0, d2, 1.0), 0.0)
-        x = jnp.clip(x + step, lo, hi)
+        return jnp.clip(x + step, lo, hi)
+
+    x = jax.lax.fori_loop(0, N_NEWTON, newton, wavelengths[i])
     x = jnp.where(_scalar_re(fixed, speed, x) <= row[i], x, wavelengths[i])
     x = jax.lax.stop_gradient(x)
     d1, d2 = _derivatives(system, speed, x)

@@ -1,0 +1,174 @@
+"""The ``jaxcorr`` command. Sub-commands: ``map`` (a speed–wavelength growth map), ``reproduce`` (the
+Afferrante & Ciavarella 2009 figures). Every input is checked before anything is computed or written;
+a usage error prints one line and exits with code 2."""
+
+import argparse
+import os
+import sys
+import time
+
+USAGE_ERROR = 2
+
+
+class UsageError(Exception):
+    """A bad command line: reported in one line, exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(message)
+
+
+def parse_range(text, name, scale=1.0):
+    """'LO:HI:N' -> N values from LO to HI (times ``scale``), with LO < HI, N >= 2."""
+    import numpy as np
+    parts = text.split(":")
+    try:
+        lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise UsageError(f"{name} must be LO:HI:N (e.g. 10:60:51), got '{text}'") from None
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi and n >= 3):
+        raise UsageError(f"{name} = '{text}': need 0 < LO < HI and N >= 3")
+    return np.linspace(lo, hi, n) * scale
+
+
+def parse_value(text):
+    """A --set value: true/false, a number (inf allowed), or a bare string (e.g. a lag option)."""
+    low = text.strip().lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return float(text)
+    except ValueError:
+        return text.strip()
+
+
+def parse_sets(items):
+    updates = {}
+    for item in items or ():
+        if "=" not in item:
+            raise UsageError(f"--set expects PATH=VALUE, got '{item}'")
+        path, value = item.split("=", 1)
+        updates[path.strip()] = parse_value(value)
+    return updates
+
+
+def _check_out(path, extensions, flag):
+    if not any(path.lower().endswith(e) for e in extensions):
+        raise UsageError(f"{flag} '{path}' must end in {' or '.join(extensions)}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise UsageError(f"{flag} '{path}': folder '{folder}' does not exist")
+
+
+def _load(args):
+    from .params import ParameterError
+    from .presets import load_preset
+    try:
+        return load_preset(args.preset, overrides=parse_sets(args.set))
+    except ParameterError as err:
+        raise UsageError(str(err)) from None
+
+
+def _add_system_args(p):
+    p.add_argument("--preset", default="afferrante2009",
+                   help="shipped preset name or path to a preset .toml (default afferrante2009)")
+    p.add_argument("--set", action="append", metavar="PATH=VALUE",
+                   help="override a parameter by dotted path, e.g. contact.tractive_ratio=0.5 (repeatable)")
+
+
+def build_parser():
+    parser = _Parser(prog="jaxcorr", description="Differentiable rail-corrugation growth model.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("map", help="speed-wavelength map of the growth indicator -Re(W1)")
+    _add_system_args(p)
+    p.add_argument("--speeds", default="10:60:101", help="LO:HI:N in m/s (default 10:60:101)")
+    p.add_argument("--wavelengths-mm", default="20:200:361", help="LO:HI:N in mm (default 20:200:361)")
+    p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
+    p.add_argument("--data", help="numbers behind the figure: .csv (grid + _dominant.csv) or .npz")
+
+    p = sub.add_parser("reproduce", help="recompute Figs 3-7 of Afferrante & Ciavarella (2009)")
+    _add_system_args(p)
+    p.add_argument("--out", required=True, help="output folder (created if missing)")
+    return parser
+
+
+def cmd_map(args):
+    speeds = parse_range(args.speeds, "--speeds")
+    wavelengths = parse_range(args.wavelengths_mm, "--wavelengths-mm", 1e-3)
+    _check_out(args.out, (".png", ".pdf", ".svg"), "--out")
+    if args.data:
+        _check_out(args.data, (".csv", ".npz"), "--data")
+    system = _load(args)
+
+    import numpy as np
+    from .growth import growth_map
+    from .outputs import save_figure, write_map_data
+    from .plots import map_figure, system_label
+
+    t0 = time.perf_counter()
+    m = growth_map(system, speeds, wavelengths)
+    m.re_w1.block_until_ready()
+    elapsed = time.perf_counter() - t0
+    label = system_label(system)
+    written = []
+    if args.data:
+        written += write_map_data(args.data, m, [f"jaxcorr map --preset {args.preset}", label])
+    save_figure(map_figure(m, f"{args.preset}: {label}"), args.out)
+    written.append(args.out)
+    i = int(np.argmin(np.asarray(m.min_re_w1)))
+    print(f"{len(speeds)} x {len(wavelengths)} map in {elapsed:.2f} s (incl. compilation). "
+          f"Worst growth: min Re(W1) = {float(m.min_re_w1[i]):.4g} W at V = {speeds[i]:.4g} m/s, "
+          f"lambda* = {float(m.dominant_wavelength[i]) * 1e3:.4g} mm, "
+          f"f* = {float(m.dominant_frequency[i]):.4g} Hz")
+    print("wrote " + ", ".join(written))
+
+
+def cmd_reproduce(args):
+    out = args.out
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise UsageError(f"--out '{out}' exists and is not a folder")
+    parent = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(parent):
+        raise UsageError(f"--out '{out}': folder '{parent}' does not exist")
+    system = _load(args)
+
+    from .outputs import save_figure, write_csv
+    from .reproduce import FIGURES
+
+    results = {}
+    t0 = time.perf_counter()
+    for k, (name, fun) in enumerate(FIGURES.items()):
+        print(f"[{k + 1}/{len(FIGURES)}] {name} ...", flush=True)
+        results[name] = fun(system)
+    os.makedirs(out, exist_ok=True)
+    for name, (fig, cols) in results.items():
+        save_figure(fig, os.path.join(out, name + ".png"))
+        tables = cols if isinstance(cols, tuple) else (cols,)
+        for j, table in enumerate(tables):
+            suffix = "" if len(tables) == 1 else "ab"[j]
+            write_csv(os.path.join(out, f"{name}{suffix}.csv"), table,
+                      [f"jaxcorr reproduce --preset {args.preset}: Afferrante & Ciavarella (2009) {name}"])
+    print(f"wrote Figs 3-7 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
+
+
+COMMANDS = {"map": cmd_map, "reproduce": cmd_reproduce}
+
+
+def main(argv=None):
+    try:
+        args = build_parser().parse_args(argv)
+        import jax
+        jax.config.update("jax_enable_x64", True)
+        COMMANDS[args.command](args)
+    except UsageError as err:
+        print(f"jaxcorr: error: {err}", file=sys.stderr)
+        return USAGE_ERROR
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

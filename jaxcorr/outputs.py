@@ -1,0 +1,77 @@
+"""Writing results: CSV and NPZ tables and figures, each written to a temporary file in the target
+folder and renamed into place, so an interrupted or failed command leaves no partial file."""
+
+import os
+import tempfile
+
+import numpy as np
+
+
+def _atomic(path, write):
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".jaxcorr-", suffix=os.path.splitext(path)[1])
+    os.close(fd)
+    try:
+        write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+        raise
+
+
+def write_csv(path, columns, header_lines=()):
+    """Write equal-length 1-D ``columns`` ({name: array}) as CSV; ``header_lines`` become '# ' comments."""
+    names = list(columns)
+    data = np.column_stack([np.asarray(columns[n], dtype=float).ravel() for n in names])
+
+    def write(tmp):
+        with open(tmp, "w", encoding="utf-8") as fh:
+            for line in header_lines:
+                fh.write(f"# {line}\n")
+            fh.write(",".join(names) + "\n")
+            np.savetxt(fh, data, delimiter=",", fmt="%.10g")
+    _atomic(path, write)
+
+
+def write_npz(path, arrays):
+    """Write ``arrays`` ({name: array}) to a compressed NPZ file."""
+    def write(tmp):
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **{k: np.asarray(v) for k, v in arrays.items()})
+    _atomic(path, write)
+
+
+def save_figure(fig, path, dpi=130):
+    """Save a matplotlib Figure (format from the extension)."""
+    _atomic(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=os.path.splitext(path)[1][1:]))
+
+
+def map_columns(m):
+    """Long-format columns of a GrowthMap grid: one row per (speed, wavelength)."""
+    v, lam = np.meshgrid(np.asarray(m.speeds), np.asarray(m.wavelengths), indexing="ij")
+    return {"speed_m_s": v, "wavelength_m": lam, "frequency_hz": v / lam,
+            "re_w1_W": np.asarray(m.re_w1)}
+
+
+def dominant_columns(m):
+    """Per-speed columns of a GrowthMap: lambda*, f* and the minimum of Re(W1)."""
+    return {"speed_m_s": m.speeds, "dominant_wavelength_m": m.dominant_wavelength,
+            "dominant_frequency_hz": m.dominant_frequency, "min_re_w1_W": m.min_re_w1}
+
+
+def write_map_data(path, m, header_lines=()):
+    """Write a GrowthMap as NPZ (all arrays) or CSV (the grid, plus ``<stem>_dominant.csv``)."""
+    if path.endswith(".npz"):
+        write_npz(path, {"speeds_m_s": m.speeds, "wavelengths_m": m.wavelengths,
+                         "re_w1_W": m.re_w1, "min_re_w1_W": m.min_re_w1,
+                         "dominant_wavelength_m": m.dominant_wavelength,
+                         "dominant_frequency_hz": m.dominant_frequency})
+        return [path]
+    dominant = path[:-4] + "_dominant.csv"
+    write_csv(path, map_columns(m), header_lines)
+    write_csv(dominant, dominant_columns(m), header_lines)
+    return [path, dominant]

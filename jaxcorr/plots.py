@@ -1,0 +1,72 @@
+"""Matplotlib figures. Every function draws from arrays it is given (no computation) onto a Figure
+created without pyplot, so nothing here depends on a display or a global backend."""
+
+import numpy as np
+from matplotlib.figure import Figure
+
+RECEPTANCE_VALID_HZ = 450.0     # Euler tail valid above this (Afferrante & Ciavarella 2009, Sec 4)
+REFERENCE_LINES_HZ = (300.0, 1100.0)
+
+
+def system_label(system):
+    """Short description of the key parameters of a system, for figure titles."""
+    c, w = system.contact, system.wheel
+    inertia = float(w.inertia)
+    iw = "inf" if np.isinf(inertia) else f"{inertia:.4g}"
+    opts = system.model.lag + ("" if system.model.transient else ", steady")
+    return (f"P0 = {float(c.normal_load) / 1e3:.4g} kN, tau = {float(c.tractive_ratio):.3g}, "
+            f"d = {float(c.d_over_a):.3g} a0, I_w = {iw} kg m2, mu = {float(c.friction):.3g}, "
+            f"lag = {opts}")
+
+
+def draw_map(ax, m, valid_hz=RECEPTANCE_VALID_HZ, lines_hz=REFERENCE_LINES_HZ, levels=10):
+    """Seed-002 Fig 3 style: filled contours of -Re(W1) from 0 to its maximum in ``levels`` levels,
+    lambda* markers per speed, dashed constant-frequency lines, the f < valid_hz region shaded."""
+    speeds = np.asarray(m.speeds)
+    lam_mm = np.asarray(m.wavelengths) * 1e3
+    growth = -np.asarray(m.re_w1).T
+    top = float(np.max(growth))
+    if top > 0:
+        cs = ax.contourf(speeds, lam_mm, growth, levels=np.linspace(0, top, levels + 1), cmap="viridis")
+        ax.figure.colorbar(cs, ax=ax, label="-Re(W1) (W)")
+    else:
+        ax.text(0.5, 0.5, "no growth on this grid", transform=ax.transAxes, ha="center")
+    grows = np.asarray(m.min_re_w1) < 0
+    ax.plot(speeds[grows], np.asarray(m.dominant_wavelength)[grows] * 1e3, "o", ms=3, color="k",
+            label="lambda* (max growth)")
+    v_line = np.linspace(speeds.min(), speeds.max(), 50)
+    for f, style in zip(lines_hz, ("--", "-.")):
+        ax.plot(v_line, v_line / f * 1e3, style, color="tab:red", lw=1, label=f"{f:g} Hz")
+    if valid_hz:
+        ax.fill_between(v_line, v_line / valid_hz * 1e3, lam_mm.max(), color="grey", alpha=0.25,
+                        lw=0, label=f"f < {valid_hz:g} Hz")
+    ax.set_xlim(speeds.min(), speeds.max())
+    ax.set_ylim(lam_mm.min(), lam_mm.max())
+    ax.set_xlabel("speed V (m/s)")
+    ax.set_ylabel("wavelength (mm)")
+    ax.legend(loc="upper left", fontsize=7)
+
+
+def map_figure(m, title):
+    """A one-panel figure of :func:`draw_map`."""
+    fig = Figure(figsize=(7.5, 5.5), layout="constrained")
+    ax = fig.add_subplot()
+    draw_map(ax, m)
+    ax.set_title(title, fontsize=8)
+    return fig
+
+
+def curves_figure(panels, suptitle):
+    """A row of line plots. ``panels``: list of dicts with ``x``, ``curves`` ({label: y}), ``xlabel``,
+    ``ylabel`` and optional ``style`` (matplotlib format string)."""
+    fig = Figure(figsize=(5.0 * len(panels), 4.2), layout="constrained")
+    for k, p in enumerate(panels):
+        ax = fig.add_subplot(1, len(panels), k + 1)
+        for label, y in p["curves"].items():
+            ax.plot(p["x"], y, p.get("style", "-o"), ms=3, label=label)
+        ax.set_xlabel(p["xlabel"])
+        ax.set_ylabel(p["ylabel"])
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(suptitle, fontsize=9)
+    return fig

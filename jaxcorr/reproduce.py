@@ -1,0 +1,110 @@
+"""The results of Afferrante & Ciavarella (2009), Figs 3–7, recomputed: each function returns a
+Figure and the columns of numbers behind it."""
+
+import numpy as np
+
+from .growth import growth_map
+from .params import replace
+from .plots import curves_figure, draw_map, system_label
+from matplotlib.figure import Figure
+
+SPEEDS = np.linspace(10.0, 60.0, 51)          # m/s, the paper's speed axis
+WAVELENGTHS = np.linspace(0.02, 0.2, 361)     # m, lambda >= 20 mm (short-pitch range and above)
+
+
+def _map(system, updates=None, speeds=SPEEDS, wavelengths=WAVELENGTHS):
+    return growth_map(replace(system, updates or {}), speeds, wavelengths)
+
+
+def fig3(system):
+    """Maps of -Re(W1) for d = 3, 6, 9, 12 a0 (tau = 0.1)."""
+    fig = Figure(figsize=(12, 9), layout="constrained")
+    cols = {}
+    for k, n in enumerate((3.0, 6.0, 9.0, 12.0)):
+        s = replace(system, {"contact.d_over_a": n, "contact.tractive_ratio": 0.1})
+        m = _map(s)
+        ax = fig.add_subplot(2, 2, k + 1)
+        draw_map(ax, m)
+        ax.set_title(f"({'abcd'[k]}) d = 2b = {n:g} a0", fontsize=9)
+        cols[f"dominant_wavelength_m_d{n:g}"] = m.dominant_wavelength
+        cols[f"min_re_w1_W_d{n:g}"] = m.min_re_w1
+    fig.suptitle("Fig 3: " + system_label(s), fontsize=9)
+    return fig, {"speed_m_s": SPEEDS, **cols}
+
+
+def fig4(system):
+    """min Re(W1) and f* against V for d = 3, 6, 9, 12 a0 (tau = 0.1)."""
+    mins, freqs, cols = {}, {}, {}
+    for n in (3.0, 6.0, 9.0, 12.0):
+        m = _map(system, {"contact.d_over_a": n, "contact.tractive_ratio": 0.1})
+        mins[f"d = {n:g} a0"] = np.asarray(m.min_re_w1)
+        freqs[f"d = {n:g} a0"] = np.asarray(m.dominant_frequency)
+        cols[f"min_re_w1_W_d{n:g}"] = m.min_re_w1
+        cols[f"dominant_frequency_hz_d{n:g}"] = m.dominant_frequency
+    fig = curves_figure([
+        dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
+        dict(x=SPEEDS, curves=freqs, xlabel="speed V (m/s)", ylabel="f* (Hz)"),
+    ], "Fig 4: tau = 0.1, " + system_label(system).split(", tau")[0])
+    return fig, {"speed_m_s": SPEEDS, **cols}
+
+
+FIG5_SPEEDS = (10.0, 20.0, 30.0, 40.0, 50.0, 60.0)
+FIG5_TAUS = np.linspace(0.02, 0.9, 45)
+FIG5_CURVE_TAUS = (0.1, 0.3, 0.5, 0.7, 0.9)
+
+
+def fig5(system):
+    """(a) lambda* against tau at several speeds; (b) min Re(W1) against V for several tau (d = 3 a0)."""
+    idx = [int(np.argmin(np.abs(SPEEDS - v))) for v in FIG5_SPEEDS]
+    lam = np.array([np.asarray(_map(system, {"contact.tractive_ratio": float(t)}).dominant_wavelength)[idx]
+                    for t in FIG5_TAUS])
+    mins = {f"tau = {t:g}": np.asarray(_map(system, {"contact.tractive_ratio": t}).min_re_w1)
+            for t in FIG5_CURVE_TAUS}
+    fig = curves_figure([
+        dict(x=FIG5_TAUS, curves={f"V = {v:g} m/s": lam[:, k] * 1e3 for k, v in enumerate(FIG5_SPEEDS)},
+             xlabel="tractive ratio tau", ylabel="lambda* (mm)"),
+        dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
+    ], "Fig 5: " + system_label(system).split(", tau")[0])
+    cols_a = {"tractive_ratio": FIG5_TAUS,
+              **{f"dominant_wavelength_m_V{v:g}": lam[:, k] for k, v in enumerate(FIG5_SPEEDS)}}
+    cols_b = {"speed_m_s": SPEEDS, **{f"min_re_w1_W_tau{t:g}": mins[f"tau = {t:g}"]
+                                      for t in FIG5_CURVE_TAUS}}
+    return fig, (cols_a, cols_b)
+
+
+def _vs_speed(system, cases, title):
+    lam, mins, cols = {}, {}, {}
+    for label, key, updates in cases:
+        m = _map(system, updates)
+        lam[label] = np.asarray(m.dominant_wavelength) * 1e3
+        mins[label] = np.asarray(m.min_re_w1)
+        cols[f"dominant_wavelength_m_{key}"] = m.dominant_wavelength
+        cols[f"min_re_w1_W_{key}"] = m.min_re_w1
+    fig = curves_figure([
+        dict(x=SPEEDS, curves=lam, xlabel="speed V (m/s)", ylabel="lambda* (mm)"),
+        dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
+    ], title)
+    return fig, {"speed_m_s": SPEEDS, **cols}
+
+
+def fig6(system):
+    """Wheel inertia: I_w -> inf (constant creepage), I_w -> 0 (constant force), Table 1 (tau = 0.5)."""
+    s = replace(system, {"contact.tractive_ratio": 0.5})
+    iw = float(system.wheel.inertia)
+    cases = [("I_w -> inf", "Iinf", {"wheel.inertia": float("inf")}),
+             ("I_w -> 0", "I0", {"wheel.inertia": 0.0}),
+             (f"I_w = {iw:g} kg m2", "Itable", {})]
+    return _vs_speed(s, cases, "Fig 6: " + system_label(s))
+
+
+FIG7_LOADS = (25e3, 50e3, 75e3, 100e3)
+
+
+def fig7(system):
+    """Normal load P0 = 25, 50, 75, 100 kN (tau = 0.5)."""
+    s = replace(system, {"contact.tractive_ratio": 0.5})
+    cases = [(f"P0 = {p / 1e3:g} kN", f"P{p / 1e3:g}kN", {"contact.normal_load": p}) for p in FIG7_LOADS]
+    return _vs_speed(s, cases, "Fig 7: tau = 0.5, d = " f"{float(s.contact.d_over_a):g} a0")
+
+
+FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7}
