@@ -116,7 +116,7 @@ def cmd_map(args):
     label = system_label(system)
     written = []
     if args.data:
-        written += write_map_data(args.data, m, [f"jaxcorr map --preset {args.preset}", label])
+        written += write_map_data(args.data, m)
     save_figure(map_figure(m, f"{args.preset}: {label}"), args.out)
     written.append(args.out)
     i = int(np.argmin(np.asarray(m.min_re_w1)))
@@ -150,8 +150,7 @@ def cmd_reproduce(args):
         tables = cols if isinstance(cols, tuple) else (cols,)
         for j, table in enumerate(tables):
             suffix = "" if len(tables) == 1 else "ab"[j]
-            write_csv(os.path.join(out, f"{name}{suffix}.csv"), table,
-                      [f"jaxcorr reproduce --preset {args.preset}: Afferrante & Ciavarella (2009) {name}"])
+            write_csv(os.path.join(out, f"{name}{suffix}.csv"), table)
     print(f"wrote Figs 3-7 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
 
 

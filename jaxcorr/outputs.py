@@ -23,15 +23,14 @@ def _atomic(path, write):
         raise
 
 
-def write_csv(path, columns, header_lines=()):
-    """Write equal-length 1-D ``columns`` ({name: array}) as CSV; ``header_lines`` become '# ' comments."""
+def write_csv(path, columns):
+    """Write equal-length 1-D ``columns`` ({name: array}) as a plain CSV with one header row (SI units
+    in the column names)."""
     names = list(columns)
     data = np.column_stack([np.asarray(columns[n], dtype=float).ravel() for n in names])
 
     def write(tmp):
         with open(tmp, "w", encoding="utf-8") as fh:
-            for line in header_lines:
-                fh.write(f"# {line}\n")
             fh.write(",".join(names) + "\n")
             np.savetxt(fh, data, delimiter=",", fmt="%.10g")
     _atomic(path, write)
@@ -63,7 +62,7 @@ def dominant_columns(m):
             "dominant_frequency_hz": m.dominant_frequency, "min_re_w1_W": m.min_re_w1}
 
 
-def write_map_data(path, m, header_lines=()):
+def write_map_data(path, m):
     """Write a GrowthMap as NPZ (all arrays) or CSV (the grid, plus ``<stem>_dominant.csv``)."""
     if path.endswith(".npz"):
         write_npz(path, {"speeds_m_s": m.speeds, "wavelengths_m": m.wavelengths,
@@ -72,6 +71,6 @@ def write_map_data(path, m, header_lines=()):
                          "dominant_frequency_hz": m.dominant_frequency})
         return [path]
     dominant = path[:-4] + "_dominant.csv"
-    write_csv(path, map_columns(m), header_lines)
-    write_csv(dominant, dominant_columns(m), header_lines)
+    write_csv(path, map_columns(m))
+    write_csv(dominant, dominant_columns(m))
     return [path, dominant]

@@ -38,8 +38,9 @@ def draw_map(ax, m, valid_hz=RECEPTANCE_VALID_HZ, lines_hz=REFERENCE_LINES_HZ, l
     for f, style in zip(lines_hz, ("--", "-.")):
         ax.plot(v_line, v_line / f * 1e3, style, color="tab:red", lw=1, label=f"{f:g} Hz")
     if valid_hz:
-        ax.fill_between(v_line, v_line / valid_hz * 1e3, lam_mm.max(), color="grey", alpha=0.25,
-                        lw=0, label=f"f < {valid_hz:g} Hz")
+        ax.fill_between(v_line, v_line / valid_hz * 1e3, lam_mm.max(), facecolor="white", alpha=0.3,
+                        edgecolor="0.4", hatch="///", lw=0, label=f"f < {valid_hz:g} Hz (tail invalid)")
+        ax.plot(v_line, v_line / valid_hz * 1e3, color="0.4", lw=0.8)
     ax.set_xlim(speeds.min(), speeds.max())
     ax.set_ylim(lam_mm.min(), lam_mm.max())
     ax.set_xlabel("speed V (m/s)")
