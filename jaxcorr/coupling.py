@@ -10,17 +10,19 @@ from typing import Any, NamedTuple
 import jax.numpy as jnp
 
 from . import contact
+from ._numerics import reciprocal
 from .params import LAG_OPTIONS
 from .receptance import receptance, wheel_receptance
 
 
 def normal_load_amplitude(system, omega, k_hertz):
     """P1 = Delta / (H_rail + H_w + 1/k_H), eq 31 (N, complex). omega: angular frequency (rad/s)."""
-    h = receptance(system.track, omega) + wheel_receptance(system.wheel, omega) + 1 / k_hertz
-    return system.ripple.amplitude / h
+    # normalised by the contact compliance so the complex reciprocal works on an O(1) number
+    h = (receptance(system.track, omega) + wheel_receptance(system.wheel, omega)) * k_hertz + 1
+    return system.ripple.amplitude * k_hertz * reciprocal(h)
 
 
-def inertia_factor(system, omega, q_omega):
+def inertia_factor(system, omega, q_omega, q_omega_scale):
     """g = 1 / (i omega I_w / R - Q_Omega), so that Omega1 = Q_P g P1 and W1 = (W_P + W_Omega Q_P g) P1.
 
     Exact at both limits: I_w = inf gives g = 0 (constant creepage, Grassie–Johnson); I_w = 0 gives
@@ -30,7 +32,8 @@ def inertia_factor(system, omega, q_omega):
     inertia = jnp.asarray(system.wheel.inertia)
     infinite = jnp.isinf(inertia)
     inertia_safe = jnp.where(infinite, jnp.ones_like(inertia), inertia)
-    g = 1 / (1j * omega * inertia_safe / system.wheel.radius - q_omega)
+    den = (1j * omega * inertia_safe / system.wheel.radius - q_omega) / q_omega_scale
+    g = reciprocal(den) / q_omega_scale
     return jnp.where(infinite, jnp.zeros_like(g), g)
 
 
@@ -70,7 +73,7 @@ def response(system, speed, wavelength):
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
     c = contact.coefficients(system, speed, wavelength)
     p1 = normal_load_amplitude(system, omega, g.k_hertz)
-    gi = inertia_factor(system, omega, c.q_omega)
+    gi = inertia_factor(system, omega, c.q_omega, -contact.zeroth_order(system, speed).q_omega)
     omega1 = c.q_p * gi * p1                     # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi) * p1       # eq 26
     w1 = (c.w_p + c.w_omega * c.q_p * gi) * p1   # eq 28

@@ -15,7 +15,7 @@ import numpy as np
 from .coupling import response
 from .contact import geometry
 
-N_NEWTON = 4  # Newton steps refining lambda* from the grid minimum (quadratic convergence)
+N_NEWTON = 3  # Newton steps refining lambda* from the parabolic estimate (quadratic convergence)
 
 
 def _check_positive(name, value, unit):
@@ -68,48 +68,86 @@ def _scalar_re(system, speed, lam):
     return jnp.real(response(system, speed, lam).w1)
 
 
+def _d1(system, speed, lam):
+    """d Re(W1) / d lambda at one point (forward mode)."""
+    return jax.jvp(lambda y: _scalar_re(system, speed, y), (lam,), (jnp.ones_like(lam),))[1]
+
+
 def _derivatives(system, speed, lam):
     """d/dlambda and d2/dlambda2 of Re(W1) at one point (forward-over-forward mode)."""
-    def d1(x):
-        return jax.jvp(lambda y: _scalar_re(system, speed, y), (x,), (jnp.ones_like(x),))[1]
-    first, second = jax.jvp(d1, (lam,), (jnp.ones_like(lam),))
-    return first, second
+    return jax.jvp(lambda y: _d1(system, speed, y), (lam,), (jnp.ones_like(lam),))
+
+
+@jax.custom_jvp
+def _at_minimiser(system, speed, lam, value, interior):
+    """Identity on (value, lam); its derivative carries the envelope theorem for the minimum value,
+    d min/d theta = partial f/partial theta at lambda*, and the implicit-function theorem for the
+    minimiser, d lambda*/d theta = -(d2 f/d lambda d theta)/(d2 f/d lambda2) (0 on a grid edge).
+    Nothing extra is computed unless the map is differentiated."""
+    return value, lam
+
+
+@_at_minimiser.defjvp
+def _at_minimiser_jvp(primals, tangents):
+    system, speed, lam, value, interior = primals
+    t_system, t_speed = tangents[0], tangents[1]
+    _, d_value = jax.jvp(lambda s, v: _scalar_re(s, v, lam), (system, speed), (t_system, t_speed))
+    _, d_d1 = jax.jvp(lambda s, v: _d1(s, v, lam), (system, speed), (t_system, t_speed))
+    d2 = _derivatives(system, speed, lam)[1]
+    ok = interior > 0
+    d_lam = jnp.where(ok, -d_d1 / jnp.where(ok, d2, 1.0), 0.0)
+    return (value, lam), (d_value, d_lam)
+
+
+def _parabola_vertex(x, f, i):
+    """Vertex of the parabola through the grid minimum i and its neighbours (i interior)."""
+    x0, x1, x2 = x[i - 1], x[i], x[i + 1]
+    f0, f1, f2 = f[i - 1], f[i], f[i + 1]
+    num = (x1 - x0) ** 2 * (f1 - f2) - (x1 - x2) ** 2 * (f1 - f0)
+    den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0)
+    return jnp.where(den != 0, x1 - 0.5 * num / jnp.where(den != 0, den, 1.0), x1)
 
 
 def _refine(system, speed, wavelengths, row):
-    """Refine the grid minimum of one map row by Newton steps on d Re(W1)/d lambda = 0.
-
-    The steps stay within the two neighbouring grid cells; a step that does not lower Re(W1) is
-    rejected (the grid point is kept). The returned lambda* carries the implicit-function gradient
-    d lambda*/d theta = -(d2 f / d lambda d theta) / (d2 f / d lambda2) at an interior minimum, and the
-    returned minimum carries the envelope-theorem gradient (partial derivative at fixed lambda*).
+    """Refine the grid minimum of one map row: the parabola through the three grid points nearest the
+    minimum, then Newton steps on d Re(W1)/d lambda = 0, kept within the two neighbouring grid cells.
+    A result that does not lower Re(W1) is rejected (the grid point is kept); a minimum on the grid edge
+    stays there. Returns (min Re(W1), lambda*), differentiable through :func:`_at_minimiser`.
     """
     n = wavelengths.shape[0]
     i = jnp.argmin(row)
+    inner = (i > 0) & (i < n - 1)
+    ic = jnp.clip(i, 1, n - 2)
     lo = wavelengths[jnp.maximum(i - 1, 0)]
     hi = wavelengths[jnp.minimum(i + 1, n - 1)]
     fixed = jax.lax.stop_gradient(system)
+    speed_f = jax.lax.stop_gradient(speed)
+    x0 = jnp.where(inner, jnp.clip(_parabola_vertex(wavelengths, row, ic), lo, hi), wavelengths[i])
 
     def newton(_, x):
-        d1, d2 = _derivatives(fixed, speed, x)
+        d1, d2 = _derivatives(fixed, speed_f, x)
         step = jnp.where(d2 > 0, -d1 / jnp.where(d2 > 0, d2, 1.0), 0.0)
         return jnp.clip(x + step, lo, hi)
 
-    x = jax.lax.fori_loop(0, N_NEWTON, newton, wavelengths[i])
-    x = jnp.where(_scalar_re(fixed, speed, x) <= row[i], x, wavelengths[i])
-    x = jax.lax.stop_gradient(x)
-    d1, d2 = _derivatives(system, speed, x)
-    interior = (x > lo) & (x < hi) & (d2 > 0)
-    lam_star = jnp.where(interior, x - d1 / jnp.where(interior, d2, 1.0), x)
-    # value at the (gradient-free) minimiser: the envelope theorem gives the right total derivative
-    return _scalar_re(system, speed, x), lam_star
+    x = jax.lax.fori_loop(0, N_NEWTON, newton, x0)
+    fx = _scalar_re(fixed, speed_f, x)
+    better = fx <= row[i]
+    x = jnp.where(better, x, wavelengths[i])
+    fx = jnp.where(better, fx, row[i])
+    interior = ((x > lo) & (x < hi)).astype(x.dtype)
+    return _at_minimiser(system, speed, jax.lax.stop_gradient(x), jax.lax.stop_gradient(fx), interior)
 
 
 @jax.jit
-def _growth_map(system, speeds, wavelengths):
-    re = jnp.real(response(system, speeds[:, None], wavelengths[None, :]).w1)
-    mins, lam_star = jax.vmap(lambda v, r: _refine(system, v, wavelengths, r))(speeds, re)
-    return GrowthMap(speeds=speeds, wavelengths=wavelengths, re_w1=re, min_re_w1=mins,
+def _grid(system, speeds, wavelengths):
+    """Re(W1) on the grid, wavelength-major (n_l, n_s): on CPU this layout evaluates ~1.6x faster."""
+    return jnp.real(response(system, speeds[None, :], wavelengths[:, None]).w1)
+
+
+@jax.jit
+def _summarise(system, speeds, wavelengths, re_t):
+    mins, lam_star = jax.vmap(lambda v, r: _refine(system, v, wavelengths, r))(speeds, re_t.T)
+    return GrowthMap(speeds=speeds, wavelengths=wavelengths, re_w1=re_t.T, min_re_w1=mins,
                      dominant_wavelength=lam_star, dominant_frequency=speeds / lam_star)
 
 
@@ -135,18 +173,59 @@ def growth_map(system, speeds, wavelengths):
     minimum and of lambda*). Returns a :class:`GrowthMap`.
     """
     check_grid(speeds, wavelengths)
-    return _growth_map(system, jnp.asarray(speeds), jnp.asarray(wavelengths))
+    speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
+    # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
+    # grid loops and the map runs ~2x slower on CPU
+    return _summarise(system, speeds, wavelengths, _grid(system, speeds, wavelengths))
 
 
 def worst_re_w1(system, speeds, wavelengths):
-    """The worst growth min over the map of Re(W1) (W), differentiable in ``system`` at the cost of one
-    forward map plus one point: the map is searched without gradients and the gradient is the partial
-    derivative at the refined minimiser (envelope theorem)."""
-    m = growth_map(jax.lax.stop_gradient(system), speeds, wavelengths)
+    """The worst growth, min over the map of Re(W1) (W), differentiable in ``system`` (and ``speeds``).
+
+    The gradient is the partial derivative at the refined minimiser (envelope theorem): it costs one
+    forward map plus one point, not a differentiated map.
+    """
+    check_grid(speeds, wavelengths)
+    return _worst(system, jnp.asarray(speeds), jnp.asarray(wavelengths))
+
+
+@jax.jit
+def _pick_worst(m):
     k = jnp.argmin(m.min_re_w1)
-    speed = jnp.asarray(speeds)[k]
-    lam = jax.lax.stop_gradient(m.dominant_wavelength[k])
-    return _scalar_re(system, speed, lam)
+    return m.min_re_w1[k], k, m.dominant_wavelength[k]
+
+
+def _worst_point(system, speeds, wavelengths):
+    return _pick_worst(growth_map(system, speeds, wavelengths))
+
+
+@jax.custom_vjp
+def _worst(system, speeds, wavelengths):
+    return _worst_point(system, speeds, wavelengths)[0]
+
+
+@jax.jit
+def _point_vjp(system, speed, lam, cotangent):
+    return jax.vjp(lambda s, v: _scalar_re(s, v, lam), system, speed)[1](cotangent)
+
+
+def _worst_fwd(system, speeds, wavelengths):
+    value, k, lam = _worst_point(system, speeds, wavelengths)
+    return value, (system, speeds, k, lam, wavelengths)
+
+
+def _worst_bwd(residuals, cotangent):
+    system, speeds, k, lam, wavelengths = residuals
+    return _scatter_vjp(system, speeds, k, lam, wavelengths, cotangent)
+
+
+@jax.jit
+def _scatter_vjp(system, speeds, k, lam, wavelengths, cotangent):
+    d_system, d_speed = _point_vjp(system, speeds[k], lam, cotangent)
+    return d_system, jnp.zeros_like(speeds).at[k].set(d_speed), jnp.zeros_like(wavelengths)
+
+
+_worst.defvjp(_worst_fwd, _worst_bwd)
 
 
 def growth_exponent(system, speed, wavelength, energy_coefficient=1e-9, density=7800.0):

@@ -83,18 +83,17 @@ def test_minimum_on_grid_edge_stays_on_edge(system):
 
 
 def test_map_compiles_once_per_shape(system):
-    counts = []
-    real = growth._growth_map.__wrapped__ if hasattr(growth._growth_map, "__wrapped__") else None
-    assert real is not None
-    before = growth._growth_map._cache_size()
+    def size():
+        return growth._grid._cache_size() + growth._summarise._cache_size()
     jc.growth_map(system, SPEEDS, WAVES)
+    before = size()
     jc.growth_map(jc.replace(system, {"contact.tractive_ratio": 0.3, "wheel.inertia": 5.0}), SPEEDS * 1.1, WAVES)
-    after_same_shape = growth._growth_map._cache_size()
+    jc.growth_map(jc.replace(system, {"contact.normal_load": 80e3}), SPEEDS, WAVES)
+    assert size() == before                       # new parameter values: no recompilation
     jc.growth_map(system, SPEEDS[:5], WAVES)
-    after_new_shape = growth._growth_map._cache_size()
-    assert after_same_shape - before <= 1
-    assert after_new_shape == after_same_shape + 1
-    counts.append(after_new_shape)
+    assert size() == before + 2                   # new shape: each stage compiles once
+    jc.growth_map(jc.replace(system, {"model.lag": "none"}), SPEEDS, WAVES)
+    assert size() == before + 4                   # a new static option compiles once
 
 
 PATHS = ["contact.tractive_ratio", "contact.normal_load", "wheel.inertia", "contact.d_over_a",

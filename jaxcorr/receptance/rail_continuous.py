@@ -19,7 +19,8 @@ def euler_tail(track, omega, x=0.0):
     rail = track.rail
     ej = rail.youngs_modulus * rail.second_moment
     m = rail.mass_per_length
-    h0 = jnp.exp(-0.75j * jnp.pi) / (2 * jnp.sqrt(2.0) * (m ** 3 * ej) ** 0.25 * omega ** 1.5)
+    # omega * sqrt(omega), not omega ** 1.5: XLA's general pow is ~10x slower on a map
+    h0 = jnp.exp(-0.75j * jnp.pi) / (2 * jnp.sqrt(2.0) * (m ** 3 * ej) ** 0.25 * (omega * jnp.sqrt(omega)))
     if isinstance(x, (int, float)) and x == 0:
         return h0
     k = (m * omega ** 2 / ej) ** 0.25
