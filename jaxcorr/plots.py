@@ -8,15 +8,20 @@ RECEPTANCE_VALID_HZ = 450.0     # Euler tail valid above this (Afferrante & Ciav
 REFERENCE_LINES_HZ = (300.0, 1100.0)
 
 
-def system_label(system):
-    """Short description of the key parameters of a system, for figure titles."""
+def system_label(system, skip=()):
+    """Short description of the key parameters of a system, for figure titles. ``skip``: keys among
+    P0, tau, d, I_w, mu, lag to leave out (those a figure varies)."""
     c, w = system.contact, system.wheel
     inertia = float(w.inertia)
-    iw = "inf" if np.isinf(inertia) else f"{inertia:.4g}"
-    opts = system.model.lag + ("" if system.model.transient else ", steady")
-    return (f"P0 = {float(c.normal_load) / 1e3:.4g} kN, tau = {float(c.tractive_ratio):.3g}, "
-            f"d = {float(c.d_over_a):.3g} a0, I_w = {iw} kg m2, mu = {float(c.friction):.3g}, "
-            f"lag = {opts}")
+    parts = {
+        "P0": f"P0 = {float(c.normal_load) / 1e3:.4g} kN",
+        "tau": f"tau = {float(c.tractive_ratio):.3g}",
+        "d": f"d = {float(c.d_over_a):.3g} a0",
+        "I_w": f"I_w = {'inf' if np.isinf(inertia) else f'{inertia:.4g}'} kg m2",
+        "mu": f"mu = {float(c.friction):.3g}",
+        "lag": "lag = " + system.model.lag + ("" if system.model.transient else ", steady"),
+    }
+    return ", ".join(v for k, v in parts.items() if k not in skip)
 
 
 def draw_map(ax, m, valid_hz=RECEPTANCE_VALID_HZ, lines_hz=REFERENCE_LINES_HZ, levels=10):

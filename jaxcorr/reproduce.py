@@ -28,7 +28,7 @@ def fig3(system):
         ax.set_title(f"({'abcd'[k]}) d = 2b = {n:g} a0", fontsize=9)
         cols[f"dominant_wavelength_m_d{n:g}"] = m.dominant_wavelength
         cols[f"min_re_w1_W_d{n:g}"] = m.min_re_w1
-    fig.suptitle("Fig 3: " + system_label(s), fontsize=9)
+    fig.suptitle("Fig 3: " + system_label(s, skip=("d",)), fontsize=9)
     return fig, {"speed_m_s": SPEEDS, **cols}
 
 
@@ -44,7 +44,7 @@ def fig4(system):
     fig = curves_figure([
         dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
         dict(x=SPEEDS, curves=freqs, xlabel="speed V (m/s)", ylabel="f* (Hz)"),
-    ], "Fig 4: tau = 0.1, " + system_label(system).split(", tau")[0])
+    ], "Fig 4: tau = 0.1, " + system_label(system, skip=("tau", "d")))
     return fig, {"speed_m_s": SPEEDS, **cols}
 
 
@@ -64,7 +64,7 @@ def fig5(system):
         dict(x=FIG5_TAUS, curves={f"V = {v:g} m/s": lam[:, k] * 1e3 for k, v in enumerate(FIG5_SPEEDS)},
              xlabel="tractive ratio tau", ylabel="lambda* (mm)"),
         dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
-    ], "Fig 5: " + system_label(system).split(", tau")[0])
+    ], "Fig 5: " + system_label(system, skip=("tau",)))
     cols_a = {"tractive_ratio": FIG5_TAUS,
               **{f"dominant_wavelength_m_V{v:g}": lam[:, k] for k, v in enumerate(FIG5_SPEEDS)}}
     cols_b = {"speed_m_s": SPEEDS, **{f"min_re_w1_W_tau{t:g}": mins[f"tau = {t:g}"]
@@ -94,7 +94,7 @@ def fig6(system):
     cases = [("I_w -> inf", "Iinf", {"wheel.inertia": float("inf")}),
              ("I_w -> 0", "I0", {"wheel.inertia": 0.0}),
              (f"I_w = {iw:g} kg m2", "Itable", {})]
-    return _vs_speed(s, cases, "Fig 6: " + system_label(s))
+    return _vs_speed(s, cases, "Fig 6: " + system_label(s, skip=("I_w",)))
 
 
 FIG7_LOADS = (25e3, 50e3, 75e3, 100e3)
@@ -104,7 +104,7 @@ def fig7(system):
     """Normal load P0 = 25, 50, 75, 100 kN (tau = 0.5)."""
     s = replace(system, {"contact.tractive_ratio": 0.5})
     cases = [(f"P0 = {p / 1e3:g} kN", f"P{p / 1e3:g}kN", {"contact.normal_load": p}) for p in FIG7_LOADS]
-    return _vs_speed(s, cases, "Fig 7: tau = 0.5, d = " f"{float(s.contact.d_over_a):g} a0")
+    return _vs_speed(s, cases, "Fig 7: " + system_label(s, skip=("P0",)))
 
 
 FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7}
