@@ -25,17 +25,24 @@ def _pytree(data_fields, meta_fields=()):
     return wrap
 
 
-@_pytree(["youngs_modulus", "poisson_ratio", "mass_per_length", "second_moment"])
+@_pytree(["youngs_modulus", "poisson_ratio", "mass_per_length", "second_moment", "area",
+          "shear_coefficient", "loss_factor"])
 class Rail:
     """Rail (and, for the contact, wheel) material and section.
 
     youngs_modulus: E (Pa); poisson_ratio: nu (-); mass_per_length: m_r (kg/m);
-    second_moment: J_r, second moment of area about the horizontal axis (m^4).
+    second_moment: J_r, second moment of area about the horizontal axis (m^4); area: A (m^2, used by the
+    Timoshenko beam: rotary inertia rho J = m_r J_r / A, shear stiffness kappa G A); shear_coefficient:
+    kappa (-); loss_factor: eta_r, hysteretic damping on E and G (-). The defaults are those of a
+    56 kg/m rail (A = m_r / 7850 kg/m^3), kappa = 0.4, no damping.
     """
     youngs_modulus: Any
     poisson_ratio: Any
     mass_per_length: Any
     second_moment: Any
+    area: Any = 7.13e-3
+    shear_coefficient: Any = 0.4
+    loss_factor: Any = 0.0
 
 
 @_pytree(["rail"])
@@ -43,6 +50,30 @@ class EulerTail:
     """Track model of Afferrante & Ciavarella (2009, eq 30): the high-frequency tail of the point
     receptance of an Euler–Bernoulli beam, valid above about 450 Hz, where the support plays no role."""
     rail: Rail
+
+
+@_pytree(["rail", "pad_stiffness", "pad_damping", "pad_loss_factor", "sleeper_mass",
+          "ballast_stiffness", "ballast_damping", "ballast_loss_factor", "spacing"], ["beam", "layers"])
+class ContinuousTrack:
+    """Rail on a continuous (smeared) support: the per-support values below divided by the spacing.
+
+    pad_stiffness k_p (N/m), pad_damping c_p (N s/m), pad_loss_factor eta_p (-); sleeper_mass m_s, the
+    sleeper mass per rail end (kg); ballast_stiffness k_b (N/m), ballast_damping c_b (N s/m),
+    ballast_loss_factor eta_b (-), all per support; spacing L (m). A layer's dynamic stiffness is
+    k (1 + i eta) + i omega c. beam: "euler" or "timoshenko" (static); layers: 1 (pad on rigid ground)
+    or 2 (pad - sleeper mass - ballast) (static).
+    """
+    rail: Rail
+    pad_stiffness: Any
+    spacing: Any
+    pad_damping: Any = 0.0
+    pad_loss_factor: Any = 0.0
+    sleeper_mass: Any = 0.0
+    ballast_stiffness: Any = 0.0
+    ballast_damping: Any = 0.0
+    ballast_loss_factor: Any = 0.0
+    beam: str = "timoshenko"
+    layers: int = 2
 
 
 @_pytree(["mass", "inertia", "radius"])
@@ -106,6 +137,17 @@ RANGES = {
     "rail.poisson_ratio": (0.0, 0.5, True, False, "-"),
     "rail.mass_per_length": (0.0, _INF, False, False, "kg/m"),
     "rail.second_moment": (0.0, _INF, False, False, "m^4"),
+    "rail.area": (0.0, _INF, False, False, "m^2"),
+    "rail.shear_coefficient": (0.0, _INF, False, False, "-"),
+    "rail.loss_factor": (0.0, _INF, True, False, "-"),
+    "track.pad_stiffness": (0.0, _INF, False, False, "N/m"),
+    "track.pad_damping": (0.0, _INF, True, False, "N s/m"),
+    "track.pad_loss_factor": (0.0, _INF, True, False, "-"),
+    "track.sleeper_mass": (0.0, _INF, True, False, "kg"),
+    "track.ballast_stiffness": (0.0, _INF, True, False, "N/m"),
+    "track.ballast_damping": (0.0, _INF, True, False, "N s/m"),
+    "track.ballast_loss_factor": (0.0, _INF, True, False, "-"),
+    "track.spacing": (0.0, _INF, False, False, "m"),
     "wheel.mass": (0.0, _INF, False, False, "kg"),
     "wheel.inertia": (0.0, _INF, True, True, "kg m^2"),
     "wheel.radius": (0.0, _INF, False, False, "m"),
@@ -210,6 +252,14 @@ def check_value(path, value):
     if path == "model.transient":
         if not isinstance(value, bool):
             raise ParameterError(f"model.transient = {value!r} must be true or false")
+        return
+    if path == "track.beam":
+        if value not in ("euler", "timoshenko"):
+            raise ParameterError(f"track.beam = {value!r} is not one of euler, timoshenko")
+        return
+    if path == "track.layers":
+        if value not in (1, 2) or isinstance(value, bool):
+            raise ParameterError(f"track.layers = {value!r} must be 1 or 2")
         return
     if path not in RANGES or not _is_concrete(value):
         return

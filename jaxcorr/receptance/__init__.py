@@ -1,11 +1,12 @@
 """Track and wheel receptances: pure functions omega -> H (m/N, complex, exp(+i omega t) convention,
 positive downward under a downward force). ``receptance(track, omega, x)`` dispatches on the track type."""
 
-from ..params import EulerTail
-from .rail_continuous import euler_tail
+from ..params import ContinuousTrack, EulerTail
+from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
+from .support import support_stiffness
 from .wheel import rigid_wheel
 
-_TRACK_RECEPTANCES = {EulerTail: euler_tail}
+_TRACK_RECEPTANCES = {EulerTail: euler_tail, ContinuousTrack: continuous}
 
 
 def receptance(track, omega, x=0.0):
@@ -23,4 +24,5 @@ def wheel_receptance(wheel, omega):
     return rigid_wheel(wheel, omega)
 
 
-__all__ = ["receptance", "wheel_receptance", "euler_tail", "rigid_wheel"]
+__all__ = ["receptance", "wheel_receptance", "euler_tail", "euler_on_foundation",
+           "timoshenko_on_foundation", "continuous", "support_stiffness", "rigid_wheel"]
