@@ -76,6 +76,30 @@ class ContinuousTrack:
     layers: int = 2
 
 
+@_pytree(["rail", "pad_stiffness", "pad_damping", "pad_loss_factor", "sleeper_mass",
+          "ballast_stiffness", "ballast_damping", "ballast_loss_factor", "spacing", "position"],
+         ["beam", "layers"])
+class DiscreteTrack:
+    """Rail on discrete, periodic supports (an infinite track): the fields of :class:`ContinuousTrack`
+    for each support, plus position: where the wheel stands in a bay, 0 = above a sleeper,
+    spacing/2 = mid-span (m, 0 <= position < spacing). The receptance is exact for the infinite track
+    (:mod:`jaxcorr.receptance.rail_discrete`); it needs some damping (a pad or rail loss) to be
+    well defined in the pass bands.
+    """
+    rail: Rail
+    pad_stiffness: Any
+    spacing: Any
+    pad_damping: Any = 0.0
+    pad_loss_factor: Any = 0.0
+    sleeper_mass: Any = 0.0
+    ballast_stiffness: Any = 0.0
+    ballast_damping: Any = 0.0
+    ballast_loss_factor: Any = 0.0
+    position: Any = 0.0
+    beam: str = "timoshenko"
+    layers: int = 2
+
+
 @_pytree(["mass", "inertia", "radius"])
 class Wheel:
     """Rigid wheel. mass: M_w, unsprung mass per wheel (kg); inertia: I_w, polar moment of inertia about
@@ -148,6 +172,7 @@ RANGES = {
     "track.ballast_damping": (0.0, _INF, True, False, "N s/m"),
     "track.ballast_loss_factor": (0.0, _INF, True, False, "-"),
     "track.spacing": (0.0, _INF, False, False, "m"),
+    "track.position": (0.0, _INF, True, False, "m"),
     "wheel.mass": (0.0, _INF, False, False, "kg"),
     "wheel.inertia": (0.0, _INF, True, True, "kg m^2"),
     "wheel.radius": (0.0, _INF, False, False, "m"),
@@ -235,6 +260,17 @@ def replace(system, updates):
         names = _resolve(system, path)
         check_value(path, value)
         system = _set(system, names, value)
+    return validate_relations(system)
+
+
+def validate_relations(system):
+    """Checks that involve more than one parameter (concrete values only)."""
+    track = getattr(system, "track", None)
+    if isinstance(track, DiscreteTrack) and _is_concrete(track.position) and _is_concrete(track.spacing):
+        import numpy as np
+        if np.any(np.asarray(track.position) >= np.asarray(track.spacing)):
+            raise ParameterError(f"track.position = {track.position} must be below track.spacing = "
+                                 f"{track.spacing} (m): 0 = above a sleeper, spacing/2 = mid-span")
     return system
 
 
@@ -282,4 +318,4 @@ def validate(system):
     """Check every concrete parameter of ``system``; returns it unchanged or raises ParameterError."""
     for path in parameter_paths(system):
         check_value(path, get(system, path))
-    return system
+    return validate_relations(system)

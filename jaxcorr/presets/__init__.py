@@ -12,10 +12,10 @@ import os
 import tomllib
 from importlib import resources
 
-from ..params import (Contact, ContinuousTrack, EulerTail, Model, ParameterError, Rail, Ripple, System, Wheel,
+from ..params import (Contact, ContinuousTrack, DiscreteTrack, EulerTail, Model, ParameterError, Rail, Ripple, System, Wheel,
                       get, parameter_paths, replace, validate)
 
-TRACK_MODELS = {"euler_tail": EulerTail, "continuous": ContinuousTrack}
+TRACK_MODELS = {"euler_tail": EulerTail, "continuous": ContinuousTrack, "discrete": DiscreteTrack}
 _GROUPS = {"rail": Rail, "wheel": Wheel, "contact": Contact, "ripple": Ripple, "model": Model}
 
 

@@ -60,38 +60,34 @@ def _quartic_root_lower(q):
     return jnp.abs(q) ** 0.25 * jnp.exp(0.25j * ang)
 
 
-def euler_on_foundation(track, omega, x=0.0):
-    """Euler–Bernoulli rail on a smeared foundation: point (x = 0) or transfer receptance (m/N).
+def euler_waves(rail, omega, kf):
+    """Wavenumbers (k1, k2) and amplitudes (a1, a2) of the point-force response of an Euler beam on a
+    foundation of stiffness kf per metre (0 for a free beam): H(x) = sum_j a_j exp(-i k_j |x|).
 
     EJ w'''' + (k_f - m w^2) w = F delta(x): with beta^4 = (m w^2 - k_f)/EJ,
-    H(x) = -(i e^{-i beta |x|} + e^{-beta |x|}) / (4 EJ beta^3). Static limit: beta_s / (2 k_f),
-    beta_s = (k_f / 4EJ)^{1/4} (Winkler).
+    H(x) = -(i e^{-i beta |x|} + e^{-beta |x|}) / (4 EJ beta^3), i.e. k = (beta, -i beta).
     """
-    rail = track.rail
     ej = _bending_stiffness(rail)
-    q = (rail.mass_per_length * omega ** 2 - foundation_stiffness(track, omega)) / ej
-    beta = _quartic_root_lower(q)
-    ax = jnp.abs(x)
-    return -(1j * jnp.exp(-1j * beta * ax) + jnp.exp(-beta * ax)) / (4 * ej * beta ** 3)
+    beta = _quartic_root_lower((rail.mass_per_length * omega ** 2 - kf) / ej)
+    amp = 1 / (4 * ej * beta ** 3)
+    return (beta, -1j * beta), (-1j * amp, -amp)
 
 
-def timoshenko_on_foundation(track, omega, x=0.0):
-    """Timoshenko rail (shear deformation and rotary inertia) on a smeared foundation (m/N).
+def timoshenko_waves(rail, omega, kf):
+    """Wavenumbers and amplitudes of the point-force response of a Timoshenko beam on a foundation kf.
 
     kGA (w'' - phi') - k_f w + m w^2 w = -F delta,  EJ phi'' + kGA (w' - phi) + rho J w^2 phi = 0.
     In the wavenumber domain w^ = F N(k)/D(k) with N = EJ k^2 + kGA - rho J w^2 and
     D = kGA EJ k^4 + (-kGA rho J w^2 + (k_f - m w^2) EJ) k^2 + (k_f - m w^2)(kGA - rho J w^2),
-    a quadratic a s^2 + b s + c in s = k^2 with roots s_1, s_2; then
-    H(x) = -i sum_j N(k_j) e^{-i k_j |x|} / (2 k_j a (s_j - s_other)).
+    a quadratic a s^2 + b s + c in s = k^2 with roots s_1, s_2; the residues give
+    a_j = -i N(k_j) / (2 k_j a (s_j - s_other)), Im k_j <= 0.
     """
-    rail = track.rail
     ej = _bending_stiffness(rail)
     shear = rail.youngs_modulus / (2 * (1 + rail.poisson_ratio)) * (1 + 1j * rail.loss_factor)
     kga = rail.shear_coefficient * shear * rail.area
     m = rail.mass_per_length
     rho_j = m * rail.second_moment / rail.area
     w2 = omega ** 2
-    kf = foundation_stiffness(track, omega)
     a = kga * ej
     b = -kga * rho_j * w2 + (kf - m * w2) * ej
     c = (kf - m * w2) * (kga - rho_j * w2)
@@ -99,19 +95,41 @@ def timoshenko_on_foundation(track, omega, x=0.0):
     # numerically stable pair of roots
     qq = -0.5 * (b + jnp.where(jnp.real(jnp.conj(b) * disc) >= 0, disc, -disc))
     s1, s2 = qq / a, c / qq
-    ax = jnp.abs(x)
-    total = 0
+    ks, amps = [], []
     for s, other in ((s1, s2), (s2, s1)):
         k = _outgoing(jnp.sqrt(s))
-        n = ej * s + kga - rho_j * w2
-        total = total + n * jnp.exp(-1j * k * ax) / (2 * k * a * (s - other))
-    return -1j * total
+        ks.append(k)
+        amps.append(-1j * (ej * s + kga - rho_j * w2) / (2 * k * a * (s - other)))
+    return tuple(ks), tuple(amps)
+
+
+def beam_waves(rail, beam, omega, kf=0.0):
+    """(k1, k2), (a1, a2) of the ``beam`` model ("euler" or "timoshenko")."""
+    if beam == "euler":
+        return euler_waves(rail, omega, kf)
+    if beam == "timoshenko":
+        return timoshenko_waves(rail, omega, kf)
+    raise ValueError(f"track.beam = {beam!r} is not one of euler, timoshenko")
+
+
+def superpose(waves, x):
+    """sum_j a_j exp(-i k_j |x|) for waves = ((k1, k2), (a1, a2))."""
+    (k1, k2), (a1, a2) = waves
+    ax = jnp.abs(x)
+    return a1 * jnp.exp(-1j * k1 * ax) + a2 * jnp.exp(-1j * k2 * ax)
+
+
+def euler_on_foundation(track, omega, x=0.0):
+    """Euler–Bernoulli rail on a smeared foundation: point (x = 0) or transfer receptance (m/N).
+    Static limit: beta_s / (2 k_f), beta_s = (k_f / 4EJ)^{1/4} (Winkler). See :func:`euler_waves`."""
+    return superpose(euler_waves(track.rail, omega, foundation_stiffness(track, omega)), x)
+
+
+def timoshenko_on_foundation(track, omega, x=0.0):
+    """Timoshenko rail on a smeared foundation (m/N). See :func:`timoshenko_waves`."""
+    return superpose(timoshenko_waves(track.rail, omega, foundation_stiffness(track, omega)), x)
 
 
 def continuous(track, omega, x=0.0):
     """Receptance of a :class:`~jaxcorr.params.ContinuousTrack` with its beam model."""
-    if track.beam == "euler":
-        return euler_on_foundation(track, omega, x)
-    if track.beam == "timoshenko":
-        return timoshenko_on_foundation(track, omega, x)
-    raise ValueError(f"track.beam = {track.beam!r} is not one of euler, timoshenko")
+    return superpose(beam_waves(track.rail, track.beam, omega, foundation_stiffness(track, omega)), x)

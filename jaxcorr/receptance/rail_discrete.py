@@ -1,0 +1,101 @@
+"""Rail on discrete periodic supports: exact receptances of the infinite track in closed form.
+
+Method (Green's functions, as Heckl 1995 and Thompson 2024 §3.7, with the lattice sums done exactly).
+The free rail's point-force response is a sum of two waves, G(x) = sum_j a_j exp(-i k_j |x|)
+(:func:`~jaxcorr.receptance.rail_continuous.beam_waves`; Im k_j < 0, which is where Heckl's erratum on
+the sign of the decaying wavenumber lives). Supports of dynamic stiffness K(omega) stand at x_n = n L.
+A unit force at d gives support deflections w_n with
+
+    w_m + K sum_n G((m - n) L) w_n = G(m L - d),
+
+and the rail deflection w(x) = G(x - d) - K sum_n G(x - n L) w_n. Because G(nL) = sum_j a_j rho_j^|n|
+with rho_j = exp(-i k_j L), the Fourier series in n are geometric: with z = exp(i theta) and
+u = z + 1/z,
+
+    g(z)  = sum_n G(nL) z^-n         = sum_j e_j / (u - t_j),  e_j = a_j (rho_j - 1/rho_j), t_j = rho_j + 1/rho_j
+    b(z)  = sum_m G(mL - d) z^-m     = sum_j a_j [e^{i k_j d} rho_j / (z - rho_j) + e^{-i k_j d} / (1 - rho_j z)]
+    c(z)  = sum_n G(x' - nL) z^n     = sum_j a_j [e^{-i k_j x'} z / (z - rho_j) + e^{i k_j x'} rho_j z / (1 - rho_j z)]
+
+and w(x) = G(x - d) - K (1/2 pi) int z^m c b / (1 + K g) d theta for x = m L + x' >= d. The integral is a
+sum of residues inside the unit circle. At z = rho_j they cancel G(x - d) exactly; what remains are the
+two Floquet waves, the roots |mu_r| < 1 of 1 + K g = 0, a quadratic in u (the periodic-structure
+dispersion relation u = 2 cos(q L)):
+
+    H(x, d) = - sum_r mu_r^m c(mu_r) b(mu_r) / (mu_r g'(mu_r)),   g'(z) = -(1 - z^-2) sum_j e_j/(u - t_j)^2.
+
+Cost: O(1) per frequency, no matrix solve, differentiable in every parameter. Positions with x < d are
+mapped by the mirror symmetry of the track about a support, H(x, d) = H(-x, -d).
+"""
+
+import jax.numpy as jnp
+
+from .rail_continuous import beam_waves
+from .support import support_stiffness
+
+
+def _stable_quadratic_roots(p, q):
+    """Roots of u^2 + p u + q = 0 without cancellation."""
+    disc = jnp.sqrt(p * p - 4 * q)
+    big = -0.5 * (p + jnp.where(jnp.real(jnp.conj(p) * disc) >= 0, disc, -disc))
+    return big, q / big
+
+
+def _inside_root(u):
+    """The root |z| <= 1 of z^2 - u z + 1 = 0 (the other is its reciprocal)."""
+    disc = jnp.sqrt(u * u - 4)
+    big = 0.5 * (u + jnp.where(jnp.real(jnp.conj(u) * disc) >= 0, disc, -disc))
+    return 1 / big
+
+
+def floquet(track, omega):
+    """Free-rail waves and the two decaying Floquet multipliers of the periodic track.
+
+    Returns (waves, rho, e, t, mu): waves = ((k1, k2), (a1, a2)); rho_j = exp(-i k_j L);
+    e_j, t_j as in the module docstring; mu = (mu_1, mu_2) with |mu_r| < 1.
+    """
+    waves = beam_waves(track.rail, track.beam, omega, 0.0)
+    (k1, k2), (a1, a2) = waves
+    big_k = support_stiffness(track, omega)
+    rho = (jnp.exp(-1j * k1 * track.spacing), jnp.exp(-1j * k2 * track.spacing))
+    t = tuple(r + 1 / r for r in rho)
+    e = (a1 * (rho[0] - 1 / rho[0]), a2 * (rho[1] - 1 / rho[1]))
+    # (u - t1)(u - t2) + K e1 (u - t2) + K e2 (u - t1) = 0
+    p = -(t[0] + t[1]) + big_k * (e[0] + e[1])
+    q = t[0] * t[1] - big_k * (e[0] * t[1] + e[1] * t[0])
+    u1, u2 = _stable_quadratic_roots(p, q)
+    return waves, rho, e, t, (_inside_root(u1), _inside_root(u2))
+
+
+def cross_receptance(track, omega, x, d):
+    """Receptance H(x, d) (m/N) of the infinite periodic track: deflection at x for a unit force at d.
+
+    x, d: positions along the rail (m) measured from a support (supports at multiples of
+    ``track.spacing``); any values, broadcast with omega. Reciprocal: H(x, d) = H(d, x).
+    """
+    omega, x, d = jnp.asarray(omega), jnp.asarray(x), jnp.asarray(d)
+    spacing = track.spacing
+    flip = x < d
+    xs, ds = jnp.where(flip, -x, x), jnp.where(flip, -d, d)
+    d0 = jnp.mod(ds, spacing)
+    x0 = xs + (d0 - ds)
+    m = jnp.floor(x0 / spacing)
+    xp = x0 - m * spacing
+    ((k1, k2), (a1, a2)), rho, e, t, mus = floquet(track, omega)
+    total = 0
+    for mu in mus:
+        b = (a1 * (jnp.exp(1j * k1 * d0) * rho[0] / (mu - rho[0]) + jnp.exp(-1j * k1 * d0) / (1 - rho[0] * mu))
+             + a2 * (jnp.exp(1j * k2 * d0) * rho[1] / (mu - rho[1])
+                     + jnp.exp(-1j * k2 * d0) / (1 - rho[1] * mu)))
+        c = (a1 * (jnp.exp(-1j * k1 * xp) * mu / (mu - rho[0]) + jnp.exp(1j * k1 * xp) * rho[0] * mu / (1 - rho[0] * mu))
+             + a2 * (jnp.exp(-1j * k2 * xp) * mu / (mu - rho[1])
+                     + jnp.exp(1j * k2 * xp) * rho[1] * mu / (1 - rho[1] * mu)))
+        u = mu + 1 / mu
+        dg = -(1 - 1 / mu ** 2) * (e[0] / (u - t[0]) ** 2 + e[1] / (u - t[1]) ** 2)
+        total = total + mu ** m * c * b / (mu * dg)
+    return -total
+
+
+def discrete(track, omega, x=0.0):
+    """Receptance of a :class:`~jaxcorr.params.DiscreteTrack` for a force at ``track.position``:
+    x = 0 gives the point receptance, x != 0 the transfer receptance at distance x from the force."""
+    return cross_receptance(track, omega, track.position + x, track.position)
