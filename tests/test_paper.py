@@ -103,3 +103,41 @@ def test_lag_reading(system):
         assert np.all((f > 300) & (f < 600)), lag
     f = np.asarray(_map(system, model__lag="trailing_edge").dominant_frequency)
     assert np.mean((f > 300) & (f < 600)) < 0.5
+
+
+def _pinned_pinned_hz(track):
+    from scipy.signal import find_peaks
+    f = np.linspace(500, 1500, 5001)
+    mid = jc.DiscreteTrack(**{**track.__dict__, "position": track.spacing / 2})
+    a = np.abs(np.asarray(jc.receptance(mid, 2 * np.pi * f)))
+    return f[find_peaks(a)[0][np.argmax(a[find_peaks(a)[0]])]]
+
+
+def test_discrete_support_no_growth_at_pinned_pinned():
+    """Figs 8-9 (BR concrete track, tau = 0.5): no growth at the pinned-pinned resonance; growth near
+    300 Hz, above and between sleepers. Measured: f_pp = 945 Hz; f* = 243-300 Hz at every speed in both
+    positions; at f_pp, Re(W1) >= +224 W above sleepers and within 2.4 % of the peak growth between."""
+    s = jc.load_preset("grassie_br_concrete")
+    f_pp = _pinned_pinned_hz(s.track)
+    assert 900 < f_pp < 1100
+    for pos in (0.0, s.track.spacing / 2):
+        sp = jc.replace(s, {"track.position": pos})
+        m = jc.growth_map(sp, SPEEDS, WAVES)
+        f = np.asarray(m.dominant_frequency)
+        assert np.all(np.asarray(m.min_re_w1) < 0)
+        assert np.all((f > 200) & (f < 400))
+        at_pp = np.asarray(jc.w1(sp, SPEEDS, SPEEDS / f_pp)).real
+        if pos == 0.0:
+            assert np.all(at_pp > 0)
+        else:
+            assert np.all(at_pp > -0.05 * np.abs(np.asarray(m.min_re_w1)))
+
+
+def test_discrete_support_steady_model_and_zero_inertia():
+    """Fig 10: with I_w -> 0 the steady and transient models both predict growth at every speed,
+    above and between sleepers (no absence of growth, unlike Xie & Iwnicki)."""
+    s = jc.load_preset("grassie_br_concrete")
+    for pos in (0.0, s.track.spacing / 2):
+        for transient in (True, False):
+            sp = jc.replace(s, {"track.position": pos, "wheel.inertia": 0.0, "model.transient": transient})
+            assert np.all(np.asarray(jc.growth_map(sp, SPEEDS, WAVES).min_re_w1) < 0)

@@ -66,6 +66,37 @@ def floquet(track, omega):
     return waves, rho, e, t, (_inside_root(u1), _inside_root(u2))
 
 
+def _sum_over_floquet(track, omega, m, xp, d0):
+    """-sum_r mu_r^m c(mu_r) b(mu_r) / (mu_r g'(mu_r)) for 0 <= d0, xp < L, m >= 0 (module docstring).
+
+    The exponentials are written with A_j(y) = exp(-i k_j y) for 0 <= y <= L only, using
+    exp(+i k_j y) rho_j = A_j(L - y), so that no growing exponential appears:
+    b = sum_j a_j [A_j(L - d0)/(mu - rho_j) + A_j(d0)/(1 - rho_j mu)],
+    c = mu sum_j a_j [A_j(xp)/(mu - rho_j) + A_j(L - xp)/(1 - rho_j mu)].
+    """
+    ((k1, k2), (a1, a2)), rho, e, t, mus = floquet(track, omega)
+    spacing = track.spacing
+    ks, amps = (k1, k2), (a1, a2)
+    ad = [jnp.exp(-1j * k * d0) for k in ks]
+    ad_rest = [jnp.exp(-1j * k * (spacing - d0)) for k in ks]
+    same = xp is d0
+    ax = ad if same else [jnp.exp(-1j * k * xp) for k in ks]
+    ax_rest = ad_rest if same else [jnp.exp(-1j * k * (spacing - xp)) for k in ks]
+    total = 0
+    for mu in mus:
+        b = c = dg_sum = 0
+        for j in range(2):
+            inv_minus = 1 / (mu - rho[j])
+            inv_one = 1 / (1 - rho[j] * mu)
+            b = b + amps[j] * (ad_rest[j] * inv_minus + ad[j] * inv_one)
+            c = c + amps[j] * (ax[j] * inv_minus + ax_rest[j] * inv_one)
+            dg_sum = dg_sum + e[j] / (mu + 1 / mu - t[j]) ** 2
+        # c carries a factor mu, and mu g'(mu) = -(mu - 1/mu) dg_sum: the mu cancels
+        term = c * b / (-(1 - 1 / mu ** 2) * dg_sum)
+        total = total + (term if m is None else mu ** m * term)
+    return -total
+
+
 def cross_receptance(track, omega, x, d):
     """Receptance H(x, d) (m/N) of the infinite periodic track: deflection at x for a unit force at d.
 
@@ -79,23 +110,18 @@ def cross_receptance(track, omega, x, d):
     d0 = jnp.mod(ds, spacing)
     x0 = xs + (d0 - ds)
     m = jnp.floor(x0 / spacing)
-    xp = x0 - m * spacing
-    ((k1, k2), (a1, a2)), rho, e, t, mus = floquet(track, omega)
-    total = 0
-    for mu in mus:
-        b = (a1 * (jnp.exp(1j * k1 * d0) * rho[0] / (mu - rho[0]) + jnp.exp(-1j * k1 * d0) / (1 - rho[0] * mu))
-             + a2 * (jnp.exp(1j * k2 * d0) * rho[1] / (mu - rho[1])
-                     + jnp.exp(-1j * k2 * d0) / (1 - rho[1] * mu)))
-        c = (a1 * (jnp.exp(-1j * k1 * xp) * mu / (mu - rho[0]) + jnp.exp(1j * k1 * xp) * rho[0] * mu / (1 - rho[0] * mu))
-             + a2 * (jnp.exp(-1j * k2 * xp) * mu / (mu - rho[1])
-                     + jnp.exp(1j * k2 * xp) * rho[1] * mu / (1 - rho[1] * mu)))
-        u = mu + 1 / mu
-        dg = -(1 - 1 / mu ** 2) * (e[0] / (u - t[0]) ** 2 + e[1] / (u - t[1]) ** 2)
-        total = total + mu ** m * c * b / (mu * dg)
-    return -total
+    return _sum_over_floquet(track, omega, m, x0 - m * spacing, d0)
+
+
+def point_receptance(track, omega, d):
+    """H(d, d) (m/N): the point receptance at position d in a bay (0 = above a sleeper)."""
+    d0 = jnp.mod(jnp.asarray(d), track.spacing)
+    return _sum_over_floquet(track, jnp.asarray(omega), None, d0, d0)
 
 
 def discrete(track, omega, x=0.0):
     """Receptance of a :class:`~jaxcorr.params.DiscreteTrack` for a force at ``track.position``:
     x = 0 gives the point receptance, x != 0 the transfer receptance at distance x from the force."""
+    if isinstance(x, (int, float)) and x == 0:
+        return point_receptance(track, omega, track.position)
     return cross_receptance(track, omega, track.position + x, track.position)
