@@ -110,7 +110,7 @@ def _parabola_vertex(x, f, i):
 
 def _refine(system, speed, wavelengths, row):
     """Refine the grid minimum of one map row: the parabola through the three grid points nearest the
-    minimum, then secant steps on d Re(W1)/d lambda = 0, kept within the two neighbouring grid cells.
+    minimum, then Newton steps on d Re(W1)/d lambda = 0, kept within the two neighbouring grid cells.
     A result that does not lower Re(W1) is rejected (the grid point is kept); a minimum on the grid edge
     stays there. Returns (min Re(W1), lambda*), differentiable through :func:`_at_minimiser`.
     """
@@ -123,6 +123,7 @@ def _refine(system, speed, wavelengths, row):
     fixed = jax.lax.stop_gradient(system)
     speed_f = jax.lax.stop_gradient(speed)
     x0 = jnp.where(inner, jnp.clip(_parabola_vertex(wavelengths, row, ic), lo, hi), wavelengths[i])
+
     def newton(_, x):
         d1, d2 = _derivatives(fixed, speed_f, x)
         step = jnp.where(d2 > 0, -d1 / jnp.where(d2 > 0, d2, 1.0), 0.0)
