@@ -1,5 +1,5 @@
-"""The ``jaxcorr`` command. Sub-commands: ``map`` (a speed–wavelength growth map), ``reproduce`` (the
-Afferrante & Ciavarella 2009 figures). Every input is checked before anything is computed or written;
+"""The ``jaxcorr`` command. Sub-commands: ``map`` (a speed–wavelength growth map), ``receptance`` (the
+track receptance of a preset), ``reproduce`` (the Afferrante & Ciavarella 2009 figures). Every input is checked before anything is computed or written;
 a usage error prints one line and exits with code 2."""
 
 import argparse
@@ -90,7 +90,13 @@ def build_parser():
     p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
     p.add_argument("--data", help="numbers behind the figure: .csv (grid + _dominant.csv) or .npz")
 
-    p = sub.add_parser("reproduce", help="recompute Figs 3-7 of Afferrante & Ciavarella (2009)")
+    p = sub.add_parser("receptance", help="rail receptance of a preset's track (above a sleeper and at mid-span)")
+    _add_system_args(p)
+    p.add_argument("--freq-hz", default="20:3000:600", help="LO:HI:N in Hz, log-spaced (default 20:3000:600)")
+    p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
+    p.add_argument("--data", help="numbers behind the figure (.csv)")
+
+    p = sub.add_parser("reproduce", help="recompute Figs 3-8 of Afferrante & Ciavarella (2009)")
     _add_system_args(p)
     p.add_argument("--out", required=True, help="output folder (created if missing)")
     return parser
@@ -127,6 +133,36 @@ def cmd_map(args):
     print("wrote " + ", ".join(written))
 
 
+def cmd_receptance(args):
+    freq = parse_range(args.freq_hz, "--freq-hz")
+    import numpy as np
+    freq = np.geomspace(freq[0], freq[-1], len(freq))
+    _check_out(args.out, (".png", ".pdf", ".svg"), "--out")
+    if args.data:
+        _check_out(args.data, (".csv",), "--data")
+    system = _load(args)
+
+    from .outputs import save_figure, write_csv
+    from .plots import receptance_figure
+    from .receptance import receptance_curves
+
+    curves = {k: np.asarray(v) for k, v in receptance_curves(system.track, 2 * np.pi * freq).items()}
+    written = []
+    if args.data:
+        cols = {"frequency_hz": freq}
+        for label, h in curves.items():
+            key = label.replace(" ", "_").replace("-", "_")
+            cols[f"re_h_{key}_m_per_N"], cols[f"im_h_{key}_m_per_N"] = h.real, h.imag
+        write_csv(args.data, cols)
+        written.append(args.data)
+    save_figure(receptance_figure(freq, curves, f"{args.preset}: {type(system.track).__name__}"), args.out)
+    written.append(args.out)
+    for label, h in curves.items():
+        k = int(np.argmax(np.abs(h)))
+        print(f"{label}: largest |H| = {np.abs(h[k]):.3g} m/N at {freq[k]:.4g} Hz")
+    print("wrote " + ", ".join(written))
+
+
 def cmd_reproduce(args):
     out = args.out
     if os.path.exists(out) and not os.path.isdir(out):
@@ -151,10 +187,10 @@ def cmd_reproduce(args):
         for j, table in enumerate(tables):
             suffix = "" if len(tables) == 1 else "ab"[j]
             write_csv(os.path.join(out, f"{name}{suffix}.csv"), table)
-    print(f"wrote Figs 3-7 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
+    print(f"wrote Figs 3-8 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
 
 
-COMMANDS = {"map": cmd_map, "reproduce": cmd_reproduce}
+COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce}
 
 
 def main(argv=None):

@@ -13,12 +13,16 @@ from . import contact
 from ._numerics import reciprocal
 from .params import LAG_OPTIONS
 from .receptance import receptance, wheel_receptance
+from .receptance.tabulate import hermite_interpolate
 
 
-def normal_load_amplitude(system, omega, k_hertz):
-    """P1 = Delta / (H_rail + H_w + 1/k_H), eq 31 (N, complex). omega: angular frequency (rad/s)."""
+def normal_load_amplitude(system, omega, k_hertz, h_track=None):
+    """P1 = Delta / (H_rail + H_w + 1/k_H), eq 31 (N, complex). omega: angular frequency (rad/s);
+    h_track: the rail receptance at omega if already evaluated (e.g. on a map grid)."""
+    if h_track is None:
+        h_track = receptance(system.track, omega)
     # normalised by the contact compliance so the complex reciprocal works on an O(1) number
-    h = (receptance(system.track, omega) + wheel_receptance(system.wheel, omega)) * k_hertz + 1
+    h = (h_track + wheel_receptance(system.wheel, omega)) * k_hertz + 1
     return system.ripple.amplitude * k_hertz * reciprocal(h)
 
 
@@ -66,13 +70,16 @@ class Response(NamedTuple):
     zeta: Any
 
 
-def response(system, speed, wavelength):
-    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together."""
+def response(system, speed, wavelength, table=None):
+    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together.
+    table: optional log-frequency table of the track receptance (:func:`jaxcorr.receptance.grid_table`)
+    to interpolate instead of evaluating the track model at every point of a map."""
     g = contact.geometry(system)
     omega = 2 * jnp.pi * speed / wavelength
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
     c = contact.coefficients(system, speed, wavelength)
-    p1 = normal_load_amplitude(system, omega, g.k_hertz)
+    h_track = None if table is None else hermite_interpolate(table, omega)
+    p1 = normal_load_amplitude(system, omega, g.k_hertz, h_track)
     gi = inertia_factor(system, omega, c.q_omega, -contact.zeroth_order(system, speed).q_omega)
     omega1 = c.q_p * gi * p1                     # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi) * p1       # eq 26

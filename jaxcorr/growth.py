@@ -14,6 +14,7 @@ import numpy as np
 
 from .coupling import response
 from .contact import geometry
+from .receptance import grid_table, tabulated
 
 N_NEWTON = 3  # Newton steps refining lambda* from the parabolic estimate (quadratic convergence)
 
@@ -139,9 +140,16 @@ def _refine(system, speed, wavelengths, row):
 
 
 @jax.jit
-def _grid(system, speeds, wavelengths):
+def _grid(system, speeds, wavelengths, table=None):
     """Re(W1) on the grid, wavelength-major (n_l, n_s): on CPU this layout evaluates ~1.6x faster."""
-    return jnp.real(response(system, speeds[None, :], wavelengths[:, None]).w1)
+    return jnp.real(response(system, speeds[None, :], wavelengths[:, None], table).w1)
+
+
+@jax.jit
+def _table(track, speeds, wavelengths):
+    omega_min = 2 * jnp.pi * jnp.min(speeds) / jnp.max(wavelengths)
+    omega_max = 2 * jnp.pi * jnp.max(speeds) / jnp.min(wavelengths)
+    return grid_table(track, omega_min, omega_max)
 
 
 @jax.jit
@@ -176,7 +184,8 @@ def growth_map(system, speeds, wavelengths):
     speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
-    return _summarise(system, speeds, wavelengths, _grid(system, speeds, wavelengths))
+    table = _table(system.track, speeds, wavelengths) if tabulated(system.track) else None
+    return _summarise(system, speeds, wavelengths, _grid(system, speeds, wavelengths, table))
 
 
 def worst_re_w1(system, speeds, wavelengths):

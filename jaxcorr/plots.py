@@ -76,3 +76,21 @@ def curves_figure(panels, suptitle):
         ax.legend(fontsize=7)
     fig.suptitle(suptitle, fontsize=9)
     return fig
+
+
+def receptance_figure(freq_hz, curves, title):
+    """Magnitude (log) and phase of receptances. curves: {label: complex array (m/N)}."""
+    fig = Figure(figsize=(7.5, 6.5), layout="constrained")
+    ax_m, ax_p = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    for label, h in curves.items():
+        h = np.asarray(h)
+        ax_m.loglog(freq_hz, np.abs(h), label=label)
+        ax_p.semilogx(freq_hz, np.degrees(np.angle(h)), label=label)
+    ax_m.set_ylabel("|H| (m/N)")
+    ax_p.set_ylabel("phase (deg)")
+    ax_p.set_xlabel("frequency (Hz)")
+    for ax in (ax_m, ax_p):
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    ax_m.set_title(title, fontsize=8)
+    return fig

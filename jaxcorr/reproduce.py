@@ -107,4 +107,23 @@ def fig7(system):
     return _vs_speed(s, cases, "Fig 7: " + system_label(s, skip=("P0",)))
 
 
-FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7}
+def fig8(system):
+    """Vertical receptance of the discretely supported BR track (preset grassie_br_concrete) above a
+    sleeper and at mid-span, with the Euler-beam tail of eq 30 (``system`` is not used)."""
+    from .params import EulerTail
+    from .plots import receptance_figure
+    from .presets import load_preset
+    from .receptance import receptance, receptance_curves
+    track = load_preset("grassie_br_concrete").track
+    freq = np.geomspace(50.0, 3000.0, 400)
+    w = 2 * np.pi * freq
+    curves = {k: np.asarray(v) for k, v in receptance_curves(track, w).items()}
+    curves["Euler tail (eq 30)"] = np.asarray(receptance(EulerTail(rail=track.rail), w))
+    fig = receptance_figure(freq, curves, "Fig 8: BR concrete track (pad 280 MN/m, sleeper 110 kg, 0.7 m)")
+    cols = {"frequency_hz": freq}
+    for label, key in (("above a sleeper", "sleeper"), ("mid-span", "midspan"), ("Euler tail (eq 30)", "tail")):
+        cols[f"re_h_{key}_m_per_N"], cols[f"im_h_{key}_m_per_N"] = curves[label].real, curves[label].imag
+    return fig, cols
+
+
+FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8}

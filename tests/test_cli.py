@@ -80,9 +80,24 @@ def test_reproduce_under_a_minute(tmp_path, capsys):
     elapsed = time.perf_counter() - t0
     assert code == 0 and elapsed < 60
     names = sorted(os.listdir(tmp_path / "figs"))
-    for k in (3, 4, 6, 7):
+    for k in (3, 4, 6, 7, 8):
         assert f"fig{k}.png" in names and f"fig{k}.csv" in names
     assert {"fig5.png", "fig5a.csv", "fig5b.csv"} <= set(names)
     fig4 = np.genfromtxt(tmp_path / "figs" / "fig4.csv", delimiter=",", names=True)
     f = fig4["dominant_frequency_hz_d3"]
     assert np.all((f > 300) & (f < 600))
+
+
+def test_receptance_command(tmp_path, capsys):
+    png, csv = tmp_path / "h.png", tmp_path / "h.csv"
+    code, out, _ = run(capsys, "receptance", "--preset", "x2_uic60", "--freq-hz", "50:2000:200",
+                       "--out", str(png), "--data", str(csv))
+    assert code == 0 and "mid-span" in out
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    assert d.size == 200 and d["frequency_hz"][0] == pytest.approx(50) and d["frequency_hz"][-1] == pytest.approx(2000)
+    s = jc.load_preset("x2_uic60")
+    h = complex(jc.receptance(s.track, 2 * np.pi * 50.0))
+    assert d["re_h_above_a_sleeper_m_per_N"][0] == pytest.approx(h.real, rel=1e-8)
+    code, _, err = run(capsys, "receptance", "--preset", "x2_uic60", "--set", "track.position=0.7",
+                       "--out", str(tmp_path / "bad.png"))
+    assert code == 2 and "track.position" in err and not (tmp_path / "bad.png").exists()

@@ -116,7 +116,7 @@ def _pinned_pinned_hz(track):
 def test_discrete_support_no_growth_at_pinned_pinned():
     """Figs 8-9 (BR concrete track, tau = 0.5): no growth at the pinned-pinned resonance; growth near
     300 Hz, above and between sleepers. Measured: f_pp = 945 Hz; f* = 243-300 Hz at every speed in both
-    positions; at f_pp, Re(W1) >= +224 W above sleepers and within 2.4 % of the peak growth between."""
+    positions; at f_pp the ripple decays: Re(W1) >= +130 W above sleepers and >= +5.8 W between."""
     s = jc.load_preset("grassie_br_concrete")
     f_pp = _pinned_pinned_hz(s.track)
     assert 900 < f_pp < 1100
@@ -126,11 +126,7 @@ def test_discrete_support_no_growth_at_pinned_pinned():
         f = np.asarray(m.dominant_frequency)
         assert np.all(np.asarray(m.min_re_w1) < 0)
         assert np.all((f > 200) & (f < 400))
-        at_pp = np.asarray(jc.w1(sp, SPEEDS, SPEEDS / f_pp)).real
-        if pos == 0.0:
-            assert np.all(at_pp > 0)
-        else:
-            assert np.all(at_pp > -0.05 * np.abs(np.asarray(m.min_re_w1)))
+        assert np.all(np.asarray(jc.w1(sp, SPEEDS, SPEEDS / f_pp)).real > 0)
 
 
 def test_discrete_support_steady_model_and_zero_inertia():

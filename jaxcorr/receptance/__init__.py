@@ -26,4 +26,32 @@ def wheel_receptance(wheel, omega):
 
 
 __all__ = ["receptance", "wheel_receptance", "euler_tail", "euler_on_foundation",
-           "timoshenko_on_foundation", "continuous", "discrete", "cross_receptance", "support_stiffness", "rigid_wheel"]
+           "timoshenko_on_foundation", "continuous", "discrete", "cross_receptance", "receptance_curves", "support_stiffness", "rigid_wheel"]
+
+
+def receptance_curves(track, omega):
+    """The receptances a user compares for ``track``: above a sleeper and at mid-span for a discrete
+    track, the point receptance otherwise. Returns {label: complex array}."""
+    if isinstance(track, DiscreteTrack):
+        from .rail_discrete import point_receptance
+        return {"above a sleeper": point_receptance(track, omega, 0.0),
+                "mid-span": point_receptance(track, omega, track.spacing / 2)}
+    return {"point": receptance(track, omega)}
+
+
+_TABULATED = (DiscreteTrack,)
+
+
+def grid_table(track, omega_min, omega_max):
+    """A log-frequency Hermite table of the point receptance over [omega_min, omega_max] for costly
+    track models (:mod:`.tabulate`), or None where the exact receptance is cheap enough for a map."""
+    if not isinstance(track, _TABULATED):
+        return None
+    from .tabulate import hermite_table
+    # a hair outside the range, so that rounding in log() never leaves the table
+    return hermite_table(lambda w: receptance(track, w), omega_min * (1 - 1e-9), omega_max * (1 + 1e-9))
+
+
+def tabulated(track):
+    """Whether maps interpolate this track's receptance from a table (see :func:`grid_table`)."""
+    return isinstance(track, _TABULATED)

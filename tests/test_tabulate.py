@@ -1,0 +1,39 @@
+import jax
+import numpy as np
+import pytest
+
+import jaxcorr as jc
+from jaxcorr.receptance import grid_table, tabulated
+from jaxcorr.receptance.tabulate import hermite_interpolate
+
+
+def test_table_interpolation_matches_exact_receptance():
+    track = jc.load_preset("grassie_br_concrete").track
+    w = 2 * np.pi * np.geomspace(50.0, 3000.0, 20011)         # dense: resolves the pinned-pinned peak
+    exact = np.asarray(jc.receptance(track, w))
+    table = grid_table(track, w.min(), w.max())
+    approx = np.asarray(hermite_interpolate(table, w))
+    err = np.abs(approx / exact - 1)
+    assert np.max(err) < 1e-6                      # measured 5.1e-7, at the pinned-pinned feature
+    assert np.max(err[np.abs(w / (2 * np.pi) - 945) > 20]) < 1e-8     # measured 3.9e-9
+    mid = jc.DiscreteTrack(**{**track.__dict__, "position": 0.35})
+    exact = np.asarray(jc.receptance(mid, w))
+    approx = np.asarray(hermite_interpolate(grid_table(mid, w.min(), w.max()), w))
+    err = np.abs(approx / exact - 1)
+    assert np.max(err) < 5e-5                      # measured 2.5e-5, at the pinned-pinned peak
+    assert np.max(err[np.abs(w / (2 * np.pi) - 945) > 20]) < 1e-7     # measured 6.2e-8
+
+
+def test_discrete_map_equals_pointwise_w1_and_is_differentiable():
+    s = jc.load_preset("grassie_br_concrete")
+    assert tabulated(s.track) and not tabulated(jc.load_preset("afferrante2009").track)
+    speeds, waves = np.linspace(10, 60, 11), np.linspace(0.02, 0.2, 61)
+    m = jc.growth_map(s, speeds, waves)
+    exact = np.asarray(jc.w1(s, speeds[:, None], waves[None, :])).real
+    np.testing.assert_allclose(m.re_w1, exact, rtol=5e-5, atol=1e-7 * np.max(np.abs(exact)))
+    f = lambda s: jc.growth_map(s, speeds, waves).re_w1[3, 20]
+    g = float(jax.grad(f)(s).track.pad_stiffness)
+    kp = s.track.pad_stiffness
+    fd = (f(jc.replace(s, {"track.pad_stiffness": kp * (1 + 1e-6)}))
+          - f(jc.replace(s, {"track.pad_stiffness": kp * (1 - 1e-6)}))) / (2e-6 * kp)
+    assert g == pytest.approx(float(fd), rel=1e-6)
