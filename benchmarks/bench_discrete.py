@@ -13,9 +13,7 @@ Measured in one process after compilation, median of repeats:
 import argparse
 import json
 import os
-import statistics
 import sys
-import time
 
 import jax
 
@@ -26,19 +24,11 @@ import numpy as np  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import discrete_reference as ref  # noqa: E402
 import jaxcorr as jc  # noqa: E402
+from timing import median_time  # noqa: E402
 from jaxcorr.receptance.rail_discrete import point_receptance  # noqa: E402
-
-
-def median_time(fun, repeats):
-    fun()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fun()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main():

@@ -16,9 +16,7 @@ import argparse
 import json
 import os
 import platform
-import statistics
 import sys
-import time
 
 import jax
 
@@ -29,19 +27,11 @@ import numpy as np  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 sys.path.insert(0, ROOT)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import jaxcorr as jc  # noqa: E402
+from timing import median_time  # noqa: E402
 import numpy_reference as ref  # noqa: E402
 from jaxcorr import growth  # noqa: E402
-
-
-def median_time(fun, repeats):
-    fun()  # warm-up / compilation
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fun()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def main():
