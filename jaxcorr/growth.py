@@ -15,6 +15,7 @@ import numpy as np
 from .coupling import response
 from .contact import geometry
 from .receptance import grid_table, tabulated
+from .receptance.tabulate import N_TABLE
 
 N_NEWTON = 3  # Newton steps refining lambda* from the parabolic estimate (quadratic convergence)
 
@@ -184,7 +185,9 @@ def growth_map(system, speeds, wavelengths):
     speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
-    table = _table(system.track, speeds, wavelengths) if tabulated(system.track) else None
+    # a table pays off only when the map has many more points than the table has nodes
+    big = speeds.size * wavelengths.size > 4 * N_TABLE
+    table = _table(system.track, speeds, wavelengths) if big and tabulated(system.track) else None
     return _summarise(system, speeds, wavelengths, _grid(system, speeds, wavelengths, table))
 
 

@@ -4,7 +4,7 @@ import pytest
 
 import jaxcorr as jc
 from jaxcorr.receptance import grid_table, tabulated
-from jaxcorr.receptance.tabulate import hermite_interpolate
+from jaxcorr.receptance.tabulate import N_TABLE, hermite_interpolate
 
 
 def test_table_interpolation_matches_exact_receptance():
@@ -27,7 +27,8 @@ def test_table_interpolation_matches_exact_receptance():
 def test_discrete_map_equals_pointwise_w1_and_is_differentiable():
     s = jc.load_preset("grassie_br_concrete")
     assert tabulated(s.track) and not tabulated(jc.load_preset("afferrante2009").track)
-    speeds, waves = np.linspace(10, 60, 11), np.linspace(0.02, 0.2, 61)
+    speeds, waves = np.linspace(10, 60, 41), np.linspace(0.02, 0.2, 451)   # large enough to tabulate
+    assert speeds.size * waves.size > 4 * N_TABLE
     m = jc.growth_map(s, speeds, waves)
     exact = np.asarray(jc.w1(s, speeds[:, None], waves[None, :])).real
     np.testing.assert_allclose(m.re_w1, exact, rtol=5e-5, atol=1e-7 * np.max(np.abs(exact)))
