@@ -100,13 +100,27 @@ class DiscreteTrack:
     layers: int = 2
 
 
-@_pytree(["mass", "inertia", "radius"])
+@_pytree(["mass", "inertia", "radius", "suspension_stiffness", "suspension_damping", "sprung_mass",
+          "modal_frequencies_hz", "modal_damping", "modal_masses"])
 class Wheel:
-    """Rigid wheel. mass: M_w, unsprung mass per wheel (kg); inertia: I_w, polar moment of inertia about
-    the axle (kg m^2; 0 = constant tangential force, inf = constant creepage); radius: R (m)."""
+    """Wheel. mass: M_w, unsprung mass per wheel (kg); inertia: I_w, polar moment of inertia about the
+    axle (kg m^2; 0 = constant tangential force, inf = constant creepage); radius: R (m).
+
+    Vertical dynamics (:func:`jaxcorr.receptance.wheel.wheel_receptance`): a rigid mass (the paper) by
+    default; optionally a primary suspension (suspension_stiffness k1 in N/m, suspension_damping c1 in
+    N s/m) to a sprung mass (kg, the wheel's share of the bogie frame); optionally flexible wheel modes,
+    each a natural frequency (Hz), a damping ratio (-) and a modal mass (kg) at the contact point
+    (tuples of equal length).
+    """
     mass: Any
     inertia: Any
     radius: Any
+    suspension_stiffness: Any = 0.0
+    suspension_damping: Any = 0.0
+    sprung_mass: Any = 0.0
+    modal_frequencies_hz: Any = ()
+    modal_damping: Any = ()
+    modal_masses: Any = ()
 
 
 @_pytree(["friction", "normal_load", "tractive_ratio", "d_over_a"])
@@ -176,6 +190,12 @@ RANGES = {
     "wheel.mass": (0.0, _INF, False, False, "kg"),
     "wheel.inertia": (0.0, _INF, True, True, "kg m^2"),
     "wheel.radius": (0.0, _INF, False, False, "m"),
+    "wheel.suspension_stiffness": (0.0, _INF, True, False, "N/m"),
+    "wheel.suspension_damping": (0.0, _INF, True, False, "N s/m"),
+    "wheel.sprung_mass": (0.0, _INF, True, False, "kg"),
+    "wheel.modal_frequencies_hz": (0.0, _INF, False, False, "Hz"),
+    "wheel.modal_damping": (0.0, _INF, True, False, "-"),
+    "wheel.modal_masses": (0.0, _INF, False, False, "kg"),
     "contact.friction": (0.0, _INF, False, False, "-"),
     "contact.normal_load": (0.0, _INF, False, False, "N"),
     "contact.tractive_ratio": (0.0, 1.0, True, False, "-"),
@@ -265,6 +285,14 @@ def replace(system, updates):
 
 def validate_relations(system):
     """Checks that involve more than one parameter (concrete values only)."""
+    wheel = getattr(system, "wheel", None)
+    if wheel is not None:
+        import numpy as np
+        sizes = {name: np.size(getattr(wheel, name)) for name in
+                 ("modal_frequencies_hz", "modal_damping", "modal_masses")}
+        if len(set(sizes.values())) > 1:
+            raise ParameterError("wheel.modal_frequencies_hz, wheel.modal_damping and wheel.modal_masses "
+                                 f"must have equal lengths, got {sizes}")
     track = getattr(system, "track", None)
     if isinstance(track, DiscreteTrack) and _is_concrete(track.position) and _is_concrete(track.spacing):
         import numpy as np

@@ -129,7 +129,7 @@ def test_bad_preset_files(tmp_path):
 
 def test_pytree_structure(system):
     leaves, treedef = jax.tree_util.tree_flatten(system)
-    assert len(leaves) == 15                      # physical quantities only
+    assert len(leaves) == 18                      # physical quantities only (no wheel modes)
     assert all(isinstance(x, float) for x in leaves)
     rebuilt = jax.tree_util.tree_unflatten(treedef, leaves)
     assert rebuilt == system

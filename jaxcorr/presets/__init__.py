@@ -37,8 +37,11 @@ def _group(cls, table, where):
     missing = [n for n in required if n not in table]
     if missing:
         raise ParameterError(f"missing parameter(s) {', '.join(where + '.' + n for n in missing)}")
-    values = {k: (float(v) if isinstance(v, int) and not isinstance(v, bool) else v)
-              for k, v in table.items()}
+    def convert(v):
+        if isinstance(v, list):
+            return tuple(float(x) for x in v)
+        return float(v) if isinstance(v, int) and not isinstance(v, bool) else v
+    values = {k: convert(v) for k, v in table.items()}
     return cls(**values)
 
 
@@ -100,6 +103,8 @@ def _toml_value(value):
         return "true" if value else "false"
     if isinstance(value, str):
         return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
     value = float(value)
     if math.isinf(value):
         return "inf" if value > 0 else "-inf"

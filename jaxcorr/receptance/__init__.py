@@ -6,6 +6,7 @@ from .rail_continuous import continuous, euler_on_foundation, euler_tail, timosh
 from .rail_discrete import cross_receptance, discrete
 from .support import support_stiffness
 from .wheel import rigid_wheel
+from .wheel import wheel_receptance as _wheel_receptance
 
 _TRACK_RECEPTANCES = {EulerTail: euler_tail, ContinuousTrack: continuous, DiscreteTrack: discrete}
 
@@ -21,8 +22,8 @@ def receptance(track, omega, x=0.0):
 
 
 def wheel_receptance(wheel, omega):
-    """Vertical receptance of ``wheel`` at the contact (m/N)."""
-    return rigid_wheel(wheel, omega)
+    """Vertical receptance of ``wheel`` at the contact (m/N): see :mod:`.wheel`."""
+    return _wheel_receptance(wheel, omega)
 
 
 __all__ = ["receptance", "wheel_receptance", "euler_tail", "euler_on_foundation",
