@@ -148,3 +148,16 @@ def test_validate_arrays(system):
     s = jc.replace(system, {"contact.tractive_ratio": np.array([0.1, 0.2])})
     with pytest.raises(ValueError, match="tractive_ratio"):
         jc.replace(s, {"contact.tractive_ratio": np.array([0.1, 1.2])})
+
+
+@pytest.mark.parametrize("name", ["afferrante2009", "grassie_br_concrete", "x2_uic60", "metro_cologne_egg"])
+def test_every_shipped_preset_loads_round_trips_and_computes(name, tmp_path):
+    assert name in jc.list_presets()
+    s = jc.load_preset(name)
+    path = tmp_path / f"{name}.toml"
+    path.write_text(jc.preset_toml(s, name))
+    assert jc.load_preset(str(path)) == s
+    h = np.asarray(jc.receptance(s.track, 2 * np.pi * np.array([50.0, 500.0, 2000.0])))
+    assert np.all(np.isfinite(h)) and np.all(h.imag < 0)        # passive: energy flows into the track
+    w = np.asarray(jc.w1(s, np.array([[10.0], [30.0]]), np.array([[0.03, 0.08]])))
+    assert np.all(np.isfinite(w))
