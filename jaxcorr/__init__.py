@@ -9,7 +9,7 @@ from .bessel import j0, j1
 from .coupling import Response, response
 from .growth import (GrowthMap, growth_exponent, growth_map, passes_to_grow, re_w1, w1,
                      worst_re_w1)
-from .params import (LAG_OPTIONS, Contact, ContinuousTrack, DiscreteTrack, EulerTail, Model, ParameterError, Rail, Ripple, System,
+from .params import (LAG_OPTIONS, Contact, ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack, Model, ParameterError, Rail, Ripple, System,
                      Wheel, get, parameter_paths, replace, validate)
 from .presets import list_presets, load_preset, preset_toml
 from .receptance import receptance, wheel_receptance
@@ -18,7 +18,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "j0", "j1", "Response", "response", "GrowthMap", "growth_exponent", "growth_map",
-    "passes_to_grow", "re_w1", "w1", "worst_re_w1", "LAG_OPTIONS", "Contact", "ContinuousTrack", "DiscreteTrack", "EulerTail", "Model",
+    "passes_to_grow", "re_w1", "w1", "worst_re_w1", "LAG_OPTIONS", "Contact", "ContinuousTrack", "DiscreteTrack", "EulerTail", "MeasuredTrack", "Model",
     "ParameterError", "Rail", "Ripple", "System", "Wheel", "get", "parameter_paths", "replace",
     "validate", "list_presets", "load_preset", "preset_toml", "receptance", "wheel_receptance",
 ]

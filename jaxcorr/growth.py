@@ -14,7 +14,7 @@ import numpy as np
 
 from .coupling import response
 from .contact import geometry
-from .receptance import grid_table, tabulated
+from .receptance import check_frequencies, grid_table, tabulated
 from .receptance.tabulate import N_TABLE
 
 N_NEWTON = 3  # Newton steps refining lambda* from the parabolic estimate (quadratic convergence)
@@ -37,6 +37,8 @@ def w1(system, speed, wavelength):
     """
     _check_positive("speed", speed, "m/s")
     _check_positive("wavelength", wavelength, "m")
+    if not isinstance(speed, jax.core.Tracer) and not isinstance(wavelength, jax.core.Tracer):
+        check_frequencies(system.track, 2 * np.pi * np.asarray(speed, float) / np.asarray(wavelength, float))
     return response(system, jnp.asarray(speed), jnp.asarray(wavelength)).w1
 
 
@@ -182,6 +184,9 @@ def growth_map(system, speeds, wavelengths):
     minimum and of lambda*). Returns a :class:`GrowthMap`.
     """
     check_grid(speeds, wavelengths)
+    if not isinstance(speeds, jax.core.Tracer) and not isinstance(wavelengths, jax.core.Tracer):
+        v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
+        check_frequencies(system.track, 2 * np.pi * np.array([v.min() / lam.max(), v.max() / lam.min()]))
     speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU

@@ -100,6 +100,17 @@ class DiscreteTrack:
     layers: int = 2
 
 
+@_pytree(["rail", "frequencies_hz", "real_part", "imag_part"])
+class MeasuredTrack:
+    """A measured point receptance of the track: frequencies_hz (Hz, increasing), real_part and
+    imag_part (m/N), tuples of equal length (:mod:`jaxcorr.receptance.measured`). The rail is kept for
+    the contact (E, nu)."""
+    rail: Rail
+    frequencies_hz: Any
+    real_part: Any
+    imag_part: Any
+
+
 @_pytree(["mass", "inertia", "radius", "suspension_stiffness", "suspension_damping", "sprung_mass",
           "modal_frequencies_hz", "modal_damping", "modal_masses"])
 class Wheel:
@@ -285,6 +296,14 @@ def replace(system, updates):
 
 def validate_relations(system):
     """Checks that involve more than one parameter (concrete values only)."""
+    track = getattr(system, "track", None)
+    if isinstance(track, MeasuredTrack) and _is_concrete(track.frequencies_hz):
+        import numpy as np
+        f = np.asarray(track.frequencies_hz, dtype=float)
+        if not (f.ndim == 1 and f.size >= 4 and np.size(track.real_part) == f.size
+                and np.size(track.imag_part) == f.size and np.all(f > 0) and np.all(np.diff(f) > 0)):
+            raise ParameterError("track.frequencies_hz must be >= 4 increasing positive values with "
+                                 "track.real_part and track.imag_part of the same length")
     wheel = getattr(system, "wheel", None)
     if wheel is not None:
         import numpy as np

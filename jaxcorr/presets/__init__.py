@@ -12,10 +12,11 @@ import os
 import tomllib
 from importlib import resources
 
-from ..params import (Contact, ContinuousTrack, DiscreteTrack, EulerTail, Model, ParameterError, Rail, Ripple, System, Wheel,
+from ..params import (Contact, ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack, Model, ParameterError, Rail, Ripple, System, Wheel,
                       get, parameter_paths, replace, validate)
 
-TRACK_MODELS = {"euler_tail": EulerTail, "continuous": ContinuousTrack, "discrete": DiscreteTrack}
+TRACK_MODELS = {"euler_tail": EulerTail, "continuous": ContinuousTrack, "discrete": DiscreteTrack,
+                "measured": MeasuredTrack}
 _GROUPS = {"rail": Rail, "wheel": Wheel, "contact": Contact, "ripple": Ripple, "model": Model}
 
 
@@ -45,8 +46,9 @@ def _group(cls, table, where):
     return cls(**values)
 
 
-def system_from_dict(data):
-    """Build and validate a System from a parsed preset table."""
+def system_from_dict(data, folder="."):
+    """Build and validate a System from a parsed preset table. A measured track may name its CSV with
+    ``[track] file = "H.csv"`` (relative to ``folder``, the preset file's folder)."""
     unknown = set(data) - set(_GROUPS) - {"track", "name", "description"}
     if unknown:
         raise ParameterError(f"unknown preset section(s) {', '.join(sorted(unknown))}; "
@@ -56,6 +58,13 @@ def system_from_dict(data):
             raise ParameterError(f"preset has no [{key}] section")
     track_table = dict(data["track"])
     kind = track_table.pop("model", None)
+    if kind == "measured" and "file" in track_table:
+        from ..receptance.measured import read_csv
+        try:
+            f, re, im = read_csv(os.path.join(folder, track_table.pop("file")))
+        except ValueError as err:
+            raise ParameterError(str(err)) from None
+        track_table.update(frequencies_hz=f, real_part=re, imag_part=im)
     if kind not in TRACK_MODELS:
         raise ParameterError(f"track.model = {kind!r} is not one of {', '.join(TRACK_MODELS)}")
     rail = _group(Rail, data["rail"], "rail")
@@ -80,7 +89,8 @@ def load_preset(name_or_path, overrides=None):
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ParameterError(f"preset {name_or_path}: invalid TOML: {err}") from None
-    system = system_from_dict(data)
+    folder = os.path.dirname(os.path.abspath(str(name_or_path))) if str(name_or_path).endswith(".toml") else "."
+    system = system_from_dict(data, folder)
     return replace(system, overrides) if overrides else system
 
 

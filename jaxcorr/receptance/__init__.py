@@ -1,14 +1,16 @@
 """Track and wheel receptances: pure functions omega -> H (m/N, complex, exp(+i omega t) convention,
 positive downward under a downward force). ``receptance(track, omega, x)`` dispatches on the track type."""
 
-from ..params import ContinuousTrack, DiscreteTrack, EulerTail
+from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack
+from .measured import check_range, measured
 from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
 from .rail_discrete import cross_receptance, discrete
 from .support import support_stiffness
 from .wheel import rigid_wheel
 from .wheel import wheel_receptance as _wheel_receptance
 
-_TRACK_RECEPTANCES = {EulerTail: euler_tail, ContinuousTrack: continuous, DiscreteTrack: discrete}
+_TRACK_RECEPTANCES = {EulerTail: euler_tail, ContinuousTrack: continuous, DiscreteTrack: discrete,
+                      MeasuredTrack: measured}
 
 
 def receptance(track, omega, x=0.0):
@@ -56,3 +58,9 @@ def grid_table(track, omega_min, omega_max):
 def tabulated(track):
     """Whether maps interpolate this track's receptance from a table (see :func:`grid_table`)."""
     return isinstance(track, _TABULATED)
+
+
+def check_frequencies(track, omega):
+    """Refuse concrete frequencies a track model has no data for (a measured table's range)."""
+    if isinstance(track, MeasuredTrack):
+        check_range(track, omega)
