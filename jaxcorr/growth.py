@@ -68,18 +68,18 @@ jax.tree_util.register_dataclass(
                             "dominant_frequency"], meta_fields=[])
 
 
-def _scalar_re(system, speed, lam):
-    return jnp.real(response(system, speed, lam).w1)
+def _scalar_re(system, speed, lam, table=None):
+    return jnp.real(response(system, speed, lam, table).w1)
 
 
-def _d1(system, speed, lam):
+def _d1(system, speed, lam, table=None):
     """d Re(W1) / d lambda at one point (forward mode)."""
-    return jax.jvp(lambda y: _scalar_re(system, speed, y), (lam,), (jnp.ones_like(lam),))[1]
+    return jax.jvp(lambda y: _scalar_re(system, speed, y, table), (lam,), (jnp.ones_like(lam),))[1]
 
 
-def _derivatives(system, speed, lam):
+def _derivatives(system, speed, lam, table=None):
     """d/dlambda and d2/dlambda2 of Re(W1) at one point (forward-over-forward mode)."""
-    return jax.jvp(lambda y: _d1(system, speed, y), (lam,), (jnp.ones_like(lam),))
+    return jax.jvp(lambda y: _d1(system, speed, y, table), (lam,), (jnp.ones_like(lam),))
 
 
 @jax.custom_jvp
@@ -112,11 +112,13 @@ def _parabola_vertex(x, f, i):
     return jnp.where(den != 0, x1 - 0.5 * num / jnp.where(den != 0, den, 1.0), x1)
 
 
-def _refine(system, speed, wavelengths, row):
+def _refine(system, speed, wavelengths, row, table=None):
     """Refine the grid minimum of one map row: the parabola through the three grid points nearest the
     minimum, then Newton steps on d Re(W1)/d lambda = 0, kept within the two neighbouring grid cells.
     A result that does not lower Re(W1) is rejected (the grid point is kept); a minimum on the grid edge
     stays there. Returns (min Re(W1), lambda*), differentiable through :func:`_at_minimiser`.
+    With a receptance ``table`` (costly track models) the Newton steps run on the tabulated receptance,
+    whose derivatives are cheap to compile, and the minimum is then evaluated exactly at their result.
     """
     n = wavelengths.shape[0]
     i = jnp.argmin(row)
@@ -128,8 +130,10 @@ def _refine(system, speed, wavelengths, row):
     speed_f = jax.lax.stop_gradient(speed)
     x0 = jnp.where(inner, jnp.clip(_parabola_vertex(wavelengths, row, ic), lo, hi), wavelengths[i])
 
+    table = None if table is None else jax.lax.stop_gradient(table)
+
     def newton(_, x):
-        d1, d2 = _derivatives(fixed, speed_f, x)
+        d1, d2 = _derivatives(fixed, speed_f, x, table)
         step = jnp.where(d2 > 0, -d1 / jnp.where(d2 > 0, d2, 1.0), 0.0)
         return jnp.clip(x + step, lo, hi)
 
@@ -156,8 +160,8 @@ def _table(track, speeds, wavelengths):
 
 
 @jax.jit
-def _summarise(system, speeds, wavelengths, re_t):
-    mins, lam_star = jax.vmap(lambda v, r: _refine(system, v, wavelengths, r))(speeds, re_t.T)
+def _summarise(system, speeds, wavelengths, re_t, table=None):
+    mins, lam_star = jax.vmap(lambda v, r: _refine(system, v, wavelengths, r, table))(speeds, re_t.T)
     return GrowthMap(speeds=speeds, wavelengths=wavelengths, re_w1=re_t.T, min_re_w1=mins,
                      dominant_wavelength=lam_star, dominant_frequency=speeds / lam_star)
 
@@ -190,10 +194,12 @@ def growth_map(system, speeds, wavelengths):
     speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
-    # a table pays off only when the map has many more points than the table has nodes
+    # costly track models: a receptance table for the Newton refinement (cheap to compile), and for
+    # the grid when the map has many more points than the table has nodes
+    table = _table(system.track, speeds, wavelengths) if tabulated(system.track) else None
     big = speeds.size * wavelengths.size > 4 * N_TABLE
-    table = _table(system.track, speeds, wavelengths) if big and tabulated(system.track) else None
-    return _summarise(system, speeds, wavelengths, _grid(system, speeds, wavelengths, table))
+    re_t = _grid(system, speeds, wavelengths, table if big else None)
+    return _summarise(system, speeds, wavelengths, re_t, table)
 
 
 def worst_re_w1(system, speeds, wavelengths):

@@ -38,3 +38,20 @@ def test_discrete_map_equals_pointwise_w1_and_is_differentiable():
     fd = (f(jc.replace(s, {"track.pad_stiffness": kp * (1 + 1e-6)}))
           - f(jc.replace(s, {"track.pad_stiffness": kp * (1 - 1e-6)}))) / (2e-6 * kp)
     assert g == pytest.approx(float(fd), rel=1e-6)
+
+
+def test_refinement_on_the_table_finds_the_exact_minimiser():
+    """Newton runs on the tabulated receptance; the minimum is then evaluated exactly. Both agree with a
+    bounded scalar minimisation of the exact W1."""
+    from scipy.optimize import minimize_scalar
+    s = jc.load_preset("grassie_br_concrete")
+    speeds, waves = np.array([15.0, 30.0, 45.0]), np.linspace(0.02, 0.2, 181)
+    m = jc.growth_map(s, speeds, waves)
+    for k, v in enumerate(speeds):
+        i = int(np.argmin(np.asarray(m.re_w1[k])))
+        if i in (0, len(waves) - 1):
+            continue
+        res = minimize_scalar(lambda lam: float(jc.w1(s, v, lam).real), bounds=(waves[i - 1], waves[i + 1]),
+                              method="bounded", options=dict(xatol=1e-12))
+        assert float(m.dominant_wavelength[k]) == pytest.approx(res.x, rel=1e-6)
+        assert float(m.min_re_w1[k]) == pytest.approx(res.fun, rel=1e-10)
