@@ -96,7 +96,7 @@ def build_parser():
     p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
     p.add_argument("--data", help="numbers behind the figure (.csv)")
 
-    p = sub.add_parser("reproduce", help="recompute Figs 3-8 of Afferrante & Ciavarella (2009)")
+    p = sub.add_parser("reproduce", help="recompute Figs 3-10 of Afferrante & Ciavarella (2009)")
     _add_system_args(p)
     p.add_argument("--out", required=True, help="output folder (created if missing)")
     return parser
@@ -187,7 +187,7 @@ def cmd_reproduce(args):
         for j, table in enumerate(tables):
             suffix = "" if len(tables) == 1 else "ab"[j]
             write_csv(os.path.join(out, f"{name}{suffix}.csv"), table)
-    print(f"wrote Figs 3-8 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
+    print(f"wrote Figs 3-10 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
 
 
 COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce}

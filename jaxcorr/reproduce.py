@@ -126,4 +126,43 @@ def fig8(system):
     return fig, cols
 
 
-FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8}
+def _discrete_maps(cases, title, shape):
+    """Fig 3-style maps of the BR track (preset grassie_br_concrete) for a list of (label, key, updates)."""
+    from .presets import load_preset
+    base = load_preset("grassie_br_concrete")
+    fig = Figure(figsize=(6 * shape[1], 4.6 * shape[0]), layout="constrained")
+    cols = {"speed_m_s": SPEEDS}
+    for k, (label, key, updates) in enumerate(cases):
+        m = _map(base, updates)
+        ax = fig.add_subplot(shape[0], shape[1], k + 1)
+        draw_map(ax, m, valid_hz=None)
+        ax.set_title(label, fontsize=9)
+        cols[f"dominant_wavelength_m_{key}"] = m.dominant_wavelength
+        cols[f"min_re_w1_W_{key}"] = m.min_re_w1
+    fig.suptitle(title + ": " + system_label(base, skip=("I_w",)), fontsize=9)
+    return fig, cols
+
+
+def fig9(system):
+    """Discrete supports (BR track), transient model, Table 1 wheel: excitation above a sleeper and
+    between sleepers (``system`` is not used)."""
+    half = 0.35
+    return _discrete_maps([("(a) above a sleeper", "sleeper", {"track.position": 0.0}),
+                           ("(b) between sleepers", "midspan", {"track.position": half})],
+                          "Fig 9: discrete supports", (1, 2))
+
+
+def fig10(system):
+    """Discrete supports, transient effects removed (steady model): I_w -> 0 and Table 1 inertia, above
+    and between sleepers (``system`` is not used)."""
+    steady = {"model.transient": False}
+    return _discrete_maps([
+        ("(a) I_w -> 0, on sleepers", "I0_sleeper", {**steady, "wheel.inertia": 0.0, "track.position": 0.0}),
+        ("(b) I_w = 27.77, on sleepers", "Itable_sleeper", {**steady, "track.position": 0.0}),
+        ("(c) I_w -> 0, between sleepers", "I0_midspan", {**steady, "wheel.inertia": 0.0, "track.position": 0.35}),
+        ("(d) I_w = 27.77, between sleepers", "Itable_midspan", {**steady, "track.position": 0.35}),
+    ], "Fig 10: steady model, discrete supports", (2, 2))
+
+
+FIGURES = {"fig3": fig3, "fig4": fig4, "fig5": fig5, "fig6": fig6, "fig7": fig7, "fig8": fig8,
+           "fig9": fig9, "fig10": fig10}

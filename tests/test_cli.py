@@ -80,7 +80,7 @@ def test_reproduce_under_a_minute(tmp_path, capsys):
     elapsed = time.perf_counter() - t0
     assert code == 0 and elapsed < 60
     names = sorted(os.listdir(tmp_path / "figs"))
-    for k in (3, 4, 6, 7, 8):
+    for k in (3, 4, 6, 7, 8, 9, 10):
         assert f"fig{k}.png" in names and f"fig{k}.csv" in names
     assert {"fig5.png", "fig5a.csv", "fig5b.csv"} <= set(names)
     fig4 = np.genfromtxt(tmp_path / "figs" / "fig4.csv", delimiter=",", names=True)
