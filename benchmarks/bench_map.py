@@ -101,6 +101,7 @@ def main():
     paths = jc.parameter_paths(system, include_static=False)
     g = grad_fn(system)
     fd_errs = {}
+    paths = [p for p in paths if np.size(jc.get(system, p)) == 1]     # scalars (no wheel-mode lists)
     for path in paths:
         x = float(jc.get(system, path))
         if x == 0:      # e.g. rail.loss_factor = 0: on the edge of its range, no central difference
