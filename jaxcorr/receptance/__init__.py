@@ -6,8 +6,7 @@ from .measured import check_range, measured
 from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
 from .rail_discrete import cross_receptance, discrete
 from .support import support_stiffness
-from .wheel import rigid_wheel
-from .wheel import wheel_receptance as _wheel_receptance
+from .wheel import rigid_wheel, wheel_receptance
 
 _TRACK_RECEPTANCES = {EulerTail: euler_tail, ContinuousTrack: continuous, DiscreteTrack: discrete,
                       MeasuredTrack: measured}
@@ -21,15 +20,6 @@ def receptance(track, omega, x=0.0):
     except KeyError:
         raise TypeError(f"no receptance model for track type {type(track).__name__}") from None
     return fun(track, omega, x)
-
-
-def wheel_receptance(wheel, omega):
-    """Vertical receptance of ``wheel`` at the contact (m/N): see :mod:`.wheel`."""
-    return _wheel_receptance(wheel, omega)
-
-
-__all__ = ["receptance", "wheel_receptance", "euler_tail", "euler_on_foundation",
-           "timoshenko_on_foundation", "continuous", "discrete", "cross_receptance", "receptance_curves", "support_stiffness", "rigid_wheel"]
 
 
 def receptance_curves(track, omega):
@@ -64,3 +54,8 @@ def check_frequencies(track, omega):
     """Refuse concrete frequencies a track model has no data for (a measured table's range)."""
     if isinstance(track, MeasuredTrack):
         check_range(track, omega)
+
+
+__all__ = ["receptance", "wheel_receptance", "rigid_wheel", "euler_tail", "euler_on_foundation",
+           "timoshenko_on_foundation", "continuous", "discrete", "cross_receptance", "measured",
+           "support_stiffness", "receptance_curves", "grid_table", "tabulated", "check_frequencies"]
