@@ -1,23 +1,13 @@
-"""Numerical helpers shared by every module: safe division and a gradient-safe ``where``.
+"""Numerical helpers shared by every module: a gradient-safe division and a fast complex reciprocal.
 
 A plain ``jnp.where(c, f(x), g(x))`` evaluates both branches, and the gradient of the branch that is not
 selected still flows back multiplied by zero: ``0 * nan = nan``. The remedy (optax ``safe_norm``, jax-md
 ``safe_mask``) is to mask the *input* of each branch as well as its output, so both branches are always
-evaluated at a harmless point.
+evaluated at a harmless point; :func:`safe_div` does that for division, and the branch splits in
+:mod:`jaxcorr.bessel` and :mod:`jaxcorr.coupling` do it by hand.
 """
 
 import jax.numpy as jnp
-
-
-def safe_where(cond, x, safe_value, fun_true, fun_false):
-    """``fun_true(x)`` where ``cond`` else ``fun_false(x)``, with gradients that are NaN-free.
-
-    Each function is evaluated only on inputs for which it is valid: ``fun_true`` sees ``x`` where
-    ``cond`` holds and ``safe_value`` elsewhere; ``fun_false`` the opposite.
-    """
-    x_true = jnp.where(cond, x, safe_value)
-    x_false = jnp.where(cond, safe_value, x)
-    return jnp.where(cond, fun_true(x_true), fun_false(x_false))
 
 
 def safe_div(num, den, fill=0.0):

@@ -166,14 +166,14 @@ def transient_functions(zeta, alpha):
     return hq_p, hq_omega, hw_p, hw_omega
 
 
-def coefficients(system, speed, wavelength):
+def coefficients(system, speed, wavelength, zeroth=None):
     """Dimensional Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), broadcast together (complex).
 
     ``model.transient = False`` gives the steady model (all four normalised functions = 1, the paper's
     Fig 10). The transient factors depend on the wavelength only, so on a speed x wavelength grid they
-    are computed once per wavelength.
+    are computed once per wavelength. zeroth: :func:`zeroth_order` at ``speed``, if already computed.
     """
-    c0 = zeroth_order(system, speed)
+    c0 = zeroth_order(system, speed) if zeroth is None else zeroth
     if not system.model.transient:
         one = jnp.ones_like(jnp.asarray(wavelength)) * (1 + 0j)
         return Coefficients(c0.q_p * one, c0.q_omega * one, c0.w_p * one, c0.w_omega * one)

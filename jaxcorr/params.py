@@ -13,6 +13,7 @@ import math
 from typing import Any
 
 import jax
+import numpy as np
 
 LAG_OPTIONS = ("paper", "none", "trailing_edge")
 
@@ -298,7 +299,6 @@ def validate_relations(system):
     """Checks that involve more than one parameter (concrete values only)."""
     track = getattr(system, "track", None)
     if isinstance(track, MeasuredTrack) and _is_concrete(track.frequencies_hz):
-        import numpy as np
         f = np.asarray(track.frequencies_hz, dtype=float)
         if not (f.ndim == 1 and f.size >= 4 and np.size(track.real_part) == f.size
                 and np.size(track.imag_part) == f.size and np.all(f > 0) and np.all(np.diff(f) > 0)):
@@ -306,15 +306,12 @@ def validate_relations(system):
                                  "track.real_part and track.imag_part of the same length")
     wheel = getattr(system, "wheel", None)
     if wheel is not None:
-        import numpy as np
         sizes = {name: np.size(getattr(wheel, name)) for name in
                  ("modal_frequencies_hz", "modal_damping", "modal_masses")}
         if len(set(sizes.values())) > 1:
             raise ParameterError("wheel.modal_frequencies_hz, wheel.modal_damping and wheel.modal_masses "
                                  f"must have equal lengths, got {sizes}")
-    track = getattr(system, "track", None)
     if isinstance(track, DiscreteTrack) and _is_concrete(track.position) and _is_concrete(track.spacing):
-        import numpy as np
         if np.any(np.asarray(track.position) >= np.asarray(track.spacing)):
             raise ParameterError(f"track.position = {track.position} must be below track.spacing = "
                                  f"{track.spacing} (m): 0 = above a sleeper, spacing/2 = mid-span")
@@ -348,7 +345,6 @@ def check_value(path, value):
         return
     lo, hi, lo_in, hi_in, unit = RANGES[path]
     try:
-        import numpy as np
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ParameterError(f"{path} = {value!r} is not a number") from None
