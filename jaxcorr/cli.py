@@ -1,6 +1,7 @@
 """The ``jaxcorr`` command. Sub-commands: ``map`` (a speed–wavelength growth map), ``receptance`` (the
-track receptance of a preset), ``reproduce`` (the Afferrante & Ciavarella 2009 figures). Every input is checked before anything is computed or written;
-a usage error prints one line and exits with code 2."""
+track receptance of a preset), ``reproduce`` (the Afferrante & Ciavarella 2009 figures), and the design
+commands of :mod:`.cli_design` (``sensitivity``, ``optimise``, ``sweep``). Every input is checked before
+anything is computed or written; a usage error prints one line and exits with code 2."""
 
 import argparse
 import os
@@ -80,6 +81,7 @@ def _add_system_args(p):
 
 
 def build_parser():
+    from . import cli_design
     parser = _Parser(prog="jaxcorr", description="Differentiable rail-corrugation growth model.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -89,6 +91,7 @@ def build_parser():
     p.add_argument("--wavelengths-mm", default="20:200:361", help="LO:HI:N in mm (default 20:200:361)")
     p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
     p.add_argument("--data", help="numbers behind the figure: .csv (grid + _dominant.csv) or .npz")
+    cli_design.add_device_args(p)
 
     p = sub.add_parser("receptance", help="rail receptance of a preset's track (above a sleeper and at mid-span)")
     _add_system_args(p)
@@ -99,6 +102,7 @@ def build_parser():
     p = sub.add_parser("reproduce", help="recompute Figs 3-10 of Afferrante & Ciavarella (2009)")
     _add_system_args(p)
     p.add_argument("--out", required=True, help="output folder (created if missing)")
+    cli_design.add_parsers(sub)
     return parser
 
 
@@ -114,10 +118,18 @@ def cmd_map(args):
     from .growth import growth_map
     from .outputs import save_figure, write_map_data
     from .plots import map_figure, system_label
+    from .sweep import map_chunked
 
     t0 = time.perf_counter()
-    m = growth_map(system, speeds, wavelengths)
-    m.re_w1.block_until_ready()
+    if args.devices is not None or speeds.size * wavelengths.size > args.chunk_points:
+        try:
+            m = map_chunked(system, speeds, wavelengths, chunk_points=args.chunk_points,
+                            n_devices=args.devices, progress=True)
+        except ValueError as err:
+            raise UsageError(str(err)) from None
+    else:
+        m = growth_map(system, speeds, wavelengths)
+        m.re_w1.block_until_ready()
     elapsed = time.perf_counter() - t0
     label = system_label(system)
     written = []
@@ -193,12 +205,25 @@ def cmd_reproduce(args):
 COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce}
 
 
+def _request_devices(n):
+    """--devices N on CPU: create N host devices (XLA reads the flag when JAX first starts a backend)."""
+    if n is None:
+        return
+    if n < 1:
+        raise UsageError(f"--devices must be >= 1, got {n}")
+    flag = f"--xla_force_host_platform_device_count={n}"
+    if "xla_force_host_platform_device_count" not in os.environ.get("XLA_FLAGS", ""):
+        os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + flag).strip()
+
+
 def main(argv=None):
+    from .cli_design import COMMANDS as DESIGN_COMMANDS
     try:
         args = build_parser().parse_args(argv)
+        _request_devices(getattr(args, "devices", None))
         import jax
         jax.config.update("jax_enable_x64", True)
-        COMMANDS[args.command](args)
+        {**COMMANDS, **DESIGN_COMMANDS}[args.command](args)
     except UsageError as err:
         print(f"jaxcorr: error: {err}", file=sys.stderr)
         return USAGE_ERROR

@@ -112,6 +112,19 @@ def _parabola_vertex(x, f, i):
     return jnp.where(den != 0, x1 - 0.5 * num / jnp.where(den != 0, den, 1.0), x1)
 
 
+def bracket(wavelengths, row):
+    """Grid minimum i of ``row``, its neighbouring cells [lo, hi] and the parabolic estimate x0 of the
+    minimiser there (the grid point itself on an edge)."""
+    n = wavelengths.shape[0]
+    i = jnp.argmin(row)
+    inner = (i > 0) & (i < n - 1)
+    ic = jnp.clip(i, 1, n - 2)
+    lo = wavelengths[jnp.maximum(i - 1, 0)]
+    hi = wavelengths[jnp.minimum(i + 1, n - 1)]
+    x0 = jnp.where(inner, jnp.clip(_parabola_vertex(wavelengths, row, ic), lo, hi), wavelengths[i])
+    return i, lo, hi, x0
+
+
 def _refine(system, speed, wavelengths, row, table=None):
     """Refine the grid minimum of one map row: the parabola through the three grid points nearest the
     minimum, then Newton steps on d Re(W1)/d lambda = 0, kept within the two neighbouring grid cells.
@@ -120,15 +133,9 @@ def _refine(system, speed, wavelengths, row, table=None):
     With a receptance ``table`` (costly track models) the Newton steps run on the tabulated receptance,
     whose derivatives are cheap to compile, and the minimum is then evaluated exactly at their result.
     """
-    n = wavelengths.shape[0]
-    i = jnp.argmin(row)
-    inner = (i > 0) & (i < n - 1)
-    ic = jnp.clip(i, 1, n - 2)
-    lo = wavelengths[jnp.maximum(i - 1, 0)]
-    hi = wavelengths[jnp.minimum(i + 1, n - 1)]
+    i, lo, hi, x0 = bracket(wavelengths, row)
     fixed = jax.lax.stop_gradient(system)
     speed_f = jax.lax.stop_gradient(speed)
-    x0 = jnp.where(inner, jnp.clip(_parabola_vertex(wavelengths, row, ic), lo, hi), wavelengths[i])
 
     table = None if table is None else jax.lax.stop_gradient(table)
 

@@ -25,14 +25,16 @@ def _atomic(path, write):
 
 def write_csv(path, columns):
     """Write equal-length 1-D ``columns`` ({name: array}) as a plain CSV with one header row (SI units
-    in the column names)."""
+    in the column names); numbers with 10 significant digits, text columns (e.g. parameter paths) as is."""
     names = list(columns)
-    data = np.column_stack([np.asarray(columns[n], dtype=float).ravel() for n in names])
+    cols = [np.asarray(columns[n]).ravel() for n in names]
+    text = [c.dtype.kind in "USO" for c in cols]
+    rows = zip(*[c if t else [f"{v:.10g}" for v in c.astype(float)] for c, t in zip(cols, text)])
 
     def write(tmp):
         with open(tmp, "w", encoding="utf-8") as fh:
             fh.write(",".join(names) + "\n")
-            np.savetxt(fh, data, delimiter=",", fmt="%.10g")
+            fh.writelines(",".join(str(v) for v in row) + "\n" for row in rows)
     _atomic(path, write)
 
 

@@ -94,3 +94,63 @@ def receptance_figure(freq_hz, curves, title):
         ax.legend(fontsize=7)
     ax_m.set_title(title, fontsize=8)
     return fig
+
+
+def tornado_figure(sens, top, title):
+    """Tornado plot of a :class:`jaxcorr.sensitivity.Sensitivity`: elasticities of the worst growth g and
+    of lambda* for the ``top`` parameters ranked by |elasticity of g|."""
+    n = min(top, len(sens.paths))
+    fig = Figure(figsize=(9.0, 0.35 * n + 1.6), layout="constrained")
+    ax_g, ax_l = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2, sharey=None)
+    y = np.arange(n)[::-1]
+    for ax, values, label in ((ax_g, sens.elasticity[:n], "elasticity of g: (p/g) dg/dp"),
+                              (ax_l, sens.lambda_elasticity[:n], "elasticity of lambda*: (p/lambda*) dlambda*/dp")):
+        colours = ["tab:red" if v > 0 else "tab:blue" for v in values]
+        ax.barh(y, values, color=colours)
+        ax.axvline(0, color="k", lw=0.8)
+        ax.set_yticks(y)
+        ax.set_xlabel(label, fontsize=8)
+        ax.grid(axis="x", alpha=0.3)
+    ax_g.set_yticklabels(sens.paths[:n], fontsize=7)
+    ax_l.set_yticklabels([])
+    ax_g.set_title("red: raising p makes g more negative (more growth)" if sens.worst < 0 else "", fontsize=7)
+    fig.suptitle(f"{title}\ng = {sens.worst:.4g} W at lambda* = {sens.wavelength * 1e3:.4g} mm", fontsize=8)
+    return fig
+
+
+def history_figure(history, paths):
+    """Convergence of :func:`jaxcorr.optimise.optimise`: worst growth and each varied parameter against
+    iteration, one line per start."""
+    fig = Figure(figsize=(4.0 * (1 + len(paths)), 3.6), layout="constrained")
+    starts = np.asarray(history["start"])
+    for k, key in enumerate(["worst_growth_w"] + list(paths)):
+        ax = fig.add_subplot(1, 1 + len(paths), k + 1)
+        for j in np.unique(starts):
+            sel = starts == j
+            ax.plot(history["iteration"][sel], history[key][sel], lw=1, label=f"start {int(j) + 1}")
+        ax.set_xlabel("iteration")
+        ax.set_ylabel("worst growth g (W)" if k == 0 else key, fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.axes[0].legend(fontsize=7)
+    return fig
+
+
+def sweep_figure(sweep, title):
+    """Worst growth of a :func:`jaxcorr.sweep.product_sweep` over one (line) or two (contours) parameters."""
+    paths = list(sweep.values)
+    fig = Figure(figsize=(7.0, 5.0), layout="constrained")
+    ax = fig.add_subplot()
+    if len(paths) == 1:
+        ax.plot(sweep.values[paths[0]], sweep.worst, "-o", ms=3)
+        ax.set_xlabel(paths[0])
+        ax.set_ylabel("worst growth min Re(W1) (W)")
+        ax.grid(alpha=0.3)
+    else:
+        x = sweep.values[paths[0]].reshape(sweep.shape)
+        y = sweep.values[paths[1]].reshape(sweep.shape)
+        cs = ax.contourf(x, y, sweep.worst.reshape(sweep.shape), levels=12, cmap="viridis")
+        fig.colorbar(cs, ax=ax, label="worst growth min Re(W1) (W); higher = less growth")
+        ax.set_xlabel(paths[0])
+        ax.set_ylabel(paths[1])
+    ax.set_title(title, fontsize=8)
+    return fig

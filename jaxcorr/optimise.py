@@ -1,0 +1,194 @@
+"""Design optimisation with optax: raise the worst growth g (make Re(W1) less negative) over chosen
+parameters within bounds, with constraints, several starts, a convergence history and a stopping rule.
+
+Bounded parameters are reparametrised smoothly, p = lo + (hi - lo) sigmoid(u) (or the same in log p when
+the bounds span a decade or more, lo > 0), so every u is feasible and Adam works on an unconstrained u.
+The loss is -g / |g0| (g0: g of the starting system) plus quadratic penalties for violated constraints
+c(system) >= 0; g is :func:`jaxcorr.objectives.worst_growth` (exact minimum, envelope-theorem gradient)
+or, with a temperature, :func:`jaxcorr.objectives.soft_worst_growth`.
+Stopping rule: a start ends when its best loss has not improved by more than ``tol`` for ``patience``
+iterations (converged) or after ``max_iter`` iterations.
+"""
+
+import dataclasses
+import math
+from typing import Any, Callable
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optax
+
+from .objectives import soft_worst_growth, worst_growth
+from .params import ParameterError, check_value, get, replace
+from .progress import Progress
+from .receptance import receptance
+from .sensitivity import numeric_paths
+
+STATIC_HZ = 0.1  # frequency (Hz) at which the receptance is taken as the static compliance
+# Adam's second-moment decay: the gradient in u shrinks as the sigmoid saturates next to a bound (where
+# optima often lie); a short memory keeps the steps ~learning_rate there (0.999 stalls ~5 % short)
+ADAM_B2 = 0.9
+
+
+@dataclasses.dataclass(frozen=True)
+class Bound:
+    """Bounds of one varied parameter: lo < hi (SI); log: reparametrise log p (set when lo > 0 and
+    hi / lo >= 10 unless given)."""
+    lo: float
+    hi: float
+    log: bool
+
+    def to_value(self, u):
+        s = jax.nn.sigmoid(u)
+        if self.log:
+            return jnp.exp(math.log(self.lo) + (math.log(self.hi) - math.log(self.lo)) * s)
+        return self.lo + (self.hi - self.lo) * s
+
+    def to_u(self, value):
+        """Inverse of :meth:`to_value` for a value strictly inside the bounds (clipped 1e-6 inside)."""
+        lo, hi = (math.log(self.lo), math.log(self.hi)) if self.log else (self.lo, self.hi)
+        x = math.log(value) if self.log else value
+        s = min(max((x - lo) / (hi - lo), 1e-6), 1 - 1e-6)
+        return math.log(s / (1 - s))
+
+
+def make_bounds(system, vary):
+    """{path: (lo, hi)} -> {path: Bound}, checked: numeric parameter of ``system``, lo < hi, both valid."""
+    numeric, _ = numeric_paths(system)
+    bounds = {}
+    for path, (lo, hi) in vary.items():
+        get(system, path)  # unknown paths raise ParameterError with close names
+        if path not in numeric:
+            raise ParameterError(f"{path} cannot be varied: it is not a finite scalar parameter "
+                                 f"(variable: {', '.join(numeric)})")
+        lo, hi = float(lo), float(hi)
+        if not (lo < hi):
+            raise ParameterError(f"bounds of {path}: need LO < HI, got {lo:g}:{hi:g}")
+        check_value(path, lo)
+        check_value(path, hi)
+        bounds[path] = Bound(lo, hi, log=bool(lo > 0 and hi / lo >= 10))
+    if not bounds:
+        raise ParameterError("nothing to vary: give at least one PATH=LO:HI")
+    return bounds
+
+
+def minimum_value(path, value):
+    """Constraint get(system, path) >= value, as c(system) = (p - value) / max(|value|, 1e-12)."""
+    scale = max(abs(value), 1e-12)
+    return lambda s: (get(s, path) - value) / scale
+
+
+def maximum_value(path, value):
+    """Constraint get(system, path) <= value."""
+    scale = max(abs(value), 1e-12)
+    return lambda s: (value - get(s, path)) / scale
+
+
+def rail_deflection(system):
+    """Quasi-static rail deflection under the wheel load, P0 |H(2 pi 0.1 Hz)| (m): softer pads lower the
+    growth of some tracks but raise this, which track standards limit."""
+    return system.contact.normal_load * jnp.abs(receptance(system.track, 2 * jnp.pi * STATIC_HZ))
+
+
+def maximum_deflection(limit):
+    """Constraint rail_deflection(system) <= limit (m)."""
+    return lambda s: (limit - rail_deflection(s)) / limit
+
+
+@dataclasses.dataclass(frozen=True)
+class Result:
+    """Outcome of :func:`optimise`. system: the best design (feasible if any start found one); value:
+    its g (W, exact worst growth); initial_value: g of the starting system (W); parameters {path: value};
+    history: {column: array} over all iterations (start, iteration, loss, worst_growth_w (g at that
+    iterate; soft value when a temperature is used), violation, grad_norm, one column per varied
+    path); converged: per start, whether the stopping rule ended it; iterations: per start;
+    feasible: whether the best design satisfies every constraint (to 1e-6)."""
+    system: Any
+    value: float
+    initial_value: float
+    parameters: dict
+    history: dict
+    converged: list
+    iterations: list
+    feasible: bool
+
+
+def _apply(system, bounds, u):
+    return replace(system, {p: b.to_value(u[i]) for i, (p, b) in enumerate(bounds.items())})
+
+
+def optimise(system, conditions, vary, constraints=(), starts=1, seed=0, learning_rate=0.1,
+             max_iter=200, tol=1e-4, patience=15, penalty=100.0, temperature=None, progress=True):
+    """Raise the worst growth of ``system`` over ``conditions`` by varying ``vary`` = {path: (lo, hi)}.
+
+    constraints: callables c(system) -> scalar, feasible when >= 0 (:func:`minimum_value`,
+    :func:`maximum_value`, :func:`maximum_deflection`); penalty: weight of sum(min(c, 0)^2) in the loss.
+    starts: number of starts, the first from the system's own values (clipped into the bounds), the others
+    uniform in u in [-2.5, 2.5] (seeded by ``seed``). learning_rate: Adam step in u. temperature: None for
+    the exact objective, else the soft-minimum temperature (W). Every other parameter stays fixed.
+    Returns a :class:`Result`.
+    """
+    bounds = make_bounds(system, vary)
+    paths = list(bounds)
+    g0 = float(worst_growth(system, conditions))
+    scale = max(abs(g0), 1e-30)
+
+    def objective(s):
+        if temperature is None:
+            return worst_growth(s, conditions)
+        return soft_worst_growth(s, conditions, temperature)
+
+    def loss_fn(u):
+        s = _apply(system, bounds, u)
+        g = objective(s)
+        cs = [c(s) for c in constraints]
+        violation = sum((jnp.minimum(c, 0.0) ** 2 for c in cs), jnp.asarray(0.0))
+        return -g / scale + penalty * violation, (g, violation)
+
+    value_and_grad = jax.value_and_grad(loss_fn, has_aux=True)
+    optimiser = optax.adam(learning_rate, b2=ADAM_B2)
+    rng = np.random.default_rng(seed)
+    u_starts = [np.array([b.to_u(min(max(float(get(system, p)), b.lo), b.hi)) for p, b in bounds.items()])]
+    u_starts += [rng.uniform(-2.5, 2.5, len(paths)) for _ in range(starts - 1)]
+
+    rows = {k: [] for k in ("start", "iteration", "loss", "worst_growth_w", "violation", "grad_norm")}
+    rows.update({p: [] for p in paths})
+    converged, iterations = [], []
+    best = (math.inf, None, False)  # (loss, u, feasible)
+    bar = Progress(starts * max_iter, "optimise", enabled=progress)
+    for j, u0 in enumerate(u_starts):
+        u = jnp.asarray(u0, dtype=float)
+        state = optimiser.init(u)
+        start_best, stale, done = math.inf, 0, False
+        for it in range(max_iter):
+            (loss, (g, violation)), grad = value_and_grad(u)
+            loss, g, violation = float(loss), float(g), float(violation)
+            values = [float(b.to_value(u[i])) for i, b in enumerate(bounds.values())]
+            for key, v in zip(("start", "iteration", "loss", "worst_growth_w", "violation", "grad_norm"),
+                              (j, it, loss, g, violation, float(jnp.linalg.norm(grad)))):
+                rows[key].append(v)
+            for p, v in zip(paths, values):
+                rows[p].append(v)
+            feasible = violation <= 1e-12
+            if (feasible, -loss) > (best[2], -best[0]):
+                best = (loss, np.asarray(u), feasible)
+            if loss < start_best - tol:
+                start_best, stale = loss, 0
+            else:
+                stale += 1
+            bar.update(j * max_iter + it + 1, f"start {j + 1}/{starts} g = {g:.4g} W")
+            if stale >= patience:
+                done = True
+                break
+            updates, state = optimiser.update(grad, state, u)
+            u = optax.apply_updates(u, updates)
+        converged.append(done)
+        iterations.append(it + 1)
+    bar.close()
+    best_system = _apply(system, bounds, jnp.asarray(best[1]))
+    best_system = replace(system, {p: float(get(best_system, p)) for p in paths})
+    return Result(system=best_system, value=float(worst_growth(best_system, conditions)),
+                  initial_value=g0, parameters={p: float(get(best_system, p)) for p in paths},
+                  history={k: np.asarray(v) for k, v in rows.items()}, converged=converged,
+                  iterations=iterations, feasible=bool(best[2]))

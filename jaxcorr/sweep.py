@@ -1,0 +1,203 @@
+"""Large evaluations in bounded memory, spread over every device: speed–wavelength maps evaluated in
+chunks of speeds, and parameter sweeps (a batch of Systems under ``vmap``) in chunks of systems, each
+chunk sharded along its batch axis over ``jax.devices()`` with ``jax.sharding``.
+
+Memory: one chunk holds ``chunk_points`` grid points (default 2^20, about 8 MB per float64 field; the
+evaluation keeps a few tens of fields alive), whatever the total, so 10^8 points run in the memory of
+10^6. A map keeps its full (n_s, n_l) grid on the host only if ``keep_map`` (10^8 points = 800 MB).
+
+Several hosts: start every process with ``jax.distributed.initialize()`` (coordinator address, number of
+processes, process id; automatic on Cloud TPU and SLURM) before any computation; ``jax.devices()`` then
+lists the devices of all hosts and the same call shards over them, each process feeding its own devices.
+"""
+
+import dataclasses
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax.sharding import Mesh, NamedSharding, PartitionSpec
+
+from .growth import GrowthMap, _grid, _summarise, _table, check_grid
+from .params import get, replace
+from .progress import Progress
+from .receptance import check_frequencies, tabulated
+from .receptance.tabulate import N_TABLE
+
+CHUNK_POINTS = 2 ** 20
+
+
+def devices(n=None):
+    """The first ``n`` of ``jax.devices()`` (all if None); a clear error if fewer exist."""
+    available = jax.devices()
+    if n is None:
+        return available
+    n = int(n)
+    if not 1 <= n <= len(available):
+        hint = (" (on CPU, set XLA_FLAGS=--xla_force_host_platform_device_count=N before JAX starts, "
+                "as `jaxcorr --devices N` does)" if available[0].platform == "cpu" else "")
+        raise ValueError(f"devices = {n}: need 1 <= devices <= {len(available)} available{hint}")
+    return available[:n]
+
+
+def _sharding(devs):
+    return NamedSharding(Mesh(np.array(devs), ("batch",)), PartitionSpec("batch"))
+
+
+def _chunk_size(per_item, n_items, n_dev, chunk_points):
+    """Items per chunk: as many as fit in chunk_points, a multiple of the device count, <= needed."""
+    size = max(chunk_points // max(per_item, 1), 1)
+    size = max(n_dev, size - size % n_dev)
+    needed = -(-n_items // n_dev) * n_dev
+    return min(size, needed)
+
+
+def _pad(a, size):
+    """Pad the leading axis of ``a`` to ``size`` by repeating its last entry (results are trimmed)."""
+    extra = size - a.shape[0]
+    return a if extra == 0 else np.concatenate([a, np.repeat(a[-1:], extra, axis=0)])
+
+
+def map_chunked(system, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, keep_map=True,
+                progress=False):
+    """:func:`jaxcorr.growth_map` evaluated in chunks of speeds, each sharded over ``n_devices``
+    devices (all by default). Same result to round-off. keep_map=False returns ``re_w1 = None`` and keeps
+    only the per-speed summary (bounded memory for any number of speeds)."""
+    check_grid(speeds, wavelengths)
+    v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
+    check_frequencies(system.track, 2 * np.pi * np.array([v.min() / lam.max(), v.max() / lam.min()]))
+    devs = devices(n_devices)
+    sharding = _sharding(devs)
+    rows = _chunk_size(lam.size, v.size, len(devs), chunk_points)
+    lam_j = jnp.asarray(lam)
+    # the same table and the same table rule as growth_map, so both agree to round-off
+    table = _table(system.track, jnp.asarray(v), lam_j) if tabulated(system.track) else None
+    grid_table = table if v.size * lam.size > 4 * N_TABLE else None
+    out = {k: [] for k in ("min", "lam", "map")}
+    n_chunks = -(-v.size // rows)
+    bar = Progress(n_chunks, "map", enabled=progress)
+    for c in range(n_chunks):
+        part = v[c * rows:(c + 1) * rows]
+        chunk = jax.device_put(jnp.asarray(_pad(part, rows)), sharding)
+        re_t = _grid(system, chunk, lam_j, grid_table)
+        m = _summarise(system, chunk, lam_j, re_t, table)
+        n = part.size
+        out["min"].append(np.asarray(m.min_re_w1)[:n])
+        out["lam"].append(np.asarray(m.dominant_wavelength)[:n])
+        if keep_map:
+            out["map"].append(np.asarray(m.re_w1)[:n])
+        bar.update(c + 1)
+    bar.close()
+    lam_star = np.concatenate(out["lam"])
+    return GrowthMap(speeds=v, wavelengths=lam, re_w1=np.concatenate(out["map"]) if keep_map else None,
+                     min_re_w1=np.concatenate(out["min"]), dominant_wavelength=lam_star,
+                     dominant_frequency=v / lam_star)
+
+
+@dataclasses.dataclass(frozen=True)
+class Sweep:
+    """Worst growth of each system of a parameter sweep. values: {path: (n,)} the swept values;
+    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, lambda* there;
+    speed (n,) m/s, the worst speed; shape: the grid shape for :func:`product` sweeps, else (n,)."""
+    values: dict
+    worst: Any
+    wavelength: Any
+    speed: Any
+    shape: tuple
+
+
+def product(values):
+    """{path: 1-D values} -> ({path: flattened (n,)}, grid shape): every combination (C order)."""
+    axes = [np.asarray(a, dtype=float) for a in values.values()]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return {p: m.ravel() for p, m in zip(values, mesh)}, tuple(a.size for a in axes)
+
+
+def _worst_of(system, speeds, wavelengths, use_table, table_grid):
+    table = _table(system.track, speeds, wavelengths) if use_table else None
+    re_t = _grid(system, speeds, wavelengths, table if table_grid else None)
+    m = _summarise(system, speeds, wavelengths, re_t, table)
+    k = jnp.argmin(m.min_re_w1)
+    return m.min_re_w1[k], m.dominant_wavelength[k], speeds[k]
+
+
+def _batched(system, paths, arrays):
+    """System whose leaves at ``paths`` are the batch arrays, and the matching vmap in_axes pytree."""
+    batch = system
+    for p, a in zip(paths, arrays):
+        batch = _set_leaf(batch, p, a)
+    axes = jax.tree_util.tree_map(lambda _: None, system)
+    for p in paths:
+        axes = _set_leaf(axes, p, 0)
+    return batch, axes
+
+
+def _set_leaf(tree, path, value):
+    from .params import _resolve, _set
+    return _set(tree, _resolve(tree, path), value)
+
+
+_SWEEP_FNS = {}
+
+
+def _sweep_fn(axes, use_table, table_grid):
+    key = (jax.tree_util.tree_structure(axes), tuple(jax.tree_util.tree_leaves(axes, is_leaf=lambda x: x is None)),
+           use_table, table_grid)
+    if key not in _SWEEP_FNS:
+        fn = jax.vmap(lambda s, v, lam: _worst_of(s, v, lam, use_table, table_grid), in_axes=(axes, None, None))
+        _SWEEP_FNS[key] = jax.jit(fn)
+    return _SWEEP_FNS[key]
+
+
+def parameter_sweep(system, values, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None,
+                    progress=False):
+    """Worst growth (min over the speeds x wavelengths grid, lambda* refined) for each system of a sweep.
+
+    values: {path: (n,)} zipped values (use :func:`product` for every combination); each value is
+    checked against the parameter's valid range first. The n systems are evaluated with ``vmap`` in
+    chunks of ``chunk_points`` grid points, sharded over ``n_devices`` devices. Returns a :class:`Sweep`.
+    """
+    check_grid(speeds, wavelengths)
+    v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
+    paths = list(values)
+    arrays = [np.atleast_1d(np.asarray(values[p], dtype=float)) for p in paths]
+    n = arrays[0].size
+    if any(a.ndim != 1 or a.size != n for a in arrays):
+        raise ValueError(f"sweep values must be 1-D arrays of one length, got shapes {[a.shape for a in arrays]}")
+    for p, a in zip(paths, arrays):
+        get(system, p)
+        replace(system, {p: a})  # range check of every value, naming the path
+    check_frequencies(system.track, 2 * np.pi * np.array([v.min() / lam.max(), v.max() / lam.min()]))
+    devs = devices(n_devices)
+    sharding = _sharding(devs)
+    size = _chunk_size(v.size * lam.size, n, len(devs), chunk_points)
+    use_table = tabulated(system.track)
+    fn = None
+    out = ([], [], [])
+    n_chunks = -(-n // size)
+    bar = Progress(n_chunks, "sweep", enabled=progress)
+    v_j, lam_j = jnp.asarray(v), jnp.asarray(lam)
+    for c in range(n_chunks):
+        parts = [a[c * size:(c + 1) * size] for a in arrays]
+        chunk = [jax.device_put(jnp.asarray(_pad(p, size)), sharding) for p in parts]
+        batch, axes = _batched(system, paths, chunk)
+        fn = fn or _sweep_fn(axes, use_table, v.size * lam.size > 4 * N_TABLE)
+        res = fn(batch, v_j, lam_j)
+        for acc, r in zip(out, res):
+            acc.append(np.asarray(r)[:parts[0].size])
+        bar.update(c + 1)
+    bar.close()
+    worst, lam_star, v_star = (np.concatenate(a) for a in out)
+    return Sweep(values=dict(zip(paths, arrays)), worst=worst, wavelength=lam_star, speed=v_star, shape=(n,))
+
+
+def product_sweep(system, axes, speeds, wavelengths, **kwargs):
+    """:func:`parameter_sweep` over every combination of ``axes`` = {path: 1-D values}; the result's
+    arrays are flat, ``shape`` gives the grid (one axis per path, in order)."""
+    flat, shape = product(axes)
+    res = parameter_sweep(system, flat, speeds, wavelengths, **kwargs)
+    return dataclasses.replace(res, shape=shape)
+
+
+__all__ = ["devices", "map_chunked", "parameter_sweep", "product_sweep", "product", "Sweep"]
