@@ -70,20 +70,39 @@ class Response(NamedTuple):
     zeta: Any
 
 
-def response(system, speed, wavelength, table=None):
-    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together.
-    table: optional log-frequency table of the track receptance (:func:`jaxcorr.receptance.grid_table`)
-    to interpolate instead of evaluating the track model at every point of a map."""
+class Transfer(NamedTuple):
+    """Response per unit normal-force fluctuation P1 at one (speed, wavelength): Q1/P1 (-),
+    Omega1/P1 (rad/s/N), W1/P1 (W/N, including the lag option), plus omega (rad/s), zeta (-) and the
+    linearised Hertz stiffness k_hertz (N/m). The chain of eqs 6 and 25-28 after P1 is linear in P1,
+    so one wheel (:func:`response`) and several wheels on one rail (:mod:`jaxcorr.bogie`) share it."""
+    q1: Any
+    omega1: Any
+    w1: Any
+    omega: Any
+    zeta: Any
+    k_hertz: Any
+
+
+def transfer(system, speed, wavelength):
+    """The :class:`Transfer` coefficients at (speed V in m/s, wavelength lambda in m), broadcast."""
     g = contact.geometry(system)
     omega = 2 * jnp.pi * speed / wavelength
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
     c0 = contact.zeroth_order(system, speed)
     c = contact.coefficients(system, speed, wavelength, c0)
-    h_track = None if table is None else hermite_interpolate(table, omega)
-    p1 = normal_load_amplitude(system, omega, g.k_hertz, h_track)
     gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
-    omega1 = c.q_p * gi * p1                     # from eqs 6 and 25
-    q1 = c.q_p * (1 + c.q_omega * gi) * p1       # eq 26
-    w1 = (c.w_p + c.w_omega * c.q_p * gi) * p1   # eq 28
+    omega1 = c.q_p * gi                          # from eqs 6 and 25
+    q1 = c.q_p * (1 + c.q_omega * gi)            # eq 26
+    w1 = c.w_p + c.w_omega * c.q_p * gi          # eq 28
     w1 = w1 * lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
-    return Response(p1=p1, q1=q1, omega1=omega1, w1=w1, omega=omega, zeta=zeta)
+    return Transfer(q1=q1, omega1=omega1, w1=w1, omega=omega, zeta=zeta, k_hertz=g.k_hertz)
+
+
+def response(system, speed, wavelength, table=None):
+    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together.
+    table: optional log-frequency table of the track receptance (:func:`jaxcorr.receptance.grid_table`)
+    to interpolate instead of evaluating the track model at every point of a map."""
+    t = transfer(system, speed, wavelength)
+    h_track = None if table is None else hermite_interpolate(table, t.omega)
+    p1 = normal_load_amplitude(system, t.omega, t.k_hertz, h_track)
+    return Response(p1=p1, q1=t.q1 * p1, omega1=t.omega1 * p1, w1=t.w1 * p1, omega=t.omega, zeta=t.zeta)

@@ -1,0 +1,105 @@
+"""Several wheels on one rail (a bogie; Johansson & Nielsen 2007): the contact forces of all wheels from
+the track's cross-receptances, each wheel's Q1, Omega1 and W1, and their wear summed in rail coordinates.
+
+Wheel j runs a distance s_j behind the leading wheel (s_0 = 0), at rail coordinate x_j(t) = V t - s_j,
+so it meets the ripple Delta exp(i k x) as Delta exp(i omega t) exp(-i k s_j). Contact compatibility at
+each wheel (eq 31 for one wheel, DESIGN.md §4) becomes the small linear system
+
+    sum_l [H_r(x_j, x_l) + delta_jl (H_w + 1/k_H)] P_l = Delta exp(-i k s_j),
+
+with H_r(x_j, x_l) the rail deflection at wheel j per unit force at wheel l (stationary loads: the
+convection of the track's response by V is neglected, as in the one-wheel model). Each wheel's W1_j then
+follows from its P_j through the same chain as one wheel (:func:`jaxcorr.coupling.transfer`). Wheel j
+passes rail point x at t = (x + s_j)/V, so its wear there is proportional to Re(W1_j exp(i k s_j)
+exp(i k x)): the bogie's dissipation fluctuation in the rail's frame, with the phase of the ripple, is
+
+    W1_rail = sum_j W1_j exp(+i k s_j),
+
+which for one wheel is W1 and for wheels that do not interact (cross-receptances -> 0) is n W1.
+
+On a discrete track the wheels stand at x_j = track.position - s_j measured from a support, so the
+wheels' positions in their bays follow from the spacing (the track is periodic); the linear model holds
+them fixed there, as it holds one wheel at ``track.position``.
+"""
+
+from typing import Any, NamedTuple
+
+import jax.numpy as jnp
+import numpy as np
+
+from .coupling import transfer
+from .growth import _check_positive
+from .params import DiscreteTrack, MeasuredTrack
+from .receptance import receptance, wheel_receptance
+from .receptance.rail_discrete import cross_receptance
+
+
+def check_spacings(spacings):
+    """Validate wheel spacings s_j (m, concrete): a non-empty 1-D tuple, s_0 = 0, strictly increasing."""
+    s = np.asarray(spacings, dtype=float)
+    if s.ndim != 1 or s.size < 1 or s[0] != 0 or np.any(~np.isfinite(s)) or np.any(np.diff(s) <= 0):
+        raise ValueError(f"wheel spacings = {list(np.atleast_1d(s))} (m) must start at 0 and increase "
+                         "strictly (distance of each wheel behind the leading one)")
+    return tuple(float(v) for v in s)
+
+
+def receptance_matrix(track, omega, spacings):
+    """Rail receptances between the contact points, H[..., j, l] = deflection at wheel j per unit force
+    at wheel l (m/N, complex), shape omega.shape + (n, n). spacings: s_j (m), a tuple of floats.
+
+    Discrete track: :func:`~jaxcorr.receptance.rail_discrete.cross_receptance` at x_j = position - s_j.
+    Continuous track and Euler tail: the transfer receptance at distance |s_j - s_l| (translation
+    invariant). A measured track has no transfer receptance and is refused.
+    """
+    if isinstance(track, MeasuredTrack):
+        raise ValueError("a measured track receptance has no cross-receptance between wheels: several "
+                         "wheels on one rail need a track model (euler_tail, continuous or discrete)")
+    s = jnp.asarray(spacings)
+    omega = jnp.asarray(omega)[..., None, None]
+    if isinstance(track, DiscreteTrack):
+        x = track.position - s
+        return cross_receptance(track, omega, x[:, None], x[None, :])
+    distance = jnp.abs(s[:, None] - s[None, :])
+    diagonal = jnp.eye(len(spacings), dtype=bool)
+    # the point receptance on the diagonal (x = 0 exactly), transfer receptances off it
+    return jnp.where(diagonal, receptance(track, omega), receptance(track, omega, distance))
+
+
+class BogieResponse(NamedTuple):
+    """First-order response of n wheels on one rail to the ripple Delta exp(i k x).
+
+    p1, q1, omega1, w1: per wheel, shape (..., n), complex amplitudes in each wheel's own time frame
+    (N, N, rad/s, W); w1_rail (...): sum_j W1_j exp(i k s_j), the bogie's dissipation fluctuation with
+    the ripple's phase in rail coordinates (W), to compare with one wheel's W1; omega (rad/s), zeta (-).
+    """
+    p1: Any
+    q1: Any
+    omega1: Any
+    w1: Any
+    w1_rail: Any
+    omega: Any
+    zeta: Any
+
+
+def bogie_response(system, speed, wavelength, spacings):
+    """Response of wheels s_j (m) behind the leading one, all identical to ``system``'s wheel, at
+    (speed V in m/s, wavelength lambda in m) broadcast together. See the module docstring."""
+    spacings = check_spacings(spacings)
+    _check_positive("speed", speed, "m/s")
+    _check_positive("wavelength", wavelength, "m")
+    speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
+    t = transfer(system, speed, wavelength)
+    s = jnp.asarray(spacings)
+    k = 2 * jnp.pi / wavelength[..., None]
+    n = len(spacings)
+    # normalised by the contact compliance 1/k_H, so the solve works on O(1) numbers
+    h_own = wheel_receptance(system.wheel, t.omega) + 1 / t.k_hertz
+    a = (receptance_matrix(system.track, t.omega, spacings)
+         + jnp.eye(n) * h_own[..., None, None]) * t.k_hertz
+    rhs = jnp.broadcast_to(jnp.exp(-1j * k * s), a.shape[:-1])
+    p1 = system.ripple.amplitude * t.k_hertz * jnp.linalg.solve(a, rhs[..., None])[..., 0]
+    w1 = t.w1[..., None] * p1
+    return BogieResponse(p1=p1, q1=t.q1[..., None] * p1, omega1=t.omega1[..., None] * p1, w1=w1,
+                         w1_rail=jnp.sum(w1 * jnp.exp(1j * k * s), axis=-1), omega=t.omega,
+                         zeta=t.zeta)
+

@@ -1,0 +1,255 @@
+"""Long-term growth of a roughness spectrum under a traffic mix, and forecasts to the grinding limit
+(DESIGN.md §5; Müller 1999 Sec 5, Johansson & Nielsen 2007 Sec 5, the Cologne Egg paper's eq 9).
+
+The model is linear: each Fourier component of the rail profile, of wavelength lambda fixed on the rail,
+is multiplied at each wheel passage by exp(lambda_wear) (:mod:`jaxcorr.wear`), whatever the others do. A
+vehicle class c runs at speeds V_i with probabilities p_i and passes n_c times a year, so after y years a
+component has grown by exp(y R(lambda)) with the annual exponent
+
+    R(lambda) = sum_c n_c sum_i p_i r_c(V_i, lambda),     r_c = growth exponent per wheelset passage.
+
+A band's level is represented by its centre wavelength: L_k(y) = L_k(0) + (20 / ln 10) R(lambda_k) y.
+
+Threshold convention: a corrugation "reaches 50 um" when the peak amplitude of the equivalent harmonic
+of its band, sqrt(2) r_k, reaches the threshold (r_k the band rms of eq 1): 50 um peak is
+r_k = 35.4 um, L_k = 31.0 dB re 1 um. Years to the threshold are ln(threshold / (sqrt2 r_k0)) / R,
+0 where the band is already above it and inf where it does not grow; passes are years times the
+wheelset passages of the whole mix per year. Everything below is differentiable (jax.grad of
+years-to-threshold with respect to any parameter of any class).
+"""
+
+import dataclasses
+import os
+import tomllib
+from importlib import resources
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .bogie import check_spacings
+from .growth import _check_positive
+from .params import ParameterError, _pytree, replace
+from .presets import load_preset
+from .receptance import check_frequencies
+from .roughness import band_wavelengths, rms_from_level
+from .wear import ArchardWear, EnergyWear, bogie_growth_exponent, growth_exponent, growth_rate_gf
+
+DEFAULT_THRESHOLD = 50e-6   # m, peak amplitude at which railways grind (DESIGN.md §5)
+DB_PER_NEPER = 20 / np.log(10)
+
+
+@_pytree(["system", "speeds", "weights", "passes_per_year"], ["name", "spacings"])
+class VehicleClass:
+    """One class of the traffic: ``system`` (its wheel, contact and model on the line's track); speeds
+    V_i (m/s, tuple) with weights p_i (any positive numbers, normalised to probabilities);
+    passes_per_year: wheelset passages over the rail per year; spacings: None for independent
+    wheelsets, or the distances s_j (m, s_0 = 0) of the wheelsets of one bogie, which then interact
+    through the rail (:mod:`jaxcorr.bogie`); the growth per wheelset passage is the bogie's over n."""
+    system: Any
+    speeds: Any
+    weights: Any
+    passes_per_year: Any
+    name: str = "vehicle"
+    spacings: Any = None
+
+
+def check_traffic(traffic, wavelengths):
+    """Validate a traffic mix (concrete values) against the wavelengths (m) it is evaluated at: speeds
+    > 0, weights >= 0 (not all 0) of the same length, passes per year >= 0, and every class's
+    frequencies V_i / lambda inside its track model's data."""
+    if not traffic:
+        raise ParameterError("the traffic mix has no vehicle class")
+    lam = np.asarray(wavelengths, dtype=float)
+    _check_positive("wavelengths", lam, "m")
+    for c in traffic:
+        if any(isinstance(v, jax.core.Tracer) for v in (c.speeds, c.weights, c.passes_per_year)):
+            continue
+        v, w = np.asarray(c.speeds, dtype=float), np.asarray(c.weights, dtype=float)
+        _check_positive(f"{c.name}: speeds", v, "m/s")
+        if v.shape != w.shape or v.ndim != 1 or np.any(~np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+            raise ParameterError(f"{c.name}: weights = {w.tolist()} must be >= 0, not all 0, one per speed "
+                                 f"({v.size} speeds)")
+        n = float(np.asarray(c.passes_per_year))
+        if not np.isfinite(n) or n < 0:
+            raise ParameterError(f"{c.name}: passes_per_year = {n} must be finite and >= 0")
+        check_frequencies(c.system.track, 2 * np.pi * v[:, None] / lam[None, :])
+
+
+def class_exponents(traffic, wavelengths, law=EnergyWear()):
+    """Growth exponent per wheelset passage of each class, averaged over its speed distribution,
+    shape (n_classes, n_wavelengths) (-; > 0 grows). wavelengths (m), 1-D."""
+    lam = jnp.asarray(wavelengths)
+    rows = []
+    for c in traffic:
+        v = jnp.asarray(c.speeds)[:, None]
+        if c.spacings is None:
+            r = growth_exponent(c.system, v, lam[None, :], law)
+        else:
+            r = bogie_growth_exponent(c.system, v, lam[None, :], c.spacings, law) / len(c.spacings)
+        p = jnp.asarray(c.weights) / jnp.sum(jnp.asarray(c.weights))
+        rows.append(p @ r)
+    return jnp.stack(rows)
+
+
+def annual_exponent(traffic, wavelengths, law=EnergyWear()):
+    """R(lambda) = sum_c n_c r_c(lambda) (1/year), shape (n_wavelengths,)."""
+    n = jnp.stack([jnp.asarray(c.passes_per_year, dtype=float) for c in traffic])
+    return n @ class_exponents(traffic, wavelengths, law)
+
+
+def _years(rate, initial_level, threshold):
+    """Years for a band of level ``initial_level`` (dB) growing at ``rate`` (1/year) to reach the
+    threshold peak amplitude (m); 0 if above it already, inf if it does not grow."""
+    log_ratio = jnp.log(threshold / (jnp.sqrt(2.0) * rms_from_level(initial_level)))
+    grows = rate > 0
+    years = jnp.where(grows, log_ratio / jnp.where(grows, rate, 1.0), jnp.inf)
+    return jnp.where(log_ratio <= 0, jnp.zeros_like(years), years)
+
+
+def years_to_threshold(traffic, wavelengths, initial_levels, threshold=DEFAULT_THRESHOLD,
+                       law=EnergyWear()):
+    """Years until each band's equivalent peak amplitude sqrt(2) r_k reaches ``threshold`` (m); shape
+    (n_wavelengths,). initial_levels: dB re 1 um per wavelength. Differentiable in the traffic (every
+    class's system), the initial levels, the threshold and the wear law."""
+    return _years(annual_exponent(traffic, wavelengths, law), jnp.asarray(initial_levels), threshold)
+
+
+@dataclasses.dataclass(frozen=True)
+class Forecast:
+    """A roughness forecast. bands (n_b,) band indices k; wavelengths (n_b,) m; years (n_y + 1,)
+    0 ... N; levels (n_y + 1, n_b) dB re 1 um after each year; exponents (n_c, n_b) per wheelset passage
+    per class; growth_rate_gf (n_c, n_b) the Cologne Egg G_f per passage; annual (n_b,) 1/year;
+    rate_db_per_year (n_b,); years_to_threshold (n_b,); passes_to_threshold (n_b,) wheelset passages
+    of the mix; threshold (m, peak); passes_per_year (total of the mix)."""
+    bands: Any
+    wavelengths: Any
+    years: Any
+    levels: Any
+    exponents: Any
+    growth_rate_gf: Any
+    annual: Any
+    rate_db_per_year: Any
+    years_to_threshold: Any
+    passes_to_threshold: Any
+    threshold: Any
+    passes_per_year: Any
+
+
+@jax.jit
+def _forecast_arrays(traffic, wavelengths, initial_levels, years, threshold, law):
+    exponents = class_exponents(traffic, wavelengths, law)
+    n = jnp.stack([jnp.asarray(c.passes_per_year, dtype=float) for c in traffic])
+    annual = n @ exponents
+    levels = initial_levels[None, :] + DB_PER_NEPER * annual[None, :] * years[:, None]
+    to_go = _years(annual, initial_levels, threshold)
+    return exponents, annual, levels, to_go, jnp.sum(n)
+
+
+def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD, law=EnergyWear()):
+    """Roughness level spectra after each of ``years`` years (int >= 1) of ``traffic`` for one-third-
+    octave ``bands`` (indices k, eq 2) starting from ``initial_levels`` (dB re 1 um, one per band).
+    Jitted after the checks; returns a :class:`Forecast`."""
+    bands = np.atleast_1d(np.asarray(bands, dtype=int))
+    lam = band_wavelengths(bands)
+    initial_levels = np.asarray(initial_levels, dtype=float)
+    if initial_levels.shape != bands.shape or not np.all(np.isfinite(initial_levels)):
+        raise ValueError(f"initial_levels must be {bands.size} finite values (dB), one per band")
+    if int(years) != years or years < 1:
+        raise ValueError(f"years = {years} must be an integer >= 1")
+    if not threshold > 0:
+        raise ValueError(f"threshold = {threshold} (m) must be > 0")
+    check_traffic(traffic, lam)
+    t = jnp.arange(int(years) + 1, dtype=float)
+    exponents, annual, levels, to_go, total = _forecast_arrays(
+        tuple(traffic), jnp.asarray(lam), jnp.asarray(initial_levels), t, threshold, law)
+    return Forecast(bands=bands, wavelengths=lam, years=t, levels=levels, exponents=exponents,
+                    growth_rate_gf=growth_rate_gf(exponents), annual=annual,
+                    rate_db_per_year=DB_PER_NEPER * annual, years_to_threshold=to_go,
+                    passes_to_threshold=to_go * total, threshold=threshold, passes_per_year=total)
+
+
+# ---- traffic files -------------------------------------------------------------------------------
+
+_CLASS_KEYS = {"name", "preset", "overrides", "speeds", "weights", "passes_per_year", "wheelset_spacings"}
+_LAWS = {"energy": (EnergyWear, {"energy_coefficient": "coefficient", "density": "density"}),
+         "archard": (ArchardWear, {"wear_coefficient": "wear_coefficient", "hardness": "hardness",
+                                   "density": "density"})}
+
+
+def example_traffic_path():
+    """Path of the shipped example traffic file (3 classes on the X2 line, see its comments)."""
+    return str(resources.files("jaxcorr.traffic").joinpath("example.toml"))
+
+
+def _wear_law(table, where):
+    table = dict(table)
+    kind = table.pop("law", "energy")
+    if kind not in _LAWS:
+        raise ParameterError(f"{where}: [wear] law = {kind!r} is not one of {', '.join(_LAWS)}")
+    cls, keys = _LAWS[kind]
+    unknown = set(table) - set(keys)
+    if unknown:
+        raise ParameterError(f"{where}: unknown [wear] key(s) {', '.join(sorted(unknown))} for law "
+                             f"{kind!r}; known: {', '.join(keys)}")
+    values = {keys[k]: float(v) for k, v in table.items()}
+    for k, v in values.items():
+        if not (np.isfinite(v) and v > 0):
+            raise ParameterError(f"{where}: [wear] {k} = {v} must be finite and > 0")
+    return cls(**values)
+
+
+def read_traffic(path, base):
+    """Read a traffic TOML file: a ``[wear]`` table (law = "energy" with energy_coefficient (kg/J) and
+    density (kg/m^3), or law = "archard" with wear_coefficient, hardness (Pa), density) and one
+    ``[[vehicle]]`` table per class with name, speeds (m/s), weights, passes_per_year (wheelset
+    passages), optional overrides ({dotted path: value}), optional preset (the class's wheel, contact
+    and model come from it; default: those of ``base``) and optional wheelset_spacings (m, a bogie).
+    The track of every class is ``base``'s (one line). Returns (tuple of VehicleClass, wear law)."""
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        raise ParameterError(f"traffic file '{path}' does not exist") from None
+    except tomllib.TOMLDecodeError as err:
+        raise ParameterError(f"traffic file '{path}': invalid TOML: {err}") from None
+    where = os.path.basename(path)
+    unknown = set(data) - {"name", "description", "wear", "vehicle"}
+    if unknown:
+        raise ParameterError(f"{where}: unknown section(s) {', '.join(sorted(unknown))}; "
+                             "known: wear, vehicle")
+    vehicles = data.get("vehicle", [])
+    if not vehicles:
+        raise ParameterError(f"{where}: no [[vehicle]] class")
+    classes = []
+    for i, table in enumerate(vehicles):
+        name = str(table.get("name", f"vehicle {i + 1}"))
+        bad = set(table) - _CLASS_KEYS
+        missing = {"speeds", "weights", "passes_per_year"} - set(table)
+        if bad or missing:
+            raise ParameterError(f"{where}: class '{name}': unknown key(s) {sorted(bad)} / missing "
+                                 f"{sorted(missing)}; known: {', '.join(sorted(_CLASS_KEYS))}")
+        system = base
+        if "preset" in table:
+            vehicle = load_preset(table["preset"])
+            system = dataclasses.replace(vehicle, track=base.track)
+        try:
+            system = replace(system, dict(table.get("overrides", {})))
+        except ParameterError as err:
+            raise ParameterError(f"{where}: class '{name}': {err}") from None
+        spacings = table.get("wheelset_spacings")
+        if spacings is not None:
+            try:
+                spacings = check_spacings(spacings)
+            except ValueError as err:
+                raise ParameterError(f"{where}: class '{name}': {err}") from None
+        classes.append(VehicleClass(system=system, speeds=tuple(float(v) for v in table["speeds"]),
+                                    weights=tuple(float(v) for v in table["weights"]),
+                                    passes_per_year=float(table["passes_per_year"]), name=name,
+                                    spacings=spacings))
+    return tuple(classes), _wear_law(data.get("wear", {}), where)
+
+
+__all__ = ["DEFAULT_THRESHOLD", "VehicleClass", "check_traffic", "class_exponents", "annual_exponent",
+           "years_to_threshold", "Forecast", "forecast", "example_traffic_path", "read_traffic"]

@@ -1,0 +1,1 @@
+"""Shipped traffic files for :func:`jaxcorr.evolution.read_traffic` (package data)."""

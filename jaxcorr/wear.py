@@ -1,0 +1,100 @@
+"""Wear laws: from the dissipation fluctuation W1 to the growth of the ripple per wheel passage
+(DESIGN.md §3.7), for the frictional-energy law and for Archard's law.
+
+The depth worn per wheel passage is k_E W / (rho 2b V): the energy dissipated per unit rail length W/V,
+spread over the contact width 2b, times the energy wear coefficient k_E (kg/J) over the density rho.
+For the ripple Delta exp(i k x) this gives Delta_{n+1} = Delta_n (1 + lambda) with the complex wear rate
+
+    lambda = -kappa W1 / Delta,   kappa = k_E / (rho 2b V)   (Müller 1999 eq 10: Delta_n = Delta_0 e^{lambda n}),
+
+whose real part is the growth exponent per passage (> 0: growth) and whose imaginary part is the phase
+drift of the ripple along the rail per passage (rad). The Cologne Egg paper's wear growth rate (its
+eq 9) is G_f = |Delta_n / Delta_0|^{1/n} - 1 = exp(Re lambda) - 1 per passage.
+
+Archard (Johansson & Nielsen 2007 eq 3): V_wear = k_w N d / H. In the slip zone the frictional work is
+mu N d, so the worn mass per unit frictional work is rho k_w / (mu H): k_E = rho k_w / (mu H), with the
+system's friction coefficient mu (``contact.friction``).
+"""
+
+import jax.numpy as jnp
+
+from . import contact
+from .bogie import bogie_response
+from .growth import growth_exponent as _energy_growth_exponent
+from .params import _pytree
+
+RAIL_DENSITY = 7800.0   # kg/m^3, Cologne Egg paper Sec 2.3 (eq 6)
+
+
+@_pytree(["coefficient", "density"])
+class EnergyWear:
+    """Frictional-energy wear law. coefficient: k_E, worn mass per dissipated energy (kg/J; 1e-9 in the
+    Cologne Egg paper, its eq 5, "K = 1e-9 kg/(N m)"); density: rho (kg/m^3)."""
+    coefficient: object = 1e-9
+    density: object = RAIL_DENSITY
+
+
+@_pytree(["wear_coefficient", "hardness", "density"])
+class ArchardWear:
+    """Archard's wear law (Johansson & Nielsen 2007 eq 3): wear_coefficient k_w (-; 1e-4 in their Sec
+    5.2.1, measured 0 to 4.4e-4 in twin-disc tests); hardness H of the rail (Pa; 2.65 GPa); density rho
+    (kg/m^3). The friction coefficient is the system's ``contact.friction``."""
+    wear_coefficient: object = 1e-4
+    hardness: object = 2.65e9
+    density: object = RAIL_DENSITY
+
+
+def energy_coefficient(system, law):
+    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = ``contact.friction``."""
+    if isinstance(law, EnergyWear):
+        return law.coefficient
+    if isinstance(law, ArchardWear):
+        return law.density * law.wear_coefficient / (system.contact.friction * law.hardness)
+    raise TypeError(f"unknown wear law {type(law).__name__}: use EnergyWear or ArchardWear")
+
+
+def wear_factor(system, speed, law):
+    """kappa = k_E / (rho 2b V) (m per joule per second, i.e. depth worn per passage per watt); speed V
+    (m/s) any shape."""
+    b = contact.geometry(system).b
+    return energy_coefficient(system, law) / (law.density * 2 * b * jnp.asarray(speed))
+
+
+def growth_exponent(system, speed, wavelength, law=EnergyWear()):
+    """Growth exponent per wheel passage, r = -kappa Re(W1 / Delta) (-; > 0 grows), broadcast over speed
+    (m/s) and wavelength (m): :func:`jaxcorr.growth_exponent` with the law's k_E and rho."""
+    return _energy_growth_exponent(system, speed, wavelength,
+                                   energy_coefficient=energy_coefficient(system, law),
+                                   density=law.density)
+
+
+def wear_rate(system, speed, wavelength, law=EnergyWear()):
+    """Müller's complex wear rate per passage, lambda = -kappa W1 / Delta (-): Re = growth exponent,
+    Im = phase drift of the ripple per passage (rad)."""
+    from .growth import w1
+    return -wear_factor(system, speed, law) * w1(system, speed, wavelength) / system.ripple.amplitude
+
+
+def growth_rate_gf(exponent):
+    """Cologne Egg wear growth rate per passage, G_f = |D_n/D_0|^{1/n} - 1 = exp(r) - 1 (its eq 9), from
+    the growth exponent r per passage (any shape)."""
+    return jnp.expm1(exponent)
+
+
+def mean_wear_depth(system, speed, law=EnergyWear()):
+    """Uniform depth worn per wheel passage, k_E W0 / (rho 2b V) (m), with W0 = V eps0 Q0 the steady
+    dissipation (eq 15); speed V (m/s)."""
+    w0 = contact.dissipation(system, system.contact.normal_load,
+                             contact.steady_angular_speed(system, speed), speed)
+    return wear_factor(system, speed, law) * w0
+
+
+def bogie_growth_exponent(system, speed, wavelength, spacings, law=EnergyWear()):
+    """Growth exponent per passage of the whole group of wheels s_j apart (:mod:`jaxcorr.bogie`),
+    -kappa Re(W1_rail / Delta) (-); for wheels that do not interact it is n times one wheel's."""
+    w1_rail = bogie_response(system, speed, wavelength, spacings).w1_rail
+    return -wear_factor(system, speed, law) * jnp.real(w1_rail) / system.ripple.amplitude
+
+
+__all__ = ["EnergyWear", "ArchardWear", "RAIL_DENSITY", "energy_coefficient", "wear_factor",
+           "growth_exponent", "wear_rate", "growth_rate_gf", "mean_wear_depth", "bogie_growth_exponent"]
