@@ -27,6 +27,7 @@ from typing import Any, NamedTuple
 import jax.numpy as jnp
 import numpy as np
 
+from . import contact
 from .coupling import transfer
 from .growth import _check_positive
 from .params import DiscreteTrack, MeasuredTrack
@@ -81,6 +82,20 @@ class BogieResponse(NamedTuple):
     zeta: Any
 
 
+def contact_force_matrix(system, omega, spacings):
+    """Contact forces per unit roughness, M[..., j, l] = P_j / r_l (N/m, complex), shape
+    omega.shape + (n, n): the force at wheel j for a unit roughness amplitude under wheel l alone,
+    M = [H_r + (H_w + 1/k_H) I]^{-1}. Its peaks are the resonances of the coupled wheels and rail,
+    among them the local rail bending modes between the wheelsets. omega (rad/s)."""
+    spacings = check_spacings(spacings)
+    omega = jnp.asarray(omega)
+    k_hertz = contact.geometry(system).k_hertz
+    # normalised by the contact compliance 1/k_H, so the inverse works on O(1) numbers
+    h_own = (wheel_receptance(system.wheel, omega) + 1 / k_hertz)[..., None, None]
+    a = (receptance_matrix(system.track, omega, spacings) + jnp.eye(len(spacings)) * h_own) * k_hertz
+    return k_hertz * jnp.linalg.inv(a)
+
+
 def bogie_response(system, speed, wavelength, spacings):
     """Response of wheels s_j (m) behind the leading one, all identical to ``system``'s wheel, at
     (speed V in m/s, wavelength lambda in m) broadcast together. See the module docstring."""
@@ -91,15 +106,9 @@ def bogie_response(system, speed, wavelength, spacings):
     t = transfer(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    n = len(spacings)
-    # normalised by the contact compliance 1/k_H, so the solve works on O(1) numbers
-    h_own = wheel_receptance(system.wheel, t.omega) + 1 / t.k_hertz
-    a = (receptance_matrix(system.track, t.omega, spacings)
-         + jnp.eye(n) * h_own[..., None, None]) * t.k_hertz
-    rhs = jnp.broadcast_to(jnp.exp(-1j * k * s), a.shape[:-1])
-    p1 = system.ripple.amplitude * t.k_hertz * jnp.linalg.solve(a, rhs[..., None])[..., 0]
+    m = contact_force_matrix(system, t.omega, spacings)
+    p1 = system.ripple.amplitude * jnp.einsum("...jl,...l->...j", m, jnp.exp(-1j * k * s))
     w1 = t.w1[..., None] * p1
     return BogieResponse(p1=p1, q1=t.q1[..., None] * p1, omega1=t.omega1[..., None] * p1, w1=w1,
                          w1_rail=jnp.sum(w1 * jnp.exp(1j * k * s), axis=-1), omega=t.omega,
                          zeta=t.zeta)
-

@@ -96,6 +96,20 @@ def build_parser():
     p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
     p.add_argument("--data", help="numbers behind the figure (.csv)")
 
+    p = sub.add_parser("forecast", help="roughness spectra by year under a traffic mix; years to the "
+                       "grinding threshold per one-third-octave band")
+    _add_system_args(p)
+    p.add_argument("--traffic", help="traffic TOML (default: the shipped 3-class example)")
+    p.add_argument("--roughness", help="initial rail profile CSV (position_m,height_m); default: the "
+                   "ISO 3095 limit spectrum")
+    p.add_argument("--years", type=int, required=True, help="years to forecast (>= 1)")
+    p.add_argument("--bands", default="-5:16", help="K0:K1, band indices k of lambda_k = 0.01*10^(k/10) m "
+                   "(default -5:16, the ISO 3095 range 3.15-400 mm)")
+    p.add_argument("--threshold-um", type=float, default=50.0,
+                   help="grinding threshold, peak amplitude in um (default 50)")
+    p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")
+    p.add_argument("--data", help="numbers behind the figure (.csv)")
+
     p = sub.add_parser("reproduce", help="recompute Figs 3-10 of Afferrante & Ciavarella (2009)")
     _add_system_args(p)
     p.add_argument("--out", required=True, help="output folder (created if missing)")
@@ -163,6 +177,57 @@ def cmd_receptance(args):
     print("wrote " + ", ".join(written))
 
 
+def _parse_bands(text):
+    try:
+        k0, k1 = (int(v) for v in text.split(":"))
+    except ValueError:
+        raise UsageError(f"--bands must be K0:K1 (integers, e.g. -5:16), got '{text}'") from None
+    if not (-30 <= k0 <= k1 <= 30):
+        raise UsageError(f"--bands = '{text}': need -30 <= K0 <= K1 <= 30")
+    return list(range(k1, k0 - 1, -1))
+
+
+def cmd_forecast(args):
+    bands = _parse_bands(args.bands)
+    if args.years < 1:
+        raise UsageError(f"--years = {args.years} must be >= 1")
+    if not 0 < args.threshold_um < 1e6:
+        raise UsageError(f"--threshold-um = {args.threshold_um} must be > 0")
+    for flag, path in (("--traffic", args.traffic), ("--roughness", args.roughness)):
+        if path and not os.path.isfile(path):
+            raise UsageError(f"{flag} '{path}' does not exist")
+    _check_out(args.out, (".png", ".pdf", ".svg"), "--out")
+    if args.data:
+        _check_out(args.data, (".csv",), "--data")
+    system = _load(args)
+
+    import numpy as np
+    from . import evolution as ev
+    from .outputs import save_figure, write_csv
+    from .plots import forecast_figure
+    from .roughness import ISO3095_LEVELS_DB, ISO3095_WAVELENGTHS
+    try:
+        traffic, law = ev.read_traffic(args.traffic or ev.example_traffic_path(), system)
+        levels = ev.initial_levels(bands, args.roughness)
+        t0 = time.perf_counter()
+        f = ev.forecast(traffic, bands, levels, args.years, args.threshold_um * 1e-6, law)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    print(f"{args.years}-year forecast, {len(bands)} bands, {len(traffic)} classes in "
+          f"{time.perf_counter() - t0:.2f} s (incl. compilation)")
+    print("\n".join(ev.forecast_report(f, traffic)))
+    threshold_db = 20 * np.log10(f.threshold / np.sqrt(2) / 1e-6)
+    written = []
+    if args.data:
+        write_csv(args.data, ev.forecast_columns(f))
+        written.append(args.data)
+    save_figure(forecast_figure(f.wavelengths, f.years, f.levels, ISO3095_WAVELENGTHS, ISO3095_LEVELS_DB,
+                                threshold_db, f"{args.preset}: {type(law).__name__}, "
+                                f"{', '.join(c.name for c in traffic)}"), args.out)
+    written.append(args.out)
+    print("wrote " + ", ".join(written))
+
+
 def cmd_reproduce(args):
     out = args.out
     if os.path.exists(out) and not os.path.isdir(out):
@@ -190,7 +255,8 @@ def cmd_reproduce(args):
     print(f"wrote Figs 3-10 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
 
 
-COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce}
+COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce,
+            "forecast": cmd_forecast}
 
 
 def main(argv=None):

@@ -253,3 +253,76 @@ def read_traffic(path, base):
 
 __all__ = ["DEFAULT_THRESHOLD", "VehicleClass", "check_traffic", "class_exponents", "annual_exponent",
            "years_to_threshold", "Forecast", "forecast", "example_traffic_path", "read_traffic"]
+
+
+# ---- the forecast command's work -----------------------------------------------------------------
+
+LOW_HZ_EULER_TAIL = 450.0   # the euler_tail track is valid above this (Afferrante & Ciavarella 2009)
+SHORT_LAG_WAVELENGTH = 0.02  # m: below this the lag correction is no longer small (README)
+
+
+def initial_levels(bands, roughness=None):
+    """Initial band levels (dB re 1 um): of the profile CSV ``roughness`` (:mod:`jaxcorr.roughness`), or
+    the ISO 3095 limit spectrum (the initial roughness of Johansson & Nielsen 2007) when None."""
+    from .roughness import iso3095_limit, profile_levels, read_profile_csv
+    if roughness is None:
+        return iso3095_limit(bands)
+    x, z = read_profile_csv(roughness)
+    return np.asarray(profile_levels(x, z, bands))
+
+
+def validity_notes(traffic, wavelengths):
+    """Per band, '' or a short note where the linear model should not be trusted there: 'f<450Hz' for
+    the euler_tail track below its validity, 'lag' for lambda < 20 mm with a lag correction."""
+    from .params import EulerTail
+    notes = []
+    for lam in np.asarray(wavelengths):
+        note = []
+        if any(isinstance(c.system.track, EulerTail) and min(c.speeds) / lam < LOW_HZ_EULER_TAIL
+               for c in traffic):
+            note.append("f<450Hz")
+        if lam < SHORT_LAG_WAVELENGTH and any(c.system.model.lag != "none" for c in traffic):
+            note.append("lag")
+        notes.append(",".join(note))
+    return notes
+
+
+def forecast_report(f, traffic):
+    """Lines of text: the traffic, then per band its level, growth rate and years/passes to the
+    threshold, then the first band to reach it."""
+    notes = validity_notes(traffic, f.wavelengths)
+    lines = [f"{c.name}: {float(c.passes_per_year):.4g} wheelset passes/year at "
+             f"{', '.join(f'{v:g}' for v in c.speeds)} m/s"
+             + (f", bogie {list(c.spacings)} m" if c.spacings else "") for c in traffic]
+    lines.append(f"threshold {f.threshold * 1e6:g} um peak (band rms {f.threshold / np.sqrt(2) * 1e6:.3g} um, "
+                 f"{20 * np.log10(f.threshold / np.sqrt(2) / 1e-6):.1f} dB); "
+                 f"{float(f.passes_per_year):.4g} wheelset passes/year")
+    lines.append(f"{'band':>4} {'lambda_mm':>9} {'L0_dB':>7} {'L_end_dB':>8} {'dB/year':>9} "
+                 f"{'years':>10} {'passes':>10}  note")
+    for i, k in enumerate(f.bands):
+        yrs, passes = float(f.years_to_threshold[i]), float(f.passes_to_threshold[i])
+        lines.append(f"{k:>4d} {f.wavelengths[i] * 1e3:>9.2f} {float(f.levels[0, i]):>7.1f} "
+                     f"{float(f.levels[-1, i]):>8.1f} {float(f.rate_db_per_year[i]):>9.4f} "
+                     f"{yrs:>10.4g} {passes:>10.4g}  {notes[i]}")
+    years = np.asarray(f.years_to_threshold)
+    if np.all(np.isinf(years)):
+        lines.append("no band grows: the threshold is never reached")
+    else:
+        i = int(np.argmin(years))
+        lines.append(f"first to the threshold: band {f.bands[i]} ({f.wavelengths[i] * 1e3:.3g} mm) "
+                     f"after {years[i]:.4g} years ({float(f.passes_to_threshold[i]):.4g} wheelset passes)")
+    return lines
+
+
+def forecast_columns(f):
+    """CSV columns of a forecast: one row per band, the levels after each year as columns."""
+    from .roughness import ISO3095_BANDS, iso3095_limit
+    iso = [float(iso3095_limit([k])[0]) if k in ISO3095_BANDS else np.nan for k in f.bands]
+    cols = {"band": f.bands, "wavelength_m": f.wavelengths, "iso3095_limit_db": iso,
+            "rate_db_per_year": f.rate_db_per_year, "years_to_threshold": f.years_to_threshold,
+            "passes_to_threshold": f.passes_to_threshold}
+    cols.update({f"level_db_year_{int(y)}": f.levels[i] for i, y in enumerate(np.asarray(f.years))})
+    return cols
+
+
+__all__ += ["initial_levels", "validity_notes", "forecast_report", "forecast_columns"]

@@ -94,3 +94,27 @@ def receptance_figure(freq_hz, curves, title):
         ax.legend(fontsize=7)
     ax_m.set_title(title, fontsize=8)
     return fig
+
+
+def forecast_figure(wavelengths, years, levels, iso_wavelengths, iso_levels, threshold_db, title):
+    """Johansson & Nielsen (2007) Fig 13 style: roughness level spectra (dB re 1 um) against wavelength
+    (cm, long wavelengths left), one line per year, with the ISO 3095 limit and the grinding threshold.
+    wavelengths (n_b,) m; years (n_y,); levels (n_y, n_b) dB."""
+    fig = Figure(figsize=(7.5, 5.0), layout="constrained")
+    ax = fig.add_subplot()
+    lam_cm = np.asarray(wavelengths) * 100
+    order = np.argsort(lam_cm)[::-1]
+    colours = [(0.1 + 0.8 * i / max(len(years) - 1, 1),) * 3 for i in range(len(years))]
+    for i, y in enumerate(years):
+        ax.semilogx(lam_cm[order], np.asarray(levels)[i, order], "-o", ms=2.5, lw=1.6 if i in
+                    (0, len(years) - 1) else 0.8, color=colours[::-1][i], label=f"year {y:g}")
+    ax.semilogx(np.asarray(iso_wavelengths) * 100, iso_levels, "--", color="tab:red",
+                label="ISO 3095 limit")
+    ax.axhline(threshold_db, color="tab:blue", ls=":", label="grinding threshold")
+    ax.invert_xaxis()
+    ax.set_xlabel("wavelength (cm)")
+    ax.set_ylabel("roughness level (dB re 1 um)")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(title, fontsize=8)
+    return fig
