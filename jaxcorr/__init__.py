@@ -22,3 +22,15 @@ __all__ = [
     "ParameterError", "Rail", "Ripple", "System", "Wheel", "get", "parameter_paths", "replace",
     "validate", "list_presets", "load_preset", "preset_toml", "receptance", "wheel_receptance",
 ]
+
+# long-term growth: wear laws, roughness spectra, several wheelsets on one rail, traffic forecasts (issue 5)
+from . import bogie, evolution, roughness, wear
+from .bogie import BogieResponse, bogie_response, contact_force_matrix
+from .evolution import Forecast, VehicleClass, forecast, read_traffic, years_to_threshold
+from .roughness import band_levels, iso3095_limit, synthetic_profile
+from .wear import ArchardWear, EnergyWear, bogie_growth_exponent, wear_rate
+
+__all__ += ["bogie", "evolution", "roughness", "wear", "BogieResponse", "bogie_response",
+            "contact_force_matrix", "Forecast", "VehicleClass", "forecast", "read_traffic",
+            "years_to_threshold", "band_levels", "iso3095_limit", "synthetic_profile", "ArchardWear",
+            "EnergyWear", "bogie_growth_exponent", "wear_rate"]

@@ -104,7 +104,7 @@ def build_parser():
                    "ISO 3095 limit spectrum")
     p.add_argument("--years", type=int, required=True, help="years to forecast (>= 1)")
     p.add_argument("--bands", default="-5:16", help="K0:K1, band indices k of lambda_k = 0.01*10^(k/10) m "
-                   "(default -5:16, the ISO 3095 range 3.15-400 mm)")
+                   "(default -5:16, the ISO 3095 range 3.15-400 mm; write --bands=-5:16)")
     p.add_argument("--threshold-um", type=float, default=50.0,
                    help="grinding threshold, peak amplitude in um (default 50)")
     p.add_argument("--out", required=True, help="figure file (.png, .pdf or .svg)")

@@ -1,0 +1,58 @@
+"""The ``jaxcorr forecast`` command (kept apart from test_cli.py, which other work edits): outputs, their
+agreement with the library, a measured-profile start, and usage errors before any output."""
+
+import os
+
+import numpy as np
+import pytest
+
+import jaxcorr as jc
+from jaxcorr import cli
+from jaxcorr import evolution as ev
+from jaxcorr import roughness as ro
+
+
+def run(capsys, *argv):
+    code = cli.main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_forecast_writes_figure_and_data(tmp_path, capsys):
+    """x2_uic60 with the shipped 3-class mix, 3 years, from ISO 3095; a synthetic profile built from
+    the ISO 3095 spectrum gives the same start."""
+    png, csv, prof = tmp_path / "f.png", tmp_path / "f.csv", tmp_path / "p.csv"
+    bands = list(range(12, 2, -1))
+    x, z = ro.synthetic_profile(ro.iso3095_limit(bands), bands, 20.0, 1e-3, seed=2)
+    np.savetxt(prof, np.column_stack([x, z]), delimiter=",", header="position_m,height_m", comments="")
+    code, out, _ = run(capsys, "forecast", "--preset", "x2_uic60", "--years", "3", "--bands", "3:12",
+                       "--roughness", str(prof), "--out", str(png), "--data", str(csv))
+    assert code == 0, out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "first to the threshold" in out or "never reached" in out
+    assert "X2 power bogie" in out and "threshold 50 um peak" in out
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    assert d.size == 10 and list(d["band"]) == bands
+    # 3e-5 dB apart: the CLI removes the least-squares line of a measured profile (detrend="linear")
+    np.testing.assert_allclose(d["level_db_year_0"], ro.iso3095_limit(bands), atol=1e-3)
+    base = jc.load_preset("x2_uic60")
+    traffic, law = ev.read_traffic(ev.example_traffic_path(), base)
+    f = ev.forecast(traffic, bands, ro.iso3095_limit(bands), 3, law=law)
+    np.testing.assert_allclose(d["level_db_year_3"], np.asarray(f.levels[3]), atol=1e-3)
+    np.testing.assert_allclose(d["rate_db_per_year"], np.asarray(f.rate_db_per_year), rtol=1e-8)
+    assert not [p for p in os.listdir(tmp_path) if p.startswith(".jaxcorr-")]
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--years", "0"], "--years"),
+    (["--years", "2", "--bands", "3-12"], "--bands"),
+    (["--years", "2", "--traffic", "missing.toml"], "does not exist"),
+    (["--years", "2", "--threshold-um", "-5"], "threshold"),
+    (["--years", "2", "--bands=-8:0"], "ISO 3095"),
+    (["--years", "2", "--set", "contact.tractive_ratio=2"], "tractive_ratio"),
+])
+def test_forecast_usage_errors(tmp_path, capsys, argv, match):
+    out = tmp_path / "f.png"
+    code, _, err = run(capsys, "forecast", *argv, "--out", str(out))
+    assert code == 2 and match in err and err.count("\n") == 1
+    assert not out.exists()

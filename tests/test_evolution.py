@@ -1,0 +1,150 @@
+"""Long-term growth under a traffic mix (jaxcorr.evolution): the linear per-band evolution, the
+threshold convention, traffic files, and the gradient of years-to-threshold."""
+
+import dataclasses
+
+import jax
+import numpy as np
+import pytest
+
+import jaxcorr as jc
+from jaxcorr import evolution as ev
+from jaxcorr import roughness as ro
+from jaxcorr import wear
+
+BANDS = [3, 5, 7, 9]                       # 20 ... 79 mm
+
+
+@pytest.fixture(scope="module")
+def base():
+    return jc.load_preset("afferrante2009")
+
+
+def _mix(base, tau=0.3, passes=(2e5, 5e4), bogie=None):
+    a = ev.VehicleClass(system=jc.replace(base, {"contact.tractive_ratio": tau}), speeds=(30.0, 40.0),
+                        weights=(1.0, 3.0), passes_per_year=passes[0], name="a", spacings=bogie)
+    b = ev.VehicleClass(system=jc.replace(base, {"contact.normal_load": 80e3}), speeds=(35.0,),
+                        weights=(1.0,), passes_per_year=passes[1], name="b")
+    return (a, b)
+
+
+def test_class_exponent_is_the_speed_weighted_mean(base):
+    lam = ro.band_wavelengths(BANDS)
+    mix = _mix(base)
+    r = np.asarray(ev.class_exponents(mix, lam))
+    s = mix[0].system
+    hand = 0.25 * np.asarray(wear.growth_exponent(s, 30.0, lam)) + 0.75 * np.asarray(
+        wear.growth_exponent(s, 40.0, lam))
+    np.testing.assert_allclose(r[0], hand, rtol=1e-13)
+    np.testing.assert_allclose(np.asarray(ev.annual_exponent(mix, lam)), 2e5 * r[0] + 5e4 * r[1], rtol=1e-13)
+
+
+def test_forecast_levels_and_threshold_by_hand(base):
+    mix = _mix(base)
+    levels0 = np.array([-6.2, -5.0, -1.1, 2.9])
+    f = ev.forecast(mix, BANDS, levels0, 4)
+    annual = np.asarray(ev.annual_exponent(mix, ro.band_wavelengths(BANDS)))
+    np.testing.assert_allclose(np.asarray(f.levels), levels0 + 20 / np.log(10) * annual * np.arange(5)[:, None],
+                               rtol=1e-13)
+    # threshold: peak of the equivalent harmonic sqrt(2) r_k = 50 um
+    r0 = 1e-6 * 10 ** (levels0 / 20)
+    hand = np.where(annual > 0, np.log(50e-6 / (np.sqrt(2) * r0)) / np.where(annual > 0, annual, 1), np.inf)
+    np.testing.assert_allclose(np.asarray(f.years_to_threshold), hand, rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(f.passes_to_threshold), hand * 2.5e5, rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(f.growth_rate_gf), np.expm1(np.asarray(f.exponents)), rtol=1e-12)
+    assert np.any(annual > 0) and np.any(annual < 0)     # the case tests both branches
+    # a band already above the threshold needs 0 years
+    above = ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), np.full(4, 40.0))
+    assert np.all(np.asarray(above) == 0)
+
+
+def test_twice_the_passes_squares_the_growth_factor(base):
+    levels0 = np.zeros(4)
+    one = ev.forecast(_mix(base), BANDS, levels0, 2)
+    two = ev.forecast(_mix(base, passes=(4e5, 1e5)), BANDS, levels0, 1)
+    factor = lambda f, y: 10 ** ((np.asarray(f.levels[y]) - levels0) / 20)   # amplitude growth factor
+    np.testing.assert_allclose(factor(two, 1), factor(one, 1) ** 2, rtol=1e-12)
+    np.testing.assert_allclose(factor(one, 2), factor(one, 1) ** 2, rtol=1e-12)
+
+
+def test_no_traction_no_growth(base):
+    mix = tuple(dataclasses.replace(c, system=jc.replace(c.system, {"contact.tractive_ratio": 0.0}))
+                for c in _mix(base))
+    f = ev.forecast(mix, BANDS, np.zeros(4), 3)
+    assert np.all(np.asarray(f.levels) == 0) and np.all(np.isinf(np.asarray(f.years_to_threshold)))
+
+
+def test_years_to_threshold_gradient_matches_finite_differences(base):
+    """d(years)/d(parameter) for a class parameter (tau) and for a parameter every class shares (the
+    rail's second moment), against central differences."""
+    lam = ro.band_wavelengths([9])          # 79 mm, a growing band of this mix
+    levels0 = np.array([0.0])
+
+    def years_tau(tau):
+        return ev.years_to_threshold(_mix(base, tau=tau), lam, levels0)[0]
+
+    def years_rail(j):
+        mix = tuple(dataclasses.replace(c, system=jc.replace(c.system, {"rail.second_moment": j}))
+                    for c in _mix(base))
+        return ev.years_to_threshold(mix, lam, levels0)[0]
+
+    for fun, x, h in ((years_tau, 0.3, 1e-5), (years_rail, 2.35e-5, 1e-9)):
+        value = float(fun(x))
+        assert np.isfinite(value) and value > 0
+        fd = (float(fun(x + h)) - float(fun(x - h))) / (2 * h)
+        np.testing.assert_allclose(float(jax.grad(fun)(x)), fd, rtol=1e-5)
+
+
+def test_bogie_class(base):
+    lam = ro.band_wavelengths(BANDS)
+    mix = _mix(base, bogie=(0.0, 2.5))
+    r = np.asarray(ev.class_exponents(mix, lam))[0]
+    s = mix[0].system
+    hand = sum(p * np.asarray(wear.bogie_growth_exponent(s, v, lam, (0.0, 2.5))) / 2
+               for p, v in ((0.25, 30.0), (0.75, 40.0)))
+    np.testing.assert_allclose(r, hand, rtol=1e-13)
+
+
+def test_example_traffic_file(base):
+    traffic, law = ev.read_traffic(ev.example_traffic_path(), jc.load_preset("x2_uic60"))
+    assert [c.name for c in traffic] == ["X2 power bogie", "intercity coach", "freight locomotive"]
+    assert isinstance(law, wear.ArchardWear) and float(law.wear_coefficient) == 1e-4
+    assert traffic[0].spacings == (0.0, 2.9) and float(traffic[0].system.contact.tractive_ratio) == 0.17
+    assert float(traffic[2].system.contact.normal_load) == 110e3
+    assert all(isinstance(c.system.track, jc.DiscreteTrack) for c in traffic)
+
+
+@pytest.mark.parametrize("text, match", [
+    ("[[vehicle]]\nspeeds = [30.0]\nweights = [1.0]\n", "missing"),
+    ("[[vehicle]]\nspeeds = [30.0]\nweights = [1.0]\npasses_per_year = 1\nspeed = 3\n", "unknown key"),
+    ("[[vehicle]]\nspeeds = [30.0]\nweights = [1.0]\npasses_per_year = 1\n"
+     "overrides = { \"contact.tractive_ratio\" = 1.5 }\n", "tractive_ratio"),
+    ("[wear]\nlaw = \"magic\"\n[[vehicle]]\nspeeds = [30.0]\nweights = [1.0]\npasses_per_year = 1\n", "law"),
+    ("[wear]\nlaw = \"archard\"\nhardness = -1\n[[vehicle]]\nspeeds = [30.0]\nweights = [1.0]\n"
+     "passes_per_year = 1\n", "hardness"),
+    ("name = \"x\"\n", "no \\[\\[vehicle\\]\\]"),
+])
+def test_bad_traffic_files(tmp_path, base, text, match):
+    path = tmp_path / "t.toml"
+    path.write_text(text)
+    with pytest.raises(jc.ParameterError, match=match):
+        ev.read_traffic(str(path), base)
+
+
+def test_bad_forecast_inputs(base):
+    mix = _mix(base)
+    bad = (dataclasses.replace(mix[0], speeds=(30.0, -1.0)),)
+    with pytest.raises(ValueError, match="speeds"):
+        ev.forecast(bad, BANDS, np.zeros(4), 1)
+    with pytest.raises(ValueError, match="weights"):
+        ev.forecast((dataclasses.replace(mix[0], weights=(0.0, 0.0)),), BANDS, np.zeros(4), 1)
+    with pytest.raises(ValueError, match="one per band"):
+        ev.forecast(mix, BANDS, np.zeros(3), 1)
+    with pytest.raises(ValueError, match="years"):
+        ev.forecast(mix, BANDS, np.zeros(4), 0)
+
+
+def test_validity_notes(base):
+    mix = _mix(base)
+    notes = ev.validity_notes(mix, ro.band_wavelengths([-3, 5, 16]))
+    assert notes == ["lag", "", "f<450Hz"]   # 5 mm: lag correction; 398 mm at 30 m/s: 75 Hz
