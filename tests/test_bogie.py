@@ -8,6 +8,7 @@ import pytest
 from scipy.signal import find_peaks
 
 import jaxcorr as jc
+from bogie_reference import bogie_reference
 from jaxcorr import bogie, wear
 
 V = 55.6                                   # m/s, 200 km/h
@@ -83,6 +84,47 @@ def test_local_bending_modes_between_x2_wheelsets(x2):
     single_peaks = FREQ[find_peaks(one)[0]]
     for f in peaks[:5]:
         assert np.all(np.abs(single_peaks - f) > 40.0), (f, single_peaks)
+
+
+def _reference(system, freq, spacings, roughness, n_side=120, cases=False):
+    from jaxcorr import contact
+    from jaxcorr.receptance import wheel_receptance
+    w = 2 * np.pi * np.asarray(freq)
+    own = np.asarray(wheel_receptance(system.wheel, w)) + 1 / float(contact.geometry(system).k_hertz)
+    return bogie_reference(system.track, w, system.track.position - np.asarray(spacings), own, roughness,
+                           n_side, cases)
+
+
+def test_contact_forces_against_a_dense_finite_track_solve(x2):
+    freq = np.array([120.0, 300.0, 587.0, 940.0, 1415.0, 2300.0])
+    spacings = (0.0, 2.9, 5.2)
+    m = np.asarray(bogie.contact_force_matrix(x2, 2 * np.pi * freq, spacings))
+    # 400 supports each side: near the pinned-pinned resonance (940 Hz) waves travel far
+    p, _ = _reference(x2, freq, spacings, np.eye(3), n_side=400, cases=True)
+    np.testing.assert_allclose(p, m, rtol=2e-6)
+    # and the response to the ripple itself, each wheel meeting it with its phase exp(-i k s_j)
+    lam = V / freq
+    r = bogie.bogie_response(x2, V, lam, spacings)
+    p, _ = _reference(x2, freq, spacings, float(x2.ripple.amplitude)
+                      * np.exp(-2j * np.pi * np.asarray(spacings)[None, :] / lam[:, None]), n_side=400)
+    np.testing.assert_allclose(np.asarray(r.p1), p, rtol=2e-6)
+
+
+def test_mode_shapes_have_three_to_eight_half_waves_between_the_wheelsets(x2):
+    """Johansson & Nielsen (2007) identify the modes as 3, 4, 5, 6, 7 and 8 half wavelengths between
+    the wheels of the bogie. At each of our six peaks the rail deflection between the wheelsets (dense
+    reference, roughness under the leading wheel) has that many half waves (nodes + 1), in order."""
+    peaks = _mode_peaks(x2, 2.9)
+    peaks = peaks[(peaks > 500) & (peaks < 2200)]
+    assert len(peaks) == 6, peaks
+    _, deflection = _reference(x2, peaks, (0.0, 2.9), np.array([1.0, 0.0]))
+    x = np.linspace(-2.9, 0.0, 581)[5:-5]          # between the wheels, off the contact points
+    shapes = deflection(x)
+    half_waves = []
+    for y in shapes:
+        real = np.real(y * np.exp(-0.5j * np.angle(np.sum(y * y))))   # the dominant real shape
+        half_waves.append(int(np.sum(np.diff(np.sign(real)) != 0)) + 1)
+    assert half_waves == [3, 4, 5, 6, 7, 8], (peaks, half_waves)
 
 
 def test_bogie_changes_growth_at_the_mode_wavelengths(x2):
