@@ -206,7 +206,9 @@ def read_traffic(path, base):
     ``[[vehicle]]`` table per class with name, speeds (m/s), weights, passes_per_year (wheelset
     passages), optional overrides ({dotted path: value}), optional preset (the class's wheel, contact
     and model come from it; default: those of ``base``) and optional wheelset_spacings (m, a bogie).
-    The track of every class is ``base``'s (one line). Returns (tuple of VehicleClass, wear law)."""
+    The track of every class is ``base``'s (one line); a class with its own preset takes nothing else
+    from ``base`` (so command-line ``--set`` changes reach it only through the track).
+    Returns (tuple of VehicleClass, wear law)."""
     try:
         with open(path, "rb") as fh:
             data = tomllib.load(fh)

@@ -21,6 +21,7 @@ import jax.numpy as jnp
 from . import contact
 from .bogie import bogie_response
 from .growth import growth_exponent as _energy_growth_exponent
+from .growth import w1
 from .params import _pytree
 
 RAIL_DENSITY = 7800.0   # kg/m^3, Cologne Egg paper Sec 2.3 (eq 6)
@@ -71,7 +72,6 @@ def growth_exponent(system, speed, wavelength, law=EnergyWear()):
 def wear_rate(system, speed, wavelength, law=EnergyWear()):
     """Müller's complex wear rate per passage, lambda = -kappa W1 / Delta (-): Re = growth exponent,
     Im = phase drift of the ripple per passage (rad)."""
-    from .growth import w1
     return -wear_factor(system, speed, law) * w1(system, speed, wavelength) / system.ripple.amplitude
 
 

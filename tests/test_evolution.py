@@ -148,3 +148,43 @@ def test_validity_notes(base):
     mix = _mix(base)
     notes = ev.validity_notes(mix, ro.band_wavelengths([-3, 5, 16]))
     assert notes == ["lag", "", "f<450Hz"]   # 5 mm: lag correction; 398 mm at 30 m/s: 75 Hz
+
+
+def test_years_gradient_three_ways_and_at_the_edges(base):
+    """jacfwd == jacrev, and finite (zero) gradients where a band does not grow (band 5 of this mix),
+    where it is already above the threshold (0 years), and at tau = 0 (no traction, the edge of the
+    valid range)."""
+    lam = ro.band_wavelengths([9, 5, 9])
+    levels = np.array([0.0, 0.0, 40.0])
+
+    def years(tau):
+        return ev.years_to_threshold(_mix(base, tau=tau), lam, levels)
+
+    fwd, rev = jax.jit(jax.jacfwd(years)), jax.jit(jax.jacrev(years))
+    g = np.asarray(fwd(0.3))
+    np.testing.assert_allclose(np.asarray(rev(0.3)), g, rtol=1e-10)
+    y = np.asarray(years(0.3))
+    assert np.isfinite(y[0]) and y[1] == np.inf and y[2] == 0
+    assert g[0] != 0 and g[1] == 0 and g[2] == 0
+    assert np.all(np.isfinite(np.asarray(fwd(0.0))))
+
+
+def test_class_with_its_own_preset_keeps_the_line_track(tmp_path, base):
+    path = tmp_path / "t.toml"
+    path.write_text('[[vehicle]]\nname = "metro"\npreset = "metro_cologne_egg"\nspeeds = [30.0]\n'
+                    'weights = [1.0]\npasses_per_year = 1000\n'
+                    'overrides = { "contact.tractive_ratio" = 0.2 }\n')
+    (c,), law = ev.read_traffic(str(path), base)
+    assert isinstance(law, wear.EnergyWear) and float(law.coefficient) == 1e-9
+    assert c.system.track == base.track
+    assert float(c.system.wheel.mass) == 710.0 and float(c.system.contact.tractive_ratio) == 0.2
+
+
+def test_measured_track_frequencies_are_checked(base):
+    """Speeds x band-centre wavelengths must lie inside a measured receptance table (check_frequencies)."""
+    track = jc.MeasuredTrack(rail=base.rail, frequencies_hz=(200.0, 400.0, 800.0, 1600.0),
+                             real_part=(1e-9, 8e-10, 5e-10, 3e-10), imag_part=(-1e-9, -8e-10, -5e-10, -3e-10))
+    c = ev.VehicleClass(system=dataclasses.replace(base, track=track), speeds=(30.0,), weights=(1.0,),
+                        passes_per_year=1e5)
+    with pytest.raises(ValueError):
+        ev.forecast((c,), [7, 16], np.zeros(2), 1)    # 30 m/s over 398 mm is 75 Hz, below the table
