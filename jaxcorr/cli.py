@@ -219,7 +219,7 @@ def cmd_forecast(args):
     threshold_db = 20 * np.log10(f.threshold / np.sqrt(2) / 1e-6)
     written = []
     if args.data:
-        write_csv(args.data, ev.forecast_columns(f))
+        write_csv(args.data, ev.forecast_columns(f, traffic))
         written.append(args.data)
     save_figure(forecast_figure(f.wavelengths, f.years, f.levels, ISO3095_WAVELENGTHS, ISO3095_LEVELS_DB,
                                 threshold_db, f"{args.preset}: {type(law).__name__}, "

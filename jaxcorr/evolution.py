@@ -316,13 +316,19 @@ def forecast_report(f, traffic):
     return lines
 
 
-def forecast_columns(f):
-    """CSV columns of a forecast: one row per band, the levels after each year as columns."""
+def forecast_columns(f, traffic=None):
+    """CSV columns of a forecast: one row per band, the levels after each year as columns, and with
+    ``traffic`` each class's growth exponent per wheelset passage (Müller's Re lambda) and its Cologne
+    Egg G_f per passage."""
     from .roughness import ISO3095_BANDS, iso3095_limit
     iso = [float(iso3095_limit([k])[0]) if k in ISO3095_BANDS else np.nan for k in f.bands]
     cols = {"band": f.bands, "wavelength_m": f.wavelengths, "iso3095_limit_db": iso,
             "rate_db_per_year": f.rate_db_per_year, "years_to_threshold": f.years_to_threshold,
             "passes_to_threshold": f.passes_to_threshold}
+    for i, c in enumerate(traffic or ()):
+        key = "".join(ch if ch.isalnum() else "_" for ch in c.name.lower())
+        cols[f"exponent_per_pass_{key}"] = f.exponents[i]
+        cols[f"gf_per_pass_{key}"] = f.growth_rate_gf[i]
     cols.update({f"level_db_year_{int(y)}": f.levels[i] for i, y in enumerate(np.asarray(f.years))})
     return cols
 

@@ -40,6 +40,9 @@ def test_forecast_writes_figure_and_data(tmp_path, capsys):
     f = ev.forecast(traffic, bands, ro.iso3095_limit(bands), 3, law=law)
     np.testing.assert_allclose(d["level_db_year_3"], np.asarray(f.levels[3]), atol=1e-3)
     np.testing.assert_allclose(d["rate_db_per_year"], np.asarray(f.rate_db_per_year), rtol=1e-8)
+    np.testing.assert_allclose(d["exponent_per_pass_x2_power_bogie"], np.asarray(f.exponents[0]), rtol=1e-8)
+    np.testing.assert_allclose(d["gf_per_pass_freight_locomotive"], np.asarray(f.growth_rate_gf[2]),
+                               rtol=1e-8)
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".jaxcorr-")]
 
 
