@@ -93,10 +93,13 @@ def class_exponents(traffic, wavelengths, law=EnergyWear()):
     return jnp.stack(rows)
 
 
+def _passes(traffic):
+    return jnp.stack([jnp.asarray(c.passes_per_year, dtype=float) for c in traffic])
+
+
 def annual_exponent(traffic, wavelengths, law=EnergyWear()):
     """R(lambda) = sum_c n_c r_c(lambda) (1/year), shape (n_wavelengths,)."""
-    n = jnp.stack([jnp.asarray(c.passes_per_year, dtype=float) for c in traffic])
-    return n @ class_exponents(traffic, wavelengths, law)
+    return _passes(traffic) @ class_exponents(traffic, wavelengths, law)
 
 
 def _years(rate, initial_level, threshold):
@@ -140,11 +143,14 @@ class Forecast:
 @jax.jit
 def _forecast_arrays(traffic, wavelengths, initial_levels, years, threshold, law):
     exponents = class_exponents(traffic, wavelengths, law)
-    n = jnp.stack([jnp.asarray(c.passes_per_year, dtype=float) for c in traffic])
+    n = _passes(traffic)
     annual = n @ exponents
     levels = initial_levels[None, :] + DB_PER_NEPER * annual[None, :] * years[:, None]
     to_go = _years(annual, initial_levels, threshold)
-    return exponents, annual, levels, to_go, jnp.sum(n)
+    total = jnp.sum(n)
+    # inf years stay inf passes (also for a mix with no passes at all, where inf * 0 would be nan)
+    passes = jnp.where(jnp.isinf(to_go), jnp.inf, to_go * total)
+    return exponents, annual, levels, to_go, passes, total
 
 
 def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD, law=EnergyWear()):
@@ -162,12 +168,12 @@ def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD,
         raise ValueError(f"threshold = {threshold} (m) must be > 0")
     check_traffic(traffic, lam)
     t = jnp.arange(int(years) + 1, dtype=float)
-    exponents, annual, levels, to_go, total = _forecast_arrays(
+    exponents, annual, levels, to_go, passes, total = _forecast_arrays(
         tuple(traffic), jnp.asarray(lam), jnp.asarray(initial_levels), t, threshold, law)
     return Forecast(bands=bands, wavelengths=lam, years=t, levels=levels, exponents=exponents,
                     growth_rate_gf=growth_rate_gf(exponents), annual=annual,
                     rate_db_per_year=DB_PER_NEPER * annual, years_to_threshold=to_go,
-                    passes_to_threshold=to_go * total, threshold=threshold, passes_per_year=total)
+                    passes_to_threshold=passes, threshold=threshold, passes_per_year=total)
 
 
 # ---- traffic files -------------------------------------------------------------------------------

@@ -72,6 +72,10 @@ def test_no_traction_no_growth(base):
                 for c in _mix(base))
     f = ev.forecast(mix, BANDS, np.zeros(4), 3)
     assert np.all(np.asarray(f.levels) == 0) and np.all(np.isinf(np.asarray(f.years_to_threshold)))
+    # no traffic at all: nothing grows, and the passes stay inf (not inf * 0)
+    idle = tuple(dataclasses.replace(c, passes_per_year=0.0) for c in _mix(base))
+    f = ev.forecast(idle, BANDS, np.zeros(4), 1)
+    assert np.all(np.isinf(np.asarray(f.passes_to_threshold)))
 
 
 def test_years_to_threshold_gradient_matches_finite_differences(base):
