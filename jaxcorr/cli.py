@@ -1,6 +1,7 @@
 """The ``jaxcorr`` command. Sub-commands: ``map`` (a speed–wavelength growth map), ``receptance`` (the
-track receptance of a preset), ``reproduce`` (the Afferrante & Ciavarella 2009 figures). Every input is checked before anything is computed or written;
-a usage error prints one line and exits with code 2."""
+track receptance of a preset), ``reproduce`` (the Afferrante & Ciavarella 2009 figures), ``forecast``
+(roughness spectra by year under a traffic mix, years to the grinding threshold). Every input is
+checked before anything is computed or written; a usage error prints one line and exits with code 2."""
 
 import argparse
 import os
