@@ -15,7 +15,8 @@ exp(i k x)): the bogie's dissipation fluctuation in the rail's frame, with the p
 
     W1_rail = sum_j W1_j exp(+i k s_j),
 
-which for one wheel is W1 and for wheels that do not interact (cross-receptances -> 0) is n W1.
+which for one wheel is W1, and for wheels that do not interact (cross-receptances -> 0) the sum of each
+lone wheel's W1 at its own position (n W1 when the wheels stand alike in their bays).
 
 On a discrete track the wheels stand at x_j = track.position - s_j measured from a support, so the
 wheels' positions in their bays follow from the spacing (the track is periodic); the linear model holds

@@ -91,7 +91,8 @@ def mean_wear_depth(system, speed, law=EnergyWear()):
 
 def bogie_growth_exponent(system, speed, wavelength, spacings, law=EnergyWear()):
     """Growth exponent per passage of the whole group of wheels s_j apart (:mod:`jaxcorr.bogie`),
-    -kappa Re(W1_rail / Delta) (-); for wheels that do not interact it is n times one wheel's."""
+    -kappa Re(W1_rail / Delta) (-); for wheels that do not interact, standing alike in their bays, it
+    is n times one wheel's."""
     w1_rail = bogie_response(system, speed, wavelength, spacings).w1_rail
     return -wear_factor(system, speed, law) * jnp.real(w1_rail) / system.ripple.amplitude
 
