@@ -1,0 +1,1 @@
+"""Time-domain vertical-longitudinal simulation (DESIGN.md §6)."""

@@ -1,0 +1,300 @@
+"""Fixed-step time integration of the wheel–track model in ``lax.scan``.
+
+Scheme: classical fourth-order Runge–Kutta on the first-order system (rail modes, sleepers, wheel,
+suspension, wheel rotation, optionally the lagged creep force). Step rule (:func:`make_plan`):
+
+    dt = min(1 / (10 f_max), 2.5 / r_max)
+
+ten steps per period of the highest frequency to resolve, f_max (5 kHz by default; RK4's phase error
+there is (2 pi / 10)^5 / 120 = 8e-4 rad per step and far smaller below), and inside RK4's stability
+region (|lambda| dt < 2.5, which it contains on and left of the imaginary axis) for the fastest rate
+r_max of the model linearised about the static state: the largest natural frequency of track + wheel +
+Hertz spring, the largest damping rate, the wheel-rotation rate R |dQ/dOmega| / I_w and the creep lag
+rate V / l. The rail keeps the modes up to 2 f_max plus the static correction of the rest
+(:func:`.track.residual_compliance`).
+
+The scan runs in chunks, each under ``jax.checkpoint``: reverse-mode gradients through a pass store one
+state per chunk and recompute inside a chunk, so memory grows as sqrt(steps), not steps.
+"""
+
+import dataclasses
+import math
+from typing import Any, NamedTuple
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from jax import lax
+
+from .. import contact as fd_contact
+from ..params import DiscreteTrack, ParameterError, validate
+from . import contact, track as trk, wheels
+
+STEPS_PER_PERIOD = 10
+STABILITY = 2.5
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    """Static description of a pass (hashable; concrete floats and ints, SI).
+
+    speed: V (m/s); dt: time step (s); n_steps: steps (a multiple of chunk); chunk: steps per checkpointed
+    chunk; length: rail length L (m); x_start: wheel position at t = 0 (m); n_modes: rail modes;
+    settle: distance excluded from wear and harmonics at the start of the pass (m); suspension: whether
+    the wheel has a sprung mass; creep_law: one of :data:`.contact.CREEP_LAWS`; kalker_c11: C11 of the
+    Johnson–Vermeulen law (None: the frequency-domain C00); relaxation_length: l of the first-order creep
+    transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz).
+    """
+    speed: float
+    dt: float
+    n_steps: int
+    chunk: int
+    length: float
+    x_start: float
+    n_modes: int
+    settle: float
+    suspension: bool
+    creep_law: str = "carter"
+    kalker_c11: Any = None
+    relaxation_length: Any = None
+    f_max_hz: float = 5000.0
+
+    @property
+    def step_length(self):
+        """Distance travelled per step, V dt (m)."""
+        return self.speed * self.dt
+
+    def positions(self):
+        """Wheel positions at the recorded steps, x_start + k V dt, k = 0..n_steps-1 (m)."""
+        return self.x_start + self.step_length * np.arange(self.n_steps)
+
+    def profile_positions(self):
+        """Where a rail profile is sampled: every half step, 2 n_steps + 1 points (m)."""
+        return self.x_start + 0.5 * self.step_length * np.arange(2 * self.n_steps + 1)
+
+
+class State(NamedTuple):
+    """Integrator state: rail modal w, wd (N,); Timoshenko psi, psid (N,) or (0,); sleepers z, zd
+    (n_pts,) or (0,); wheel zw, zwd; sprung mass zb, zbd ((0,) without suspension); wheel angular speed
+    om (rad/s); lagged creep force q (N)."""
+    w: Any
+    wd: Any
+    psi: Any
+    psid: Any
+    z: Any
+    zd: Any
+    zw: Any
+    zwd: Any
+    zb: Any
+    zbd: Any
+    om: Any
+    q: Any
+
+
+class Record(NamedTuple):
+    """Per-step time histories (n_steps,), SI: position x (m), normal_force P (N), tangential_force Q
+    (N), creepage eps (-), angular_speed Omega (rad/s), dissipation W = V eps Q (W), wheel_displacement
+    (m, down), rail_displacement at the contact (m, down)."""
+    x: Any
+    normal_force: Any
+    tangential_force: Any
+    creepage: Any
+    angular_speed: Any
+    dissipation: Any
+    wheel_displacement: Any
+    rail_displacement: Any
+
+
+def check_system(system):
+    """ParameterError unless the time-domain model can run ``system`` (concrete values)."""
+    validate(system)
+    trk.check_track(system.track)
+    wheel = system.wheel
+    if np.size(wheel.modal_frequencies_hz):
+        raise ParameterError("wheel.modal_frequencies_hz: flexible wheel modes are not in the "
+                             "time-domain model; leave them empty")
+    if not float(wheel.inertia) > 0:
+        raise ParameterError(f"wheel.inertia = {float(wheel.inertia):g}: the time-domain model needs "
+                             "I_w > 0 (kg m^2; inf = constant creepage)")
+    if float(wheel.sprung_mass) > 0 and not float(wheel.suspension_stiffness) > 0:
+        raise ParameterError("wheel.suspension_stiffness must be > 0 (N/m) with a sprung mass")
+
+
+def _linear_rate(system, tm, length, x, speed, suspension):
+    """Largest |eigenvalue| bound of the model linearised about the static state (1/s), for the step rule."""
+    mass, stiff, damp = (np.asarray(a) for a in trk.dense_matrices(tm))
+    n, d = tm.k.shape[0], mass.shape[0]
+    wheel = system.wheel
+    extra = 2 if suspension else 1
+    big_m = np.concatenate([mass, [float(wheel.mass)], [float(wheel.sprung_mass)] * (extra - 1)])
+    big_k = np.zeros((d + extra, d + extra))
+    big_c = np.zeros_like(big_k)
+    big_k[:d, :d], big_c[:d, :d] = stiff, damp
+    phi = np.zeros(d + extra)
+    phi[:n] = np.asarray(trk.mode_shapes(tm, x))
+    phi[d] = -1.0
+    big_k += float(fd_contact.geometry(system).k_hertz) * np.outer(phi, phi)
+    if suspension:
+        e = np.zeros(d + extra)
+        e[d], e[d + 1] = 1.0, -1.0
+        big_k += float(wheel.suspension_stiffness) * np.outer(e, e)
+        big_c += float(wheel.suspension_damping) * np.outer(e, e)
+    s = 1 / np.sqrt(big_m)
+    omega_max = math.sqrt(max(np.linalg.eigvalsh(s[:, None] * big_k * s[None, :]).max(), 0.0))
+    damp_max = max(np.linalg.eigvalsh(s[:, None] * big_c * s[None, :]).max(), 0.0)
+    rates = [omega_max, damp_max]
+    if not math.isinf(float(wheel.inertia)):
+        q_omega = float(fd_contact.zeroth_order(system, speed).q_omega)
+        rates.append(abs(q_omega) * float(wheel.radius) / float(wheel.inertia))
+    return max(rates)
+
+
+def make_plan(system, speed, travel, margin=None, f_max_hz=5000.0, settle_time=0.03, creep_law="carter",
+              kalker_c11=None, relaxation_length=None, chunk=None):
+    """Plan a pass of the wheel over ``travel`` metres at ``speed`` V (m/s), checking every input.
+
+    margin: rail beyond the travel at each end (m; default max(5 m, 8 sleeper spacings), so that waves
+    sent out by the wheel come back attenuated by twice the margin times the track decay rate: 30 dB at
+    3 dB/m); the rail length is travel + 2 margin (a whole number of bays for a discrete track, the wheel
+    starting at ``track.position`` in its bay). settle_time: the start of the pass excluded from wear and
+    harmonics (s). See the module docstring for the step rule.
+    """
+    check_system(system)
+    speed, travel = float(speed), float(travel)
+    for name, value in (("speed", speed), ("travel", travel), ("f_max_hz", f_max_hz)):
+        if not (math.isfinite(value) and value > 0):
+            raise ParameterError(f"{name} = {value:g} must be finite and > 0")
+    if creep_law not in contact.CREEP_LAWS:
+        raise ParameterError(f"creep_law = {creep_law!r} is not one of {', '.join(contact.CREEP_LAWS)}")
+    if relaxation_length is not None and not float(relaxation_length) > 0:
+        raise ParameterError(f"relaxation_length = {relaxation_length} must be > 0 (m) or None")
+    track = system.track
+    spacing = float(track.spacing)
+    margin = max(5.0, 8 * spacing) if margin is None else float(margin)
+    if not margin > 0:
+        raise ParameterError(f"margin = {margin:g} must be > 0 (m)")
+    if isinstance(track, DiscreteTrack):
+        first = math.ceil(margin / spacing - 0.5)
+        x_start = (first + 0.5) * spacing + float(track.position)
+        n_bays = math.ceil((x_start + travel + margin) / spacing)
+        length = n_bays * spacing
+    else:
+        x_start, length = margin, travel + 2 * margin
+    n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
+    tm = trk.modal_track(track, length, n_modes)
+    suspension = float(system.wheel.sprung_mass) > 0
+    rate = _linear_rate(system, tm, length, x_start, speed, suspension)
+    if relaxation_length is not None:
+        rate = max(rate, speed / float(relaxation_length))
+    dt = min(1 / (STEPS_PER_PERIOD * f_max_hz), STABILITY / rate)
+    n_steps = math.ceil(travel / (speed * dt))
+    chunk = chunk or max(16, int(math.sqrt(n_steps)))
+    n_steps = chunk * math.ceil(n_steps / chunk)
+    if n_steps > 5_000_000:
+        raise ParameterError(f"the pass needs {n_steps} steps of {dt:.3g} s: reduce travel or f_max_hz, "
+                             "or raise wheel.inertia (a very light wheel needs tiny steps)")
+    return Plan(speed=speed, dt=dt, n_steps=n_steps, chunk=chunk, length=length, x_start=x_start,
+                n_modes=n_modes, settle=min(settle_time * speed, travel / 2), suspension=suspension,
+                creep_law=creep_law, kalker_c11=None if kalker_c11 is None else float(kalker_c11),
+                relaxation_length=None if relaxation_length is None else float(relaxation_length),
+                f_max_hz=float(f_max_hz))
+
+
+def _split(tm, vec):
+    n, p = tm.k.shape[0], trk.n_points(tm)
+    empty = jnp.zeros(0, vec.dtype)
+    w = vec[:n]
+    psi = vec[n:2 * n] if tm.m_psi is not None else empty
+    z = vec[vec.shape[0] - p:] if tm.ms is not None else empty
+    return w, psi, z
+
+
+def initial_state(system, plan, profile):
+    """Static equilibrium under P0 at x_start, wheel rolling at the mean creepage eps0."""
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes)
+    p0 = system.contact.normal_load
+    w, psi, z = _split(tm, trk.static_deflection(tm, p0, plan.x_start))
+    phi = trk.mode_shapes(tm, plan.x_start)
+    g = trk.residual_compliance(system.track, tm, plan.length, plan.x_start, phi)
+    _, delta0 = contact.hertz_constant(system)
+    zw = phi @ w + g * p0 + delta0 - profile[0]
+    zb = (zw + p0 / system.wheel.suspension_stiffness)[None] if plan.suspension else jnp.zeros(0)
+    om = fd_contact.steady_angular_speed(system, plan.speed)
+    return State(w=w, wd=jnp.zeros_like(w), psi=psi, psid=jnp.zeros_like(psi), z=z, zd=jnp.zeros_like(z),
+                 zw=zw, zwd=jnp.zeros_like(zw), zb=zb, zbd=jnp.zeros_like(zb), om=om,
+                 q=wheels.mean_tangential_force(system))
+
+
+def _contact(system, plan, tm, c_hertz, state, x, r):
+    phi = trk.mode_shapes(tm, x)
+    g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
+    w_modal = phi @ state.w
+    p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
+    eps = 1 - state.om * system.wheel.radius / plan.speed
+    q_steady = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11)
+    q = q_steady if plan.relaxation_length is None else state.q
+    return phi, p, q, q_steady, eps, w_modal + g * p
+
+
+def _derivative(system, plan, tm, c_hertz, state, x, r):
+    phi, p, q, q_steady, _, _ = _contact(system, plan, tm, c_hertz, state, x, r)
+    f_w, f_psi, f_z = trk.track_forces(tm, state.w, state.wd, state.psi, state.psid, state.z, state.zd)
+    a_w = (f_w + p * phi) / tm.m_w
+    a_psi = state.psi if f_psi is None else f_psi / tm.m_psi
+    a_z = state.z if f_z is None else f_z / tm.ms
+    a_zw, a_zb = wheels.vertical_accelerations(system.wheel, plan.suspension, system.contact.normal_load,
+                                               p, state.zw, state.zwd, state.zb, state.zbd)
+    q_rate = (0.0 if plan.relaxation_length is None
+              else plan.speed / plan.relaxation_length * (q_steady - state.q))
+    return State(w=state.wd, wd=a_w, psi=state.psid, psid=a_psi, z=state.zd, zd=a_z, zw=state.zwd,
+                 zwd=a_zw, zb=state.zbd, zbd=a_zb, om=wheels.angular_acceleration(system, q),
+                 q=q_rate * jnp.ones_like(state.q))
+
+
+def _axpy(a, x, y):
+    return jax.tree_util.tree_map(lambda u, v: v + a * u, x, y)
+
+
+def _run(system, plan, profile):
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes)
+    c_hertz, _ = contact.hertz_constant(system)
+    profile = jnp.asarray(profile)
+    dt = plan.dt
+    x = jnp.asarray(plan.profile_positions())
+    inputs = (jnp.stack([x[0:-1:2], x[1::2]], -1), jnp.stack([profile[0:-1:2], profile[1::2]], -1),
+              x[2::2], profile[2::2])
+    n_chunks = plan.n_steps // plan.chunk
+    inputs = jax.tree_util.tree_map(lambda a: a.reshape((n_chunks, plan.chunk) + a.shape[1:]), inputs)
+
+    def deriv(state, xk, rk):
+        return _derivative(system, plan, tm, c_hertz, state, xk, rk)
+
+    def step(state, inp):
+        (x0, xh), (r0, rh), x1, r1 = inp
+        _, p, q, _, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x0, r0)
+        k1 = deriv(state, x0, r0)
+        k2 = deriv(_axpy(dt / 2, k1, state), xh, rh)
+        k3 = deriv(_axpy(dt / 2, k2, state), xh, rh)
+        k4 = deriv(_axpy(dt, k3, state), x1, r1)
+        incr = jax.tree_util.tree_map(lambda a, b, c, d: (a + 2 * b + 2 * c + d) * (dt / 6), k1, k2, k3, k4)
+        new = jax.tree_util.tree_map(jnp.add, state, incr)
+        rec = (p, q, eps, state.om, plan.speed * eps * q, state.zw, w_rail)
+        return new, rec
+
+    @jax.checkpoint
+    def run_chunk(state, inp):
+        return lax.scan(step, state, inp)
+
+    state0 = initial_state(system, plan, profile)
+    _, recs = lax.scan(run_chunk, state0, inputs)
+    recs = [a.reshape(-1) for a in recs]
+    return Record(jnp.asarray(plan.positions()), *recs)
+
+
+simulate = jax.jit(_run, static_argnums=1)
+simulate.__doc__ = """One pass of the wheel over the rail profile: a :class:`Record` of time histories.
+
+system: the System pytree (differentiable in every leaf); plan: a :class:`Plan` from :func:`make_plan`
+(static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
+force), sampled at ``plan.profile_positions()`` (2 n_steps + 1 values). Compiles once per plan.
+"""

@@ -1,0 +1,232 @@
+"""Finite rail on the supports of the receptance library, by modal superposition.
+
+The rail is a simply supported beam of length L (Euler–Bernoulli or Timoshenko, ``track.beam``) with the
+modes w = sum_n W_n sin(k_n x) (and, Timoshenko, the cross-section rotation psi = sum_n Psi_n cos(k_n x)),
+k_n = n pi / L. The supports are those of :mod:`jaxcorr.receptance` with the same parameter pytrees:
+
+* :class:`~jaxcorr.params.ContinuousTrack`: the per-support values divided by the spacing, smeared along
+  the rail. A uniform foundation is diagonal in the sine modes, so each mode n has its own pad (and, with
+  two layers, its own modal sleeper layer of mass m_s L / (2 s) on the ballast).
+* :class:`~jaxcorr.params.DiscreteTrack`: one pad, sleeper mass and ballast per sleeper, at
+  x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j).
+
+Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping
+C_n = eta K_n / omega_n (hysteretic damping has no causal time-domain form; this equals it at each
+mode's resonance). Pad and ballast loss factors are refused by :func:`check_track` for that reason.
+Mass-normalisation is not used: the modal mass of a sine mode is m L / 2.
+"""
+
+from typing import Any, NamedTuple
+
+import jax.numpy as jnp
+import numpy as np
+
+from ..params import ContinuousTrack, DiscreteTrack, ParameterError
+
+
+class ModalTrack(NamedTuple):
+    """Modal matrices of the finite track (SI). N modes, n_pts support points (N for a continuous track:
+    its modal supports; the sleepers for a discrete one).
+
+    k: wavenumbers (N,) (rad/m); m_w: rail modal mass (kg); kww, cww: rail modal stiffness/damping on W
+    (N,); m_psi, kwp, kpp, cwp, cpp: the Timoshenko rotation terms (None for Euler); proj: (N, n_pts)
+    sin(k_n x_j) for discrete supports, None for continuous (identity); kp, cp: pad stiffness/damping
+    per point; ms, kb, cb: sleeper mass and ballast per point (None for one layer).
+    """
+    k: Any
+    m_w: Any
+    kww: Any
+    cww: Any
+    m_psi: Any
+    kwp: Any
+    kpp: Any
+    cwp: Any
+    cpp: Any
+    proj: Any
+    kp: Any
+    cp: Any
+    ms: Any
+    kb: Any
+    cb: Any
+
+
+def check_track(track):
+    """ParameterError unless ``track`` can be simulated in the time domain (concrete values)."""
+    if not isinstance(track, (ContinuousTrack, DiscreteTrack)):
+        raise ParameterError(f"the time-domain model needs a supported track (model = continuous or "
+                             f"discrete), got {type(track).__name__}")
+    for name in ("pad_loss_factor", "ballast_loss_factor"):
+        value = float(getattr(track, name))
+        if value != 0:
+            raise ParameterError(f"track.{name} = {value:g}: hysteretic damping has no causal time-domain "
+                                 "form; give a viscous damping (track.pad_damping / track.ballast_damping)")
+    if track.layers == 2 and not float(track.sleeper_mass) > 0:
+        raise ParameterError(f"track.sleeper_mass = {float(track.sleeper_mass):g}: two layers need a "
+                             "sleeper mass > 0 (kg) in the time domain")
+
+
+def _timoshenko_blocks(rail, k, half):
+    shear = rail.youngs_modulus / (2 * (1 + rail.poisson_ratio))
+    kga = rail.shear_coefficient * shear * rail.area
+    ej = rail.youngs_modulus * rail.second_moment
+    rho_j = rail.mass_per_length * rail.second_moment / rail.area
+    return rho_j * half, kga * k ** 2 * half, -kga * k * half, (ej * k ** 2 + kga) * half
+
+
+def bending_frequencies(track, length, n_modes):
+    """omega_n (rad/s) of the bending branch of the free simply supported rail, n = 1..n_modes."""
+    k = jnp.arange(1, n_modes + 1) * jnp.pi / length
+    rail = track.rail
+    m_w = rail.mass_per_length * length / 2
+    if track.beam == "euler":
+        return jnp.sqrt(rail.youngs_modulus * rail.second_moment * k ** 4 / rail.mass_per_length)
+    m_psi, kww, kwp, kpp = _timoshenko_blocks(rail, k, length / 2)
+    # lower root of det(K - lambda M) = 0 for the 2 x 2 block, in the cancellation-free form
+    a, b, c = m_w * m_psi, kww * m_psi + kpp * m_w, kww * kpp - kwp ** 2
+    return jnp.sqrt(2 * c / (b + jnp.sqrt(b * b - 4 * a * c)))
+
+
+def modal_track(track, length, n_modes):
+    """The :class:`ModalTrack` of ``track`` on a rail of ``length`` (m) with ``n_modes`` modes (static
+    ints/floats); differentiable in every parameter of ``track``."""
+    rail = track.rail
+    half = length / 2
+    k = jnp.arange(1, n_modes + 1) * jnp.pi / length
+    m_w = rail.mass_per_length * half
+    omega_n = bending_frequencies(track, length, n_modes)
+    eta = rail.loss_factor
+    m_psi = kwp = kpp = cwp = cpp = None
+    if track.beam == "euler":
+        kww = rail.youngs_modulus * rail.second_moment * k ** 4 * half
+    else:
+        m_psi, kww, kwp, kpp = _timoshenko_blocks(rail, k, half)
+        cwp, cpp = eta * kwp / omega_n, eta * kpp / omega_n
+    cww = eta * kww / omega_n
+    if isinstance(track, DiscreteTrack):
+        s = track.spacing
+        n_sup = int(round(length / float(s)))
+        x_sup = (jnp.arange(n_sup) + 0.5) * s
+        proj = jnp.sin(k[:, None] * x_sup[None, :])
+        scale = 1.0
+    else:
+        proj = None
+        scale = half / track.spacing
+    kp, cp = track.pad_stiffness * scale, track.pad_damping * scale
+    ms = kb = cb = None
+    if track.layers == 2:
+        ms = track.sleeper_mass * scale
+        kb, cb = track.ballast_stiffness * scale, track.ballast_damping * scale
+    return ModalTrack(k=k, m_w=m_w, kww=kww, cww=cww, m_psi=m_psi, kwp=kwp, kpp=kpp, cwp=cwp, cpp=cpp,
+                      proj=proj, kp=kp, cp=cp, ms=ms, kb=kb, cb=cb)
+
+
+def n_points(tm):
+    """Number of support points (N for a continuous track)."""
+    return tm.k.shape[0] if tm.proj is None else tm.proj.shape[1]
+
+
+def track_forces(tm, w, wd, psi, psid, z, zd):
+    """Generalised elastic and damping forces of the track: (f_W (N,), f_Psi, f_Z) in N.
+
+    w, wd: rail modal displacements and velocities; psi, psid: rotations (Timoshenko, else None);
+    z, zd: sleeper displacements and velocities (two layers, else None).
+    """
+    f_w = -tm.kww * w - tm.cww * wd
+    f_psi = None
+    if tm.m_psi is not None:
+        f_w = f_w - tm.kwp * psi - tm.cwp * psid
+        f_psi = -tm.kwp * w - tm.kpp * psi - tm.cwp * wd - tm.cpp * psid
+    u, ud = (w, wd) if tm.proj is None else (w @ tm.proj, wd @ tm.proj)
+    if tm.ms is not None:
+        u, ud = u - z, ud - zd
+    pad = tm.kp * u + tm.cp * ud
+    f_w = f_w - (pad if tm.proj is None else tm.proj @ pad)
+    f_z = None if tm.ms is None else pad - tm.kb * z - tm.cb * zd
+    return f_w, f_psi, f_z
+
+
+def dense_matrices(tm):
+    """Dense mass (diagonal, as a vector), stiffness and damping matrices of the track alone, ordered
+    [W, Psi (Timoshenko), Z (two layers)]. The same model as :func:`track_forces` (tested)."""
+    n, p = tm.k.shape[0], n_points(tm)
+    proj = jnp.eye(n) if tm.proj is None else tm.proj
+    blocks_k = [[jnp.diag(tm.kww) + tm.kp * proj @ proj.T]]
+    blocks_c = [[jnp.diag(tm.cww) + tm.cp * proj @ proj.T]]
+    masses = [jnp.full(n, tm.m_w)]
+    if tm.m_psi is not None:
+        blocks_k[0].append(jnp.diag(tm.kwp))
+        blocks_k.append([jnp.diag(tm.kwp), jnp.diag(tm.kpp)])
+        blocks_c[0].append(jnp.diag(tm.cwp))
+        blocks_c.append([jnp.diag(tm.cwp), jnp.diag(tm.cpp)])
+        masses.append(jnp.full(n, tm.m_psi))
+    if tm.ms is not None:
+        for blocks, coef, ground in ((blocks_k, tm.kp, tm.kb), (blocks_c, tm.cp, tm.cb)):
+            for row in blocks:
+                row.append(jnp.zeros((n, p)))
+            blocks[0][-1] = -coef * proj
+            zero_psi = [jnp.zeros((p, n))] if tm.m_psi is not None else []
+            blocks.append([-coef * proj.T] + zero_psi + [(coef + ground) * jnp.eye(p)])
+        masses.append(jnp.full(p, tm.ms))
+    return jnp.concatenate(masses), jnp.block(blocks_k), jnp.block(blocks_c)
+
+
+def mode_shapes(tm, x):
+    """sin(k_n x) at rail position(s) x (m): shape (..., N)."""
+    return jnp.sin(jnp.asarray(x)[..., None] * tm.k)
+
+
+def frf(tm, omega, x):
+    """Point receptance of the finite track at position x (m), angular frequencies omega (rad/s, 1-D):
+    complex (len(omega),), m/N, exp(+i omega t), positive downward; from the dense matrices."""
+    mass, stiff, damp = dense_matrices(tm)
+    n = tm.k.shape[0]
+    phi = mode_shapes(tm, x)
+    rhs = jnp.zeros(mass.shape[0]).at[:n].set(phi)
+
+    def one(w):
+        dyn = stiff - w ** 2 * jnp.diag(mass) + 1j * w * damp
+        return jnp.linalg.solve(dyn, rhs + 0j)[:n] @ phi
+    return jnp.stack([one(w) for w in jnp.atleast_1d(omega)])
+
+
+def static_deflection(tm, force, x):
+    """Static track state under a downward force (N) at x (m): the full DOF vector ordered as
+    :func:`dense_matrices`."""
+    _, stiff, _ = dense_matrices(tm)
+    n = tm.k.shape[0]
+    rhs = jnp.zeros(stiff.shape[0]).at[:n].set(force * mode_shapes(tm, x))
+    return jnp.linalg.solve(stiff, rhs)
+
+
+def n_modes_for(track, length, f_top_hz):
+    """Number of modes whose bending frequency is at most f_top_hz (concrete)."""
+    n = 8
+    while True:
+        f = np.asarray(bending_frequencies(track, length, n)) / (2 * np.pi)
+        if f[-1] > f_top_hz:
+            return int(max(np.searchsorted(f, f_top_hz, side="right"), 1))
+        n *= 2
+
+
+def residual_compliance(track, tm, length, x, phi=None):
+    """Static compliance of the modes left out, at the contact point x (m), m/N (>= 0).
+
+    The modal-acceleration (static-correction) method: the free simply supported beam's static point
+    compliance in closed form, a^2 b^2 / (3 EJ L) (+ a b / (kappa G A L) for Timoshenko), a = x,
+    b = L - x, minus the sum of its retained modes. The supports barely load the left-out modes (their
+    stiffness is orders above the pads'), so this restores the point receptance well below the highest
+    retained mode (tested against the infinite-track receptance). It acts in series with the contact.
+    phi: :func:`mode_shapes` at x, if already evaluated.
+    """
+    rail = track.rail
+    ej = rail.youngs_modulus * rail.second_moment
+    a, b = x, length - x
+    total = a ** 2 * b ** 2 / (3 * ej * length)
+    if tm.m_psi is None:
+        modal = 1 / tm.kww
+    else:
+        shear = rail.youngs_modulus / (2 * (1 + rail.poisson_ratio))
+        total = total + a * b / (rail.shear_coefficient * shear * rail.area * length)
+        modal = tm.kpp / (tm.kww * tm.kpp - tm.kwp ** 2)
+    phi = mode_shapes(tm, x) if phi is None else phi
+    return total - jnp.sum(phi ** 2 * modal, axis=-1)

@@ -1,0 +1,36 @@
+"""Wheel of the time-domain model: vertical motion of the unsprung mass, optionally on a primary
+suspension to a sprung mass, and rotation with inertia I_w under a constant torque.
+
+Sign conventions are those of the frequency-domain model (DESIGN.md §3.4): displacements positive
+downward; creepage eps = 1 - Omega R / V; the creep force Q accelerates the wheel's rotation,
+I_w dOmega/dt = (Q - Q0) R, so the constant torque Q0 R with Q0 = tau mu P0 holds the mean tractive ratio
+at tau (for eps > 0 it is a braking torque; the model is symmetric in the sign of eps).
+The static load P0 is applied to the sprung mass when there is a suspension, else to the wheel.
+"""
+
+import jax.numpy as jnp
+
+
+def mean_tangential_force(system):
+    """Q0 = tau mu P0 (N): the torque Q0 R sets the mean tractive ratio."""
+    c = system.contact
+    return c.tractive_ratio * c.friction * c.normal_load
+
+
+def vertical_accelerations(wheel, suspension, static_load, contact_force, zw, zwd, zb, zbd):
+    """(d^2 z_w/dt^2, d^2 z_b/dt^2) in m/s^2 of the wheel and the sprung mass (zero-size without a
+    suspension). static_load: P0 (N); contact_force: P (N, upward on the wheel)."""
+    if not suspension:
+        return (static_load - contact_force) / wheel.mass, zb
+    spring = wheel.suspension_stiffness * (zb - zw) + wheel.suspension_damping * (zbd - zwd)
+    return ((spring - contact_force) / wheel.mass,
+            (static_load - spring) / wheel.sprung_mass)
+
+
+def angular_acceleration(system, tangential_force):
+    """dOmega/dt = (Q - Q0) R / I_w (rad/s^2); zero for I_w = inf (constant creepage)."""
+    inertia = jnp.asarray(system.wheel.inertia)
+    infinite = jnp.isinf(inertia)
+    safe = jnp.where(infinite, 1.0, inertia)
+    acc = (tangential_force - mean_tangential_force(system)) * system.wheel.radius / safe
+    return jnp.where(infinite, 0.0, acc)
