@@ -255,7 +255,7 @@ def _axpy(a, x, y):
     return jax.tree_util.tree_map(lambda u, v: v + a * u, x, y)
 
 
-def _run(system, plan, profile):
+def _pass(system, plan, profile, state0):
     tm = trk.modal_track(system.track, plan.length, plan.n_modes)
     c_hertz, _ = contact.hertz_constant(system)
     profile = jnp.asarray(profile)
@@ -285,16 +285,48 @@ def _run(system, plan, profile):
     def run_chunk(state, inp):
         return lax.scan(step, state, inp)
 
-    state0 = initial_state(system, plan, profile)
-    _, recs = lax.scan(run_chunk, state0, inputs)
+    final, recs = lax.scan(run_chunk, state0, inputs)
     recs = [a.reshape(-1) for a in recs]
-    return Record(jnp.asarray(plan.positions()), *recs)
+    return final, Record(jnp.asarray(plan.positions()), *recs)
 
 
-simulate = jax.jit(_run, static_argnums=1)
-simulate.__doc__ = """One pass of the wheel over the rail profile: a :class:`Record` of time histories.
+def _simulate(system, plan, profile):
+    return _pass(system, plan, profile, initial_state(system, plan, jnp.asarray(profile)))[1]
+
+
+simulate = jax.jit(_simulate, static_argnums=1)
+simulate.__doc__ = """One pass of the wheel over the rail profile from static equilibrium: a :class:`Record`.
 
 system: the System pytree (differentiable in every leaf); plan: a :class:`Plan` from :func:`make_plan`
 (static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
 force), sampled at ``plan.profile_positions()`` (2 n_steps + 1 values). Compiles once per plan.
 """
+
+run_from = jax.jit(_pass, static_argnums=1)
+run_from.__doc__ = """Like :func:`simulate` from a given :class:`State`; returns (final State, Record)."""
+
+
+def mechanical_energy(system, plan, state, profile_height=0.0, x=None):
+    """Mechanical energy of track and wheel (J): kinetic + elastic energy of the track, wheel (and
+    sprung mass) kinetic energy, the potential -P0 z of the static load, the Hertz energy
+    (2/5) C_H delta^2.5 and the residual-compliance energy g P^2 / 2 at the contact (x: wheel position,
+    default x_start). Conserved when every damper is zero and the contact transmits no creep force."""
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes)
+    mass, stiff, _ = trk.dense_matrices(tm)
+    q = jnp.concatenate([state.w, state.psi, state.z])
+    v = jnp.concatenate([state.wd, state.psid, state.zd])
+    energy = 0.5 * v @ (mass * v) + 0.5 * q @ (stiff @ q)
+    wheel, p0 = system.wheel, system.contact.normal_load
+    energy = energy + 0.5 * wheel.mass * state.zwd ** 2
+    if plan.suspension:
+        energy = (energy + 0.5 * wheel.sprung_mass * jnp.sum(state.zbd ** 2) - p0 * jnp.sum(state.zb)
+                  + 0.5 * wheel.suspension_stiffness * jnp.sum((state.zb - state.zw) ** 2))
+    else:
+        energy = energy - p0 * state.zw
+    x = plan.x_start if x is None else x
+    c_hertz, _ = contact.hertz_constant(system)
+    phi = trk.mode_shapes(tm, x)
+    g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
+    p = contact.normal_force(c_hertz, state.zw - phi @ state.w + profile_height, g)
+    delta = (p / c_hertz) ** (2 / 3)
+    return energy + 0.4 * c_hertz * delta ** 2.5 + 0.5 * g * p ** 2

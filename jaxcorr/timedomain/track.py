@@ -10,9 +10,10 @@ k_n = n pi / L. The supports are those of :mod:`jaxcorr.receptance` with the sam
 * :class:`~jaxcorr.params.DiscreteTrack`: one pad, sleeper mass and ballast per sleeper, at
   x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j).
 
-Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping
-C_n = eta K_n / omega_n (hysteretic damping has no causal time-domain form; this equals it at each
-mode's resonance). Pad and ballast loss factors are refused by :func:`check_track` for that reason.
+Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping of
+ratio eta/2 in every mode of the free rail, C = eta M^1/2 (M^-1/2 K M^-1/2)^1/2 M^1/2 per mode block
+(C_n = eta sqrt(K_n M_n) for Euler): hysteretic damping has no causal time-domain form, and this equals
+it at each mode's resonance. Pad and ballast loss factors are refused by :func:`check_track` for that reason.
 Mass-normalisation is not used: the modal mass of a sine mode is m L / 2.
 """
 
@@ -73,17 +74,20 @@ def _timoshenko_blocks(rail, k, half):
     return rho_j * half, kga * k ** 2 * half, -kga * k * half, (ej * k ** 2 + kga) * half
 
 
-def bending_frequencies(track, length, n_modes):
-    """omega_n (rad/s) of the bending branch of the free simply supported rail, n = 1..n_modes."""
-    k = jnp.arange(1, n_modes + 1) * jnp.pi / length
+def bending_frequencies(track, length, n_modes, xp=jnp):
+    """omega_n (rad/s) of the bending branch of the free simply supported rail, n = 1..n_modes.
+    xp: the array module (numpy for concrete planning, jax.numpy otherwise)."""
+    k = xp.arange(1, n_modes + 1) * np.pi / length
     rail = track.rail
+    if xp is np:
+        rail = type(rail)(*(float(getattr(rail, f)) for f in rail.__dataclass_fields__))
     m_w = rail.mass_per_length * length / 2
     if track.beam == "euler":
-        return jnp.sqrt(rail.youngs_modulus * rail.second_moment * k ** 4 / rail.mass_per_length)
+        return xp.sqrt(rail.youngs_modulus * rail.second_moment * k ** 4 / rail.mass_per_length)
     m_psi, kww, kwp, kpp = _timoshenko_blocks(rail, k, length / 2)
     # lower root of det(K - lambda M) = 0 for the 2 x 2 block, in the cancellation-free form
     a, b, c = m_w * m_psi, kww * m_psi + kpp * m_w, kww * kpp - kwp ** 2
-    return jnp.sqrt(2 * c / (b + jnp.sqrt(b * b - 4 * a * c)))
+    return xp.sqrt(2 * c / (b + xp.sqrt(b * b - 4 * a * c)))
 
 
 def modal_track(track, length, n_modes):
@@ -93,15 +97,20 @@ def modal_track(track, length, n_modes):
     half = length / 2
     k = jnp.arange(1, n_modes + 1) * jnp.pi / length
     m_w = rail.mass_per_length * half
-    omega_n = bending_frequencies(track, length, n_modes)
     eta = rail.loss_factor
     m_psi = kwp = kpp = cwp = cpp = None
     if track.beam == "euler":
         kww = rail.youngs_modulus * rail.second_moment * k ** 4 * half
+        cww = eta * jnp.sqrt(kww * m_w)
     else:
         m_psi, kww, kwp, kpp = _timoshenko_blocks(rail, k, half)
-        cwp, cpp = eta * kwp / omega_n, eta * kpp / omega_n
-    cww = eta * kww / omega_n
+        # C = eta M^1/2 sqrt(M^-1/2 K M^-1/2) M^1/2: damping ratio eta/2 in both branches of each block
+        a11, a12, a22 = kww / m_w, kwp / jnp.sqrt(m_w * m_psi), kpp / m_psi
+        root_det = jnp.sqrt(a11 * a22 - a12 ** 2)
+        norm = eta / jnp.sqrt(a11 + a22 + 2 * root_det)
+        cww = norm * m_w * (a11 + root_det)
+        cwp = norm * jnp.sqrt(m_w * m_psi) * a12
+        cpp = norm * m_psi * (a22 + root_det)
     if isinstance(track, DiscreteTrack):
         s = track.spacing
         n_sup = int(round(length / float(s)))
@@ -183,10 +192,10 @@ def frf(tm, omega, x):
     phi = mode_shapes(tm, x)
     rhs = jnp.zeros(mass.shape[0]).at[:n].set(phi)
 
-    def one(w):
-        dyn = stiff - w ** 2 * jnp.diag(mass) + 1j * w * damp
-        return jnp.linalg.solve(dyn, rhs + 0j)[:n] @ phi
-    return jnp.stack([one(w) for w in jnp.atleast_1d(omega)])
+    w = jnp.atleast_1d(omega)[:, None, None]
+    dyn = stiff - w ** 2 * jnp.diag(mass) + 1j * w * damp
+    sol = jnp.linalg.solve(dyn, jnp.broadcast_to(rhs + 0j, dyn.shape[:2])[..., None])[..., 0]
+    return sol[:, :n] @ phi
 
 
 def static_deflection(tm, force, x):
@@ -202,7 +211,7 @@ def n_modes_for(track, length, f_top_hz):
     """Number of modes whose bending frequency is at most f_top_hz (concrete)."""
     n = 8
     while True:
-        f = np.asarray(bending_frequencies(track, length, n)) / (2 * np.pi)
+        f = bending_frequencies(track, length, n, xp=np) / (2 * np.pi)
         if f[-1] > f_top_hz:
             return int(max(np.searchsorted(f, f_top_hz, side="right"), 1))
         n *= 2

@@ -1,0 +1,210 @@
+"""Validation of the linear (frequency-domain) model by the time-domain simulator.
+
+With a small ripple Delta cos(k x) the settled time histories are harmonic in the wheel position; the
+complex harmonic X1 with X(x) ~ X0 + Re(X1 exp(i k x)) is extracted by least squares over a whole number
+of wavelengths of the settled record (:func:`harmonic`), which is the convention of
+:func:`jaxcorr.coupling.response` (exp(+i omega t), x = V t, ripple Delta exp(i k x)). The linear
+reference is that response with the steady contact law (``model.transient = False``) and no dissipation
+lag (``model.lag = "none"``): what an instantaneous creep law linearises to.
+
+Two differences are physical, not numerical: the linear model uses the stationary point receptance of
+the infinite track, while the wheel moves (Doppler; :func:`moving_receptance` quantifies it); and on a
+discrete track the wheel sees the receptance change along each bay (sleeper-passing modulation).
+"""
+
+import dataclasses
+import math
+from typing import Any, NamedTuple
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from ..coupling import response
+from ..params import ContinuousTrack, Model, ParameterError, Ripple
+from ..receptance import receptance
+from ..receptance.rail_continuous import foundation_stiffness
+from .integrate import make_plan, simulate
+
+QUANTITIES = (("p1", "normal_force"), ("q1", "tangential_force"), ("omega1", "angular_speed"),
+              ("w1", "dissipation"))
+
+
+def steady_linear(system, amplitude):
+    """``system`` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
+    that the instantaneous time-domain contact linearises to."""
+    return dataclasses.replace(system, model=Model(lag="none", transient=False),
+                               ripple=Ripple(amplitude=amplitude))
+
+
+def harmonic(x, y, wavelength, start):
+    """Complex amplitude X1 of y(x) ~ y0 + Re(X1 exp(2 pi i x / wavelength)) by least squares over
+    x >= start, trimmed to a whole number of wavelengths. x, y: 1-D arrays (m, any unit)."""
+    x, y = np.asarray(x), np.asarray(y)
+    keep = x >= start
+    n_wave = math.floor((x[keep][-1] - x[keep][0]) / wavelength)
+    if n_wave < 1:
+        raise ValueError(f"the settled record ({x[keep][-1] - x[keep][0]:.3g} m) is shorter than one "
+                         f"wavelength ({wavelength:.3g} m)")
+    keep &= x < x[keep][0] + n_wave * wavelength
+    k = 2 * np.pi / wavelength
+    basis = np.column_stack([np.ones(keep.sum()), np.cos(k * x[keep]), np.sin(k * x[keep])])
+    c = np.linalg.lstsq(basis, y[keep], rcond=None)[0]
+    return c[1] - 1j * c[2]
+
+
+class Validation(NamedTuple):
+    """Agreement table: frequency_hz, wavelength (m) (n,); sim and linear: {"p1", "q1", "omega1", "w1"}
+    -> complex (n,); magnitude_error = |sim|/|linear| - 1 and phase_error_deg = arg(sim/linear) (deg),
+    same keys; doppler: |H_moving/H| - 1 and its phase (deg) on a continuous track, else None;
+    plan: the Plan of the passes."""
+    frequency_hz: Any
+    wavelength: Any
+    sim: Any
+    linear: Any
+    magnitude_error: Any
+    phase_error_deg: Any
+    doppler: Any
+    plan: Any
+
+
+def ripple_profiles(plan, wavelengths, amplitude):
+    """Delta cos(2 pi x / lambda) at ``plan.profile_positions()``: (len(wavelengths), 2 n + 1)."""
+    x = plan.profile_positions()
+    return amplitude * np.cos(2 * np.pi * x[None, :] / np.asarray(wavelengths)[:, None])
+
+
+def validation_table(system, speed, frequencies_hz, amplitude=1e-7, window_time=0.04, margin=10.0,
+                     settle_time=0.1, **plan_options):
+    """Simulate one pass per frequency (batched with vmap) with a ripple of ``amplitude`` (m) at
+    wavelength V/f, and compare P1, Q1, Omega1, W1 with the steady linear model (:class:`Validation`).
+    window_time: settled record used for the fit (s); margin (m) and settle_time (s): as in
+    :func:`make_plan`, larger by default than for a plain pass, because lightly damped tracks ring for
+    long after the start and send waves back from the rail ends; plan_options: passed to make_plan."""
+    f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    if np.any(f <= 0):
+        raise ParameterError("frequencies must be > 0 (Hz)")
+    speed = float(speed)
+    plan = make_plan(system, speed, speed * (settle_time + window_time), margin=margin,
+                     settle_time=settle_time, **plan_options)
+    wavelengths = speed / f
+    profiles = ripple_profiles(plan, wavelengths, amplitude)
+    recs = jax.vmap(lambda prof: simulate(system, plan, prof))(jnp.asarray(profiles))
+    lin = response(steady_linear(system, amplitude), speed, jnp.asarray(wavelengths))
+    start = plan.x_start + plan.settle
+    sim, ref, mag, phase = {}, {}, {}, {}
+    for key, field in QUANTITIES:
+        y = np.asarray(getattr(recs, field))
+        sim[key] = np.array([harmonic(plan.positions(), y[i], wavelengths[i], start)
+                             for i in range(len(f))])
+        ref[key] = np.asarray(getattr(lin, key))
+        mag[key] = np.abs(sim[key]) / np.abs(ref[key]) - 1
+        phase[key] = np.degrees(np.angle(sim[key] / ref[key]))
+    doppler = None
+    if isinstance(system.track, ContinuousTrack):
+        h0 = np.asarray(receptance(system.track, 2 * np.pi * f))
+        hv = moving_receptance(system.track, 2 * np.pi * f, speed)
+        doppler = (np.abs(hv / h0) - 1, np.degrees(np.angle(hv / h0)))
+    return Validation(frequency_hz=f, wavelength=wavelengths, sim=sim, linear=ref, magnitude_error=mag,
+                      phase_error_deg=phase, doppler=doppler, plan=plan)
+
+
+def _dynamic_stiffness(track, k, omega):
+    """D(k, Omega) and numerator N(k, Omega) of the rail on its smeared foundation: w^ = N / D per unit
+    force (the Fourier transforms behind :mod:`jaxcorr.receptance.rail_continuous`). Loss factors act
+    with the sign of Omega (a real time signal)."""
+    rail = track.rail
+    sign = np.sign(omega)
+    tr = dataclasses.replace(track, pad_loss_factor=track.pad_loss_factor * sign,
+                             ballast_loss_factor=track.ballast_loss_factor * sign)
+    kf = np.asarray(foundation_stiffness(tr, omega))
+    eta = rail.loss_factor * sign
+    ej = rail.youngs_modulus * rail.second_moment * (1 + 1j * eta)
+    m = rail.mass_per_length
+    if track.beam == "euler":
+        return ej * k ** 4 + kf - m * omega ** 2, 1.0
+    shear = rail.youngs_modulus / (2 * (1 + rail.poisson_ratio)) * (1 + 1j * eta)
+    kga = rail.shear_coefficient * shear * rail.area
+    rho_j = m * rail.second_moment / rail.area
+    w2 = omega ** 2
+    d = kga * ej * k ** 4 + (-kga * rho_j * w2 + (kf - m * w2) * ej) * k ** 2 + (kf - m * w2) * (kga - rho_j * w2)
+    return d, ej * k ** 2 + kga - rho_j * w2
+
+
+def moving_receptance(track, omega, speed, k_max=400.0, n=400_001):
+    """Receptance seen by a harmonic load exp(i omega t) moving at ``speed`` (m/s) along the infinite
+    continuously supported rail, H_V(omega) = (1/2 pi) int N/D(k, omega - k V) dk (m/N, complex).
+
+    At V = 0 it is :func:`jaxcorr.receptance.receptance` (tested). Trapezoid rule on |k| <= k_max (rad/m)
+    with n points (the integrand's peaks have a width of the decay rate, > 0.1 rad/m on a damped
+    track) and the analytic k^-4 (Euler) or k^-2 (Timoshenko) tail beyond. Concrete NumPy, not jitted.
+    """
+    if not isinstance(track, ContinuousTrack):
+        raise ParameterError("moving_receptance needs a continuous track")
+    k = np.linspace(-k_max, k_max, n)
+    out = []
+    for w in np.atleast_1d(np.asarray(omega, dtype=float)):
+        d, num = _dynamic_stiffness(track, k, w - k * speed)
+        val = np.trapezoid(num / d, k) / (2 * np.pi)
+        rail = track.rail
+        if track.beam == "euler":
+            tail = 2 / (3 * rail.youngs_modulus * rail.second_moment * k_max ** 3)
+        else:
+            shear = rail.youngs_modulus / (2 * (1 + rail.poisson_ratio))
+            tail = 2 / (rail.shear_coefficient * shear * rail.area * k_max)
+        out.append(val + tail / (2 * np.pi))
+    return np.array(out)
+
+
+class Nonlinearity(NamedTuple):
+    """Departure from linearity at one wavelength, per ripple amplitude (n,): amplitude (m), p1_ratio
+    = P1_sim / P1_linear (complex), contact_loss = fraction of the settled record with P = 0, p_min and
+    p_max (N), mean_shift = mean(P) - P0 (N), w1_ratio = W1_sim / W1_linear (complex)."""
+    amplitude: Any
+    p1_ratio: Any
+    contact_loss: Any
+    p_min: Any
+    p_max: Any
+    mean_shift: Any
+    w1_ratio: Any
+
+
+def nonlinearity(system, speed, wavelength, amplitudes, window_time=0.04, **plan_options):
+    """Passes at growing ripple amplitudes (m) at one wavelength (m): how far the first harmonics depart
+    from the linear model, and how much of the time the wheel leaves the rail (:class:`Nonlinearity`)."""
+    amplitudes = np.atleast_1d(np.asarray(amplitudes, dtype=float))
+    settle = plan_options.pop("settle_time", 0.03)
+    plan = make_plan(system, speed, speed * (settle + window_time), settle_time=settle, **plan_options)
+    x = plan.profile_positions()
+    profiles = amplitudes[:, None] * np.cos(2 * np.pi * x[None, :] / wavelength)
+    recs = jax.vmap(lambda prof: simulate(system, plan, prof))(jnp.asarray(profiles))
+    start = plan.x_start + plan.settle
+    pos = plan.positions()
+    settled = pos >= start
+    p = np.asarray(recs.normal_force)
+    w = np.asarray(recs.dissipation)
+    lin = response(steady_linear(system, 1.0), speed, wavelength)
+    p1 = np.array([harmonic(pos, p[i], wavelength, start) for i in range(len(amplitudes))])
+    w1 = np.array([harmonic(pos, w[i], wavelength, start) for i in range(len(amplitudes))])
+    p0 = float(system.contact.normal_load)
+    return Nonlinearity(amplitude=amplitudes, p1_ratio=p1 / (complex(lin.p1) * amplitudes),
+                        contact_loss=np.mean(p[:, settled] <= 0, axis=1), p_min=p[:, settled].min(1),
+                        p_max=p[:, settled].max(1), mean_shift=p[:, settled].mean(1) - p0,
+                        w1_ratio=w1 / (complex(lin.w1) * amplitudes))
+
+
+def contact_loss_amplitude(system, speed, wavelength):
+    """The ripple amplitude (m) at which the linear model's |P1| reaches P0: above it the linear model
+    predicts a negative contact force, i.e. the wheel must leave the rail."""
+    lin = response(steady_linear(system, 1.0), speed, wavelength)
+    return float(system.contact.normal_load) / abs(complex(lin.p1))
+
+
+def smeared(track):
+    """The continuous (smeared) equivalent of a discrete track: the same per-support values, divided by
+    the spacing along the rail; other tracks are returned unchanged."""
+    from ..params import DiscreteTrack
+    if not isinstance(track, DiscreteTrack):
+        return track
+    fields = {f.name: getattr(track, f.name) for f in dataclasses.fields(ContinuousTrack)}
+    return ContinuousTrack(**fields)

@@ -1,0 +1,113 @@
+"""Wear from the simulated dissipation, and the wear iteration loop of Johansson & Nielsen (2007, Fig 4)
+and the Cologne Egg paper (Fig 4): simulate a pass, scale its wear to a number of passages, update the
+rail profile, repeat.
+
+Wear law (DESIGN.md §3.7, as :func:`jaxcorr.growth.growth_exponent`): the depth worn per passage at
+rail position x is k_E W(x) / (rho 2b V), the energy dissipated per metre of rail, W/V, spread over the
+contact width 2b. The record's start (``plan.settle``, the transient from the static initial state) is
+excluded, as Johansson & Nielsen exclude the first sleeper bays. The uniform part of the wear (its mean
+over the settled window) is removed before the profile update: it lowers the rail head uniformly and
+does not excite the wheel; a short cosine taper just before the window keeps the update continuous
+(nothing beyond the end of the record is simulated, so the end needs none).
+"""
+
+from typing import Any, NamedTuple
+
+import jax.numpy as jnp
+import numpy as np
+
+from ..contact import geometry
+from .integrate import simulate
+
+TAPER = 0.05  # m, cosine taper before the worn window
+
+
+def wear_depth(system, plan, record, energy_coefficient=1e-9, density=7800.0):
+    """Depth worn by one passage at ``record.x`` (m, (n_steps,)): k_E W / (rho 2b V). energy_coefficient
+    k_E (kg/J), density rho (kg/m^3); b is the static contact half-width."""
+    b = geometry(system).b
+    return energy_coefficient * record.dissipation / (density * 2 * b * plan.speed)
+
+
+def window_weights(plan, x):
+    """1 from the end of the settling distance on, 0 before it less TAPER metres, a cosine between."""
+    s = jnp.asarray(x) - (plan.x_start + plan.settle - TAPER)
+    return 0.5 - 0.5 * jnp.cos(jnp.pi * jnp.clip(s / TAPER, 0.0, 1.0))
+
+
+def profile_change(plan, depth, passages):
+    """Change of the rail profile (m, at ``plan.profile_positions()``) after ``passages`` passages that
+    each wear ``depth`` (at ``plan.positions()``): minus the windowed, mean-free depth times passages."""
+    x = plan.positions()
+    wgt = window_weights(plan, x)
+    mean = jnp.sum(depth * wgt) / jnp.sum(wgt)
+    fluct = (depth - mean) * wgt
+    xp = plan.profile_positions()
+    return -passages * jnp.interp(jnp.asarray(xp), jnp.asarray(x), fluct)
+
+
+class Iteration(NamedTuple):
+    """Result of :func:`iterate`: profiles (iterations + 1, 2 n + 1) at ``plan.profile_positions()``
+    (m), the wear depth per passage of each iteration (iterations, n_steps) (m), and the last Record."""
+    profiles: Any
+    depths: Any
+    record: Any
+
+
+def iterate(system, plan, profile, iterations, passages_per_iteration, progress=None, **wear):
+    """The wear iteration loop: ``iterations`` times, simulate a pass over the current profile, scale
+    its wear to ``passages_per_iteration`` passages and update the profile. progress: called as
+    progress(i, iterations, rms_profile_m) after each iteration (e.g. to print). wear: keyword arguments
+    of :func:`wear_depth`."""
+    profiles, depths = [jnp.asarray(profile)], []
+    record = None
+    for i in range(iterations):
+        record = simulate(system, plan, profiles[-1])
+        depth = wear_depth(system, plan, record, **wear)
+        profiles.append(profiles[-1] + profile_change(plan, depth, passages_per_iteration))
+        depths.append(depth)
+        if progress is not None:
+            progress(i + 1, iterations, float(jnp.sqrt(jnp.mean(profiles[-1] ** 2))))
+    return Iteration(profiles=jnp.stack(profiles), depths=jnp.stack(depths) if depths else None,
+                     record=record)
+
+
+def spectrum(plan, values, at_profile=False):
+    """Single-sided amplitude spectrum of a record (or a profile, at_profile=True) over the settled
+    window, rectangular window: returns (wavelengths (m), amplitudes), the DC term dropped."""
+    x = plan.profile_positions() if at_profile else plan.positions()
+    y = np.asarray(values)
+    keep = x >= plan.x_start + plan.settle
+    y = y[keep] - y[keep].mean()
+    dx = x[1] - x[0]
+    amp = 2 * np.abs(np.fft.rfft(y)) / y.size
+    k = np.fft.rfftfreq(y.size, dx)
+    return 1 / k[1:], amp[1:]
+
+
+def multisine(plan, wavelengths, amplitude, seed=0):
+    """A broadband test roughness: sum_j amplitude cos(2 pi x / lambda_j + phi_j) with random phases
+    (seeded) at ``plan.profile_positions()`` (m). Choose wavelengths that fit a whole number of times in
+    the settled window so that each component is separated exactly by :func:`component`."""
+    rng = np.random.default_rng(seed)
+    x = plan.profile_positions()
+    phases = rng.uniform(0, 2 * np.pi, len(wavelengths))
+    k = 2 * np.pi / np.asarray(wavelengths)
+    return amplitude * np.cos(x[:, None] * k[None, :] + phases[None, :]).sum(axis=1)
+
+
+def window_wavelengths(plan, shortest, longest):
+    """Wavelengths L_w / j (m) that fit a whole number j of times in the settled window of length L_w,
+    between ``shortest`` and ``longest``."""
+    length = plan.step_length * plan.n_steps - plan.settle
+    j = np.arange(max(1, int(np.ceil(length / longest))), int(np.floor(length / shortest)) + 1)
+    return length / j
+
+
+def component(plan, x, values, wavelength):
+    """Complex Fourier coefficient c of ``values`` at ``wavelength`` over the settled window
+    [x_start + settle, x_start + settle + L_w): values ~ Re(c exp(2 pi i x / wavelength)) + ..."""
+    x, y = np.asarray(x), np.asarray(values)
+    start = plan.x_start + plan.settle
+    keep = (x >= start) & (x < start + plan.step_length * plan.n_steps - plan.settle - 1e-12)
+    return 2 * np.mean(y[keep] * np.exp(-2j * np.pi * x[keep] / wavelength))
