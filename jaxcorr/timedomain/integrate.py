@@ -43,7 +43,8 @@ class Plan:
     settle: distance excluded from wear and harmonics at the start of the pass (m); suspension: whether
     the wheel has a sprung mass; creep_law: one of :data:`.contact.CREEP_LAWS`; kalker_c11: C11 of the
     Johnson–Vermeulen law (None: the frequency-domain C00); relaxation_length: l of the first-order creep
-    transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz).
+    transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz); n_supports:
+    sleepers of a discrete track (None for a continuous one).
     """
     speed: float
     dt: float
@@ -58,6 +59,7 @@ class Plan:
     kalker_c11: Any = None
     relaxation_length: Any = None
     f_max_hz: float = 5000.0
+    n_supports: Any = None
 
     @property
     def step_length(self):
@@ -178,8 +180,9 @@ def make_plan(system, speed, travel, margin=None, f_max_hz=5000.0, settle_time=0
         x_start = (first + 0.5) * spacing + float(track.position)
         n_bays = math.ceil((x_start + travel + margin) / spacing)
         length = n_bays * spacing
+        n_supports = n_bays
     else:
-        x_start, length = margin, travel + 2 * margin
+        x_start, length, n_supports = margin, travel + 2 * margin, None
     n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
     tm = trk.modal_track(track, length, n_modes)
     suspension = float(system.wheel.sprung_mass) > 0
@@ -197,7 +200,7 @@ def make_plan(system, speed, travel, margin=None, f_max_hz=5000.0, settle_time=0
                 n_modes=n_modes, settle=min(settle_time * speed, travel / 2), suspension=suspension,
                 creep_law=creep_law, kalker_c11=None if kalker_c11 is None else float(kalker_c11),
                 relaxation_length=None if relaxation_length is None else float(relaxation_length),
-                f_max_hz=float(f_max_hz))
+                f_max_hz=float(f_max_hz), n_supports=n_supports)
 
 
 def _split(tm, vec):
@@ -211,7 +214,7 @@ def _split(tm, vec):
 
 def initial_state(system, plan, profile):
     """Static equilibrium under P0 at x_start, wheel rolling at the mean creepage eps0."""
-    tm = trk.modal_track(system.track, plan.length, plan.n_modes)
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     p0 = system.contact.normal_load
     w, psi, z = _split(tm, trk.static_deflection(tm, p0, plan.x_start))
     phi = trk.mode_shapes(tm, plan.x_start)
@@ -256,7 +259,7 @@ def _axpy(a, x, y):
 
 
 def _pass(system, plan, profile, state0):
-    tm = trk.modal_track(system.track, plan.length, plan.n_modes)
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     c_hertz, _ = contact.hertz_constant(system)
     profile = jnp.asarray(profile)
     dt = plan.dt
@@ -311,7 +314,7 @@ def mechanical_energy(system, plan, state, profile_height=0.0, x=None):
     sprung mass) kinetic energy, the potential -P0 z of the static load, the Hertz energy
     (2/5) C_H delta^2.5 and the residual-compliance energy g P^2 / 2 at the contact (x: wheel position,
     default x_start). Conserved when every damper is zero and the contact transmits no creep force."""
-    tm = trk.modal_track(system.track, plan.length, plan.n_modes)
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     mass, stiff, _ = trk.dense_matrices(tm)
     q = jnp.concatenate([state.w, state.psi, state.z])
     v = jnp.concatenate([state.wd, state.psid, state.zd])

@@ -90,9 +90,10 @@ def bending_frequencies(track, length, n_modes, xp=jnp):
     return xp.sqrt(2 * c / (b + xp.sqrt(b * b - 4 * a * c)))
 
 
-def modal_track(track, length, n_modes):
-    """The :class:`ModalTrack` of ``track`` on a rail of ``length`` (m) with ``n_modes`` modes (static
-    ints/floats); differentiable in every parameter of ``track``."""
+def modal_track(track, length, n_modes, n_supports=None):
+    """The :class:`ModalTrack` of ``track`` on a rail of ``length`` (m) with ``n_modes`` modes and, for a
+    discrete track, ``n_supports`` sleepers (default: length / spacing, which needs a concrete
+    spacing); the sizes are static, and it is differentiable in every parameter of ``track``."""
     rail = track.rail
     half = length / 2
     k = jnp.arange(1, n_modes + 1) * jnp.pi / length
@@ -113,7 +114,7 @@ def modal_track(track, length, n_modes):
         cpp = norm * m_psi * (a22 + root_det)
     if isinstance(track, DiscreteTrack):
         s = track.spacing
-        n_sup = int(round(length / float(s)))
+        n_sup = int(round(length / float(s))) if n_supports is None else n_supports
         x_sup = (jnp.arange(n_sup) + 0.5) * s
         proj = jnp.sin(k[:, None] * x_sup[None, :])
         scale = 1.0
