@@ -22,3 +22,8 @@ __all__ = [
     "ParameterError", "Rail", "Ripple", "System", "Wheel", "get", "parameter_paths", "replace",
     "validate", "list_presets", "load_preset", "preset_toml", "receptance", "wheel_receptance",
 ]
+
+from . import timedomain
+from .timedomain import make_plan, simulate, validation_table
+
+__all__ += ["timedomain", "make_plan", "simulate", "validation_table"]

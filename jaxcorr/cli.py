@@ -99,6 +99,23 @@ def build_parser():
     p = sub.add_parser("reproduce", help="recompute Figs 3-10 of Afferrante & Ciavarella (2009)")
     _add_system_args(p)
     p.add_argument("--out", required=True, help="output folder (created if missing)")
+
+    p = sub.add_parser("simulate", help="time-domain pass with nonlinear contact and wear iteration; "
+                                        "--validate: agreement with the linear model")
+    _add_system_args(p)
+    p.set_defaults(preset="grassie_br_concrete")
+    p.add_argument("--speed", type=float, default=30.0, help="train speed V in m/s (default 30)")
+    p.add_argument("--travel-m", type=float, help="distance the wheel travels (m; default 30 bays)")
+    p.add_argument("--ripple-mm", help="harmonic ripple WAVELENGTH:AMPLITUDE in mm, e.g. 50:0.01")
+    p.add_argument("--roughness", help="rail profile CSV: x (m, from the start), height (m)")
+    p.add_argument("--passes", type=float, default=0.0, help="wheel passages of the wear loop (default 0: one pass)")
+    p.add_argument("--iterations", type=int, default=1, help="wear iterations sharing the passages (default 1)")
+    p.add_argument("--creep-law", default="carter", choices=("carter", "johnson_vermeulen"))
+    p.add_argument("--f-max-hz", type=float, default=5000.0, help="highest resolved frequency (default 5000)")
+    p.add_argument("--validate", action="store_true", help="print the agreement table with the linear model")
+    p.add_argument("--freq-hz", default="300:1500:13", help="--validate frequencies LO:HI:N in Hz")
+    p.add_argument("--out", help="figure file (.png, .pdf or .svg); required unless --validate")
+    p.add_argument("--data", help="numbers behind the figure (.npz), or the --validate table (.csv)")
     return parser
 
 
@@ -190,7 +207,97 @@ def cmd_reproduce(args):
     print(f"wrote Figs 3-10 (PNG + CSV) to {out} in {time.perf_counter() - t0:.1f} s")
 
 
-COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce}
+def _parse_ripple(text):
+    try:
+        lam, amp = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise UsageError(f"--ripple-mm must be WAVELENGTH:AMPLITUDE in mm, got '{text}'") from None
+    if not (0 < lam < 1e4 and 0 < amp < lam):
+        raise UsageError(f"--ripple-mm = '{text}': need 0 < AMPLITUDE < WAVELENGTH (mm)")
+    return lam * 1e-3, amp * 1e-3
+
+
+def cmd_simulate(args):
+    if not (args.speed > 0 and args.f_max_hz > 0 and args.passes >= 0 and args.iterations >= 1):
+        raise UsageError("need --speed > 0, --f-max-hz > 0, --passes >= 0 and --iterations >= 1")
+    freq = None
+    if args.validate:
+        freq = parse_range(args.freq_hz, "--freq-hz")
+        if args.data:
+            _check_out(args.data, (".csv",), "--data")
+    else:
+        if not args.out:
+            raise UsageError("--out is required (or give --validate)")
+        _check_out(args.out, (".png", ".pdf", ".svg"), "--out")
+        if args.data:
+            _check_out(args.data, (".npz",), "--data")
+    ripple = _parse_ripple(args.ripple_mm) if args.ripple_mm else None
+    from .timedomain import study
+    try:
+        roughness = study.read_roughness_csv(args.roughness) if args.roughness else None
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    system = _load(args)
+    from .params import ParameterError
+    try:
+        (_validate if args.validate else _simulate)(args, system, ripple, roughness, freq)
+    except ParameterError as err:
+        raise UsageError(str(err)) from None
+
+
+def _validate(args, system, ripple, roughness, freq):
+    import dataclasses
+    from .outputs import write_csv
+    from .timedomain import study, validate as va
+    track = va.smeared(system.track)
+    if track is not system.track:
+        print("discrete track: validating on its smeared (continuous) equivalent, where the linear "
+              "model's stationary receptance applies")
+    system = dataclasses.replace(system, track=track)
+    print(f"[1/2] {len(freq)} passes at {args.speed:g} m/s, ripple 0.1 um ...", flush=True)
+    t0 = time.perf_counter()
+    v = va.validation_table(system, args.speed, freq, creep_law=args.creep_law, f_max_hz=args.f_max_hz)
+    print(f"time-domain vs linear model (steady law, no lag): |X1_sim|/|X1_lin| - 1 (%), "
+          f"arg(X1_sim/X1_lin) (deg); {time.perf_counter() - t0:.1f} s")
+    print("\n".join(study.validation_rows(v)))
+    print("[2/2] departure from linearity ...", flush=True)
+    print("\n".join(study.nonlinearity_rows(system, args.speed, 1000.0)))
+    if args.data:
+        write_csv(args.data, study.validation_columns(v))
+        print(f"wrote {args.data}")
+
+
+def _simulate(args, system, ripple, roughness, _):
+    from .outputs import save_figure, write_npz
+    from .plots import simulation_figure, system_label
+    from .timedomain import study
+    travel = args.travel_m or 30 * float(getattr(system.track, "spacing", 0.7))
+    t0 = time.perf_counter()
+
+    def progress(i, n, rms):
+        print(f"wear iteration {i}/{n}: rms profile {rms * 1e6:.4g} um ({time.perf_counter() - t0:.1f} s)",
+              flush=True)
+    try:
+        plan, out = study.run(system, args.speed, travel, ripple, roughness, args.passes, args.iterations,
+                              progress, creep_law=args.creep_law, f_max_hz=args.f_max_hz)
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    written = []
+    if args.data:
+        write_npz(args.data, out)
+        written.append(args.data)
+    label = system_label(system, skip=("lag",))
+    save_figure(simulation_figure(out, f"{args.preset}: V = {args.speed:g} m/s, {label}"), args.out)
+    written.append(args.out)
+    p = out["normal_force"][out["x_m"] >= out["settle_m"]]
+    print(f"{plan.n_steps} steps of {plan.dt * 1e6:.3g} us, {plan.n_modes} rail modes, "
+          f"{time.perf_counter() - t0:.1f} s; P {p.min() / 1e3:.4g}-{p.max() / 1e3:.4g} kN, "
+          f"loss of contact {100 * (p <= 0).mean():.3g} % of the settled pass")
+    print("wrote " + ", ".join(written))
+
+
+COMMANDS = {"map": cmd_map, "receptance": cmd_receptance, "reproduce": cmd_reproduce,
+            "simulate": cmd_simulate}
 
 
 def main(argv=None):

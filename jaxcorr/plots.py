@@ -94,3 +94,32 @@ def receptance_figure(freq_hz, curves, title):
         ax.legend(fontsize=7)
     ax_m.set_title(title, fontsize=8)
     return fig
+
+
+def simulation_figure(out, title):
+    """Time-domain pass (:func:`jaxcorr.timedomain.study.run` output): contact force and creepage
+    against position, their amplitude spectra against wavelength, and the wear spectrum."""
+    fig = Figure(figsize=(11.0, 8.0), layout="constrained")
+    axes = [fig.add_subplot(3, 2, k + 1) for k in range(6)]
+    x = out["x_m"]
+    axes[0].plot(x, out["normal_force"] / 1e3, lw=0.6)
+    axes[0].set_ylabel("contact force P (kN)")
+    axes[1].plot(x, out["creepage"] * 1e3, lw=0.6, color="tab:orange")
+    axes[1].set_ylabel("creepage (1e-3)")
+    for ax in axes[:2]:
+        ax.axvspan(x[0], out["settle_m"], color="0.85", label="settling (excluded)")
+        ax.set_xlabel("position x (m)")
+        ax.legend(fontsize=7, loc="upper right")
+    panels = ((axes[2], "normal_force", "P amplitude (N)"), (axes[3], "creepage", "creepage amplitude"),
+              (axes[4], "wear_depth", "wear depth per passage (m)"),
+              (axes[5], "profile_change", "profile change after all passages (m)"))
+    for ax, name, label in panels:
+        lam = out[f"{name}_spectrum_wavelength_m"] * 1e3
+        amp = out[f"{name}_spectrum_amplitude"]
+        keep = (lam >= 5) & (lam <= 1000)
+        ax.loglog(lam[keep], np.maximum(amp[keep], 1e-300), lw=0.8)
+        ax.set_xlabel("wavelength (mm)")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle(title, fontsize=9)
+    return fig

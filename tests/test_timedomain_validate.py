@@ -74,7 +74,8 @@ def test_full_validation_table_300_to_1500_hz(name):
 def test_loss_of_contact_and_departure_from_linearity():
     """At 1 kHz the linear model's |P1| reaches P0 for a ripple of about 38 um. A 1 % of that ripple is
     linear (P1 within 0.01 %); at twice it the wheel leaves the rail during a third of the record, the
-    first harmonic of P is 25 % below the linear prediction and the mean load rises."""
+    first harmonic of P is 25 % below the linear prediction, while the mean load stays P0 (the wheel's
+    vertical momentum balance) within 1 %."""
     s = validation_system()
     lam = 30.0 / 1000.0
     a_loss = va.contact_loss_amplitude(s, 30.0, lam)
@@ -82,4 +83,4 @@ def test_loss_of_contact_and_departure_from_linearity():
     n = va.nonlinearity(s, 30.0, lam, np.array([0.01, 2.0]) * a_loss, settle_time=0.03)
     assert abs(n.p1_ratio[0] - 1) < 1e-3 and n.contact_loss[0] == 0.0 and n.p_min[0] > 0.9 * 50e3
     assert n.contact_loss[1] > 0.2 and n.p_min[1] == 0.0
-    assert abs(n.p1_ratio[1]) < 0.85 and n.mean_shift[1] > 100.0
+    assert abs(n.p1_ratio[1]) < 0.85 and abs(n.mean_shift[1]) < 0.01 * 50e3

@@ -1,0 +1,72 @@
+"""The ``jaxcorr simulate`` command: a pass with wear iterations, the validation table, usage errors."""
+
+import os
+
+import numpy as np
+import pytest
+
+from jaxcorr.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_simulate_writes_figure_and_data(tmp_path, capsys):
+    png, npz = tmp_path / "sim.png", tmp_path / "sim.npz"
+    rough = tmp_path / "r.csv"
+    x = np.linspace(0, 2.0, 2001)
+    np.savetxt(rough, np.column_stack([x, 2e-7 * np.sin(2 * np.pi * x / 0.031)]), delimiter=",",
+               header="x_m,height_m", comments="")
+    code, out, err = run(capsys, "simulate", "--travel-m", "1.2", "--ripple-mm", "60:0.001",
+                         "--roughness", str(rough), "--passes", "1e5", "--iterations", "2",
+                         "--out", str(png), "--data", str(npz))
+    assert code == 0, err
+    assert "wear iteration 2/2" in out and "rail modes" in out
+    d = np.load(npz)
+    assert d["normal_force"].size == d["x_m"].size and d["profile_final_m"].size == d["profile_x_m"].size
+    assert np.all(d["normal_force"] > 0)
+    lam = d["normal_force_spectrum_wavelength_m"]
+    assert lam[np.argmax(d["normal_force_spectrum_amplitude"] * (lam < 0.3))] == pytest.approx(0.06, rel=0.1)
+    assert png.exists()
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["simulate"], "--out is required"),
+    (["simulate", "--out", "OUT/x.txt"], ".png"),
+    (["simulate", "--out", "OUT/x.png", "--ripple-mm", "50"], "WAVELENGTH:AMPLITUDE"),
+    (["simulate", "--out", "OUT/x.png", "--ripple-mm", "5:10"], "AMPLITUDE < WAVELENGTH"),
+    (["simulate", "--out", "OUT/x.png", "--speed", "-3"], "--speed > 0"),
+    (["simulate", "--out", "OUT/x.png", "--roughness", "OUT/none.csv"], "cannot read roughness"),
+    (["simulate", "--out", "OUT/x.png", "--preset", "afferrante2009"], "supported track"),
+    (["simulate", "--out", "OUT/x.png", "--set", "track.pad_loss_factor=0.2"], "pad_loss_factor"),
+    (["simulate", "--validate", "--data", "OUT/t.npz"], ".csv"),
+])
+def test_simulate_usage_errors(tmp_path, capsys, argv, needle):
+    argv = [a.replace("OUT", str(tmp_path)) for a in argv]
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("jaxcorr: error:") and needle in err
+    assert os.listdir(tmp_path) == []
+
+
+def test_simulate_roughness_must_cover_the_pass(tmp_path, capsys):
+    rough = tmp_path / "r.csv"
+    np.savetxt(rough, np.column_stack([np.linspace(0, 0.5, 11), np.zeros(11)]), delimiter=",")
+    code, _, err = run(capsys, "simulate", "--travel-m", "1.4", "--roughness", str(rough),
+                       "--out", str(tmp_path / "x.png"))
+    assert code == 2 and "covers" in err and not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.slow
+def test_simulate_validate_prints_the_table(tmp_path, capsys):
+    csv = tmp_path / "v.csv"
+    code, out, err = run(capsys, "simulate", "--validate", "--freq-hz", "300:1500:3", "--data", str(csv))
+    assert code == 0, err
+    assert "smeared" in out and "loss of contact" in out
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    for key in ("p1", "q1", "omega1", "w1"):
+        assert np.all(np.abs(d[f"{key}_magnitude_error"]) < 0.03)
+        assert np.all(np.abs(d[f"{key}_phase_error_deg"]) < 3.0)
