@@ -7,13 +7,14 @@ tau = 0.5) with a 50 mm, 10 um ripple:
   * jaxcorr.timedomain.simulate (RK4 in a checkpointed lax.scan, jitted), median of repeats after
     compilation, and its compilation time;
   * the straightforward NumPy time-stepping loop of the same model (tests/timedomain_reference.py:
-    the same RK4 on the dense matrices, one Python iteration per step), run once on the same pass;
+    the same RK4 on the dense matrices, one Python iteration per step), median of 3 on the same pass;
   * their agreement (max difference of the contact force, relative to P0);
   * the reverse-mode gradient of the pass's mean-square wear with respect to the pad stiffness and the
     wheel inertia, as a multiple of one forward pass.
 """
 
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -32,6 +33,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import jaxcorr as jc  # noqa: E402
 from jaxcorr.timedomain import integrate as ig  # noqa: E402
 from jaxcorr.timedomain import wear  # noqa: E402
+from jaxcorr.timedomain.validate import smeared  # noqa: E402
 from timedomain_reference import simulate_numpy  # noqa: E402
 from timing import median_time  # noqa: E402
 
@@ -59,13 +61,24 @@ def main():
     print(f"jax: {res['jax_s']:.3f} s per pass (first call incl. compilation {res['jax_first_call_s']:.1f} s)",
           flush=True)
 
-    t0 = time.perf_counter()
-    ref = simulate_numpy(system, plan, np.asarray(profile))
-    res["numpy_s"] = time.perf_counter() - t0
+    ref = {}
+    res["numpy_s"] = median_time(lambda: ref.update(simulate_numpy(system, plan, np.asarray(profile))),
+                                 1 if a.quick else 2)
     res["speedup"] = res["numpy_s"] / res["jax_s"]
     res["max_diff_over_p0"] = float(np.max(np.abs(np.asarray(rec.normal_force) - ref["normal_force"])) / 50e3)
     print(f"numpy loop: {res['numpy_s']:.2f} s -> jax {res['speedup']:.1f}x faster; "
           f"max |dP|/P0 = {res['max_diff_over_p0']:.2e}", flush=True)
+
+    # the same pass on the smeared (continuous) equivalent of the track: no pad coupling between modes
+    smooth = dataclasses.replace(system, track=smeared(system.track))
+    plan_c = ig.make_plan(smooth, 30.0, bays * 0.7, f_max_hz=5000.0)
+    prof_c = jnp.asarray(10e-6 * np.cos(2 * np.pi * plan_c.profile_positions() / 0.05))
+    res["continuous_jax_s"] = median_time(
+        lambda: ig.simulate(smooth, plan_c, prof_c).normal_force.block_until_ready(), reps)
+    res["continuous_numpy_s"] = median_time(lambda: simulate_numpy(smooth, plan_c, np.asarray(prof_c)), 1)
+    res["continuous_speedup"] = res["continuous_numpy_s"] / res["continuous_jax_s"]
+    print(f"continuous equivalent ({plan_c.n_modes} modes): jax {res['continuous_jax_s']:.3f} s, numpy "
+          f"{res['continuous_numpy_s']:.2f} s -> {res['continuous_speedup']:.1f}x", flush=True)
 
     wgt = wear.window_weights(plan, plan.positions())
 

@@ -128,3 +128,12 @@ def test_refused_tracks():
     t = dataclasses.replace(validation_system().track, pad_loss_factor=0.2)
     with pytest.raises(jc.ParameterError, match="pad_loss_factor"):
         trk.check_track(t)
+
+
+@pytest.mark.parametrize("n, s", [(152, 47), (10, 4), (30, 30), (20, 7), (5, 9)])
+def test_folded_sleeper_coupling_equals_the_full_matrix(n, s):
+    proj = np.sin(np.arange(1, n + 1)[:, None] * np.pi * (np.arange(s)[None, :] + 0.5) / s)
+    block = np.asarray(trk._sine_block(s))
+    w, p = np.random.default_rng(n).normal(size=n), np.random.default_rng(s).normal(size=s)
+    np.testing.assert_allclose(np.asarray(trk._fold_modes(jnp.asarray(w), s)) @ block, w @ proj, atol=1e-12)
+    np.testing.assert_allclose(np.asarray(trk._unfold_modes(jnp.asarray(block @ p), n)), proj @ p, atol=1e-12)

@@ -25,6 +25,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 from jax import lax
+from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
 from ..params import DiscreteTrack, ParameterError, validate
@@ -228,10 +229,9 @@ def initial_state(system, plan, profile):
                  q=wheels.mean_tangential_force(system))
 
 
-def _contact(system, plan, tm, c_hertz, state, x, r):
-    phi = trk.mode_shapes(tm, x)
+def _contact(system, plan, tm, c_hertz, state, x, r, phi):
     g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
-    w_modal = phi @ state.w
+    w_modal = jnp.sum(phi * state.w)
     p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
     eps = 1 - state.om * system.wheel.radius / plan.speed
     q_steady = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11)
@@ -239,8 +239,10 @@ def _contact(system, plan, tm, c_hertz, state, x, r):
     return phi, p, q, q_steady, eps, w_modal + g * p
 
 
-def _derivative(system, plan, tm, c_hertz, state, x, r):
-    phi, p, q, q_steady, _, _ = _contact(system, plan, tm, c_hertz, state, x, r)
+def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
+    """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x); also
+    returns (P, Q, eps, rail displacement at the contact) for the record."""
+    _, p, q, q_steady, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
     f_w, f_psi, f_z = trk.track_forces(tm, state.w, state.wd, state.psi, state.psid, state.z, state.zd)
     a_w = (f_w + p * phi) / tm.m_w
     a_psi = state.psi if f_psi is None else f_psi / tm.m_psi
@@ -251,14 +253,14 @@ def _derivative(system, plan, tm, c_hertz, state, x, r):
               else plan.speed / plan.relaxation_length * (q_steady - state.q))
     return State(w=state.wd, wd=a_w, psi=state.psid, psid=a_psi, z=state.zd, zd=a_z, zw=state.zwd,
                  zwd=a_zw, zb=state.zbd, zbd=a_zb, om=wheels.angular_acceleration(system, q),
-                 q=q_rate * jnp.ones_like(state.q))
+                 q=q_rate * jnp.ones_like(state.q)), (p, q, eps, w_rail)
 
 
 def _axpy(a, x, y):
     return jax.tree_util.tree_map(lambda u, v: v + a * u, x, y)
 
 
-def _pass(system, plan, profile, state0):
+def _pass(system, plan, profile, state0=None):
     tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     c_hertz, _ = contact.hertz_constant(system)
     profile = jnp.asarray(profile)
@@ -269,32 +271,45 @@ def _pass(system, plan, profile, state0):
     n_chunks = plan.n_steps // plan.chunk
     inputs = jax.tree_util.tree_map(lambda a: a.reshape((n_chunks, plan.chunk) + a.shape[1:]), inputs)
 
-    def deriv(state, xk, rk):
-        return _derivative(system, plan, tm, c_hertz, state, xk, rk)
+    # mode shapes at the three RK4 positions of a step by angle addition from sin/cos(k x0) (carried,
+    # recomputed exactly at each chunk start): two multiply-adds per mode instead of a sine
+    half = 0.5 * plan.step_length
+    c_half, s_half = jnp.cos(tm.k * half), jnp.sin(tm.k * half)
 
-    def step(state, inp):
+    state0 = initial_state(system, plan, profile) if state0 is None else state0
+    # the RK4 stages work on one flat vector (four fused vector operations per step, not one per leaf)
+    y0, unravel = ravel_pytree(state0)
+
+    def deriv(y, xk, rk, phi):
+        d, aux = _derivative(system, plan, tm, c_hertz, unravel(y), xk, rk, phi)
+        return ravel_pytree(d)[0], aux
+
+    def step(carry, inp):
+        y, sin0, cos0 = carry
         (x0, xh), (r0, rh), x1, r1 = inp
-        _, p, q, _, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x0, r0)
-        k1 = deriv(state, x0, r0)
-        k2 = deriv(_axpy(dt / 2, k1, state), xh, rh)
-        k3 = deriv(_axpy(dt / 2, k2, state), xh, rh)
-        k4 = deriv(_axpy(dt, k3, state), x1, r1)
-        incr = jax.tree_util.tree_map(lambda a, b, c, d: (a + 2 * b + 2 * c + d) * (dt / 6), k1, k2, k3, k4)
-        new = jax.tree_util.tree_map(jnp.add, state, incr)
+        sinh, cosh = sin0 * c_half + cos0 * s_half, cos0 * c_half - sin0 * s_half
+        sin1, cos1 = sinh * c_half + cosh * s_half, cosh * c_half - sinh * s_half
+        k1, (p, q, eps, w_rail) = deriv(y, x0, r0, sin0)
+        k2, _ = deriv(y + dt / 2 * k1, xh, rh, sinh)
+        k3, _ = deriv(y + dt / 2 * k2, xh, rh, sinh)
+        k4, _ = deriv(y + dt * k3, x1, r1, sin1)
+        state = unravel(y)
         rec = (p, q, eps, state.om, plan.speed * eps * q, state.zw, w_rail)
-        return new, rec
+        return (y + (k1 + 2 * k2 + 2 * k3 + k4) * (dt / 6), sin1, cos1), rec
 
     @jax.checkpoint
-    def run_chunk(state, inp):
-        return lax.scan(step, state, inp)
+    def run_chunk(y, inp):
+        x0 = inp[0][0, 0]
+        (y, _, _), rec = lax.scan(step, (y, jnp.sin(tm.k * x0), jnp.cos(tm.k * x0)), inp)
+        return y, rec
 
-    final, recs = lax.scan(run_chunk, state0, inputs)
+    final, recs = lax.scan(run_chunk, y0, inputs)
     recs = [a.reshape(-1) for a in recs]
-    return final, Record(jnp.asarray(plan.positions()), *recs)
+    return unravel(final), Record(jnp.asarray(plan.positions()), *recs)
 
 
 def _simulate(system, plan, profile):
-    return _pass(system, plan, profile, initial_state(system, plan, jnp.asarray(profile)))[1]
+    return _pass(system, plan, profile)[1]
 
 
 simulate = jax.jit(_simulate, static_argnums=1)

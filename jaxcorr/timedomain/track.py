@@ -31,7 +31,8 @@ class ModalTrack(NamedTuple):
 
     k: wavenumbers (N,) (rad/m); m_w: rail modal mass (kg); kww, cww: rail modal stiffness/damping on W
     (N,); m_psi, kwp, kpp, cwp, cpp: the Timoshenko rotation terms (None for Euler); proj: (N, n_pts)
-    sin(k_n x_j) for discrete supports, None for continuous (identity); kp, cp: pad stiffness/damping
+    sin(k_n x_j) for discrete supports, None for continuous (identity); fold: the (S, S) block of
+    which proj is the folded form (:func:`_sine_block`), None for continuous; kp, cp: pad stiffness/damping
     per point; ms, kb, cb: sleeper mass and ballast per point (None for one layer).
     """
     k: Any
@@ -44,6 +45,7 @@ class ModalTrack(NamedTuple):
     cwp: Any
     cpp: Any
     proj: Any
+    fold: Any
     kp: Any
     cp: Any
     ms: Any
@@ -112,11 +114,14 @@ def modal_track(track, length, n_modes, n_supports=None):
         cww = norm * m_w * (a11 + root_det)
         cwp = norm * jnp.sqrt(m_w * m_psi) * a12
         cpp = norm * m_psi * (a22 + root_det)
+    fold = None
     if isinstance(track, DiscreteTrack):
-        s = track.spacing
-        n_sup = int(round(length / float(s))) if n_supports is None else n_supports
-        x_sup = (jnp.arange(n_sup) + 0.5) * s
+        n_sup = int(round(length / float(track.spacing))) if n_supports is None else n_supports
+        # the rail spans n_sup whole bays: the sleeper positions are fixed by the plan (a gradient with
+        # respect to track.spacing is zero here)
+        x_sup = (np.arange(n_sup) + 0.5) * (length / n_sup)
         proj = jnp.sin(k[:, None] * x_sup[None, :])
+        fold = _sine_block(n_sup)
         scale = 1.0
     else:
         proj = None
@@ -127,7 +132,41 @@ def modal_track(track, length, n_modes, n_supports=None):
         ms = track.sleeper_mass * scale
         kb, cb = track.ballast_stiffness * scale, track.ballast_damping * scale
     return ModalTrack(k=k, m_w=m_w, kww=kww, cww=cww, m_psi=m_psi, kwp=kwp, kpp=kpp, cwp=cwp, cpp=cpp,
-                      proj=proj, kp=kp, cp=cp, ms=ms, kb=kb, cb=cb)
+                      proj=proj, fold=fold, kp=kp, cp=cp, ms=ms, kb=kb, cb=cb)
+
+
+def _sine_block(n_sup):
+    """The S x S block sin(r pi (j + 1/2) / S), r = 1..S, j = 0..S-1. With sleepers at the bay centres
+    of a rail of S bays, sin(n pi (j + 1/2) / S) repeats in n: n -> 2S - n keeps it, n -> n + 2S flips
+    its sign, n = 2S m gives zero; so the N x S coupling is this block after folding the N modes onto S
+    rows (:func:`_fold_modes`), and the pad forces cost two S x S products instead of two N x S ones."""
+    j = np.arange(n_sup)
+    return jnp.asarray(np.sin(np.arange(1, n_sup + 1)[:, None] * np.pi * (j[None, :] + 0.5) / n_sup))
+
+
+def _fold_modes(values, n_sup):
+    """values (..., N) of modes n = 1..N -> (..., S), so that values @ proj = fold(values) @ block
+    (:func:`_sine_block`): static reshapes and sums, no scatter."""
+    n = values.shape[-1]
+    period = 2 * n_sup
+    m = -(-(n + 1) // period)
+    padded = jnp.concatenate([jnp.zeros(values.shape[:-1] + (1,), values.dtype), values,
+                              jnp.zeros(values.shape[:-1] + (m * period - n - 1,), values.dtype)], -1)
+    signs = np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
+    v = jnp.sum(padded.reshape(values.shape[:-1] + (m, period)) * signs[:, None], axis=-2)
+    mirror = jnp.concatenate([v[..., period - 1:n_sup:-1], jnp.zeros(values.shape[:-1] + (1,), v.dtype)], -1)
+    return v[..., 1:n_sup + 1] + mirror
+
+
+def _unfold_modes(block_values, n_modes):
+    """The transpose of :func:`_fold_modes`: proj @ pad = unfold(block @ pad)."""
+    n_sup = block_values.shape[-1]
+    period = 2 * n_sup
+    m = -(-(n_modes + 1) // period)
+    one_period = jnp.concatenate([jnp.zeros(1, block_values.dtype), block_values,
+                                  block_values[n_sup - 2::-1]])
+    signs = np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
+    return (signs[:, None] * one_period[None, :]).reshape(-1)[1:n_modes + 1]
 
 
 def n_points(tm):
@@ -146,11 +185,17 @@ def track_forces(tm, w, wd, psi, psid, z, zd):
     if tm.m_psi is not None:
         f_w = f_w - tm.kwp * psi - tm.cwp * psid
         f_psi = -tm.kwp * w - tm.kpp * psi - tm.cwp * wd - tm.cpp * psid
-    u, ud = (w, wd) if tm.proj is None else (w @ tm.proj, wd @ tm.proj)
+    if tm.proj is None:
+        u, ud = w, wd
+    else:
+        u, ud = _fold_modes(jnp.stack([w, wd]), tm.fold.shape[0]) @ tm.fold
     if tm.ms is not None:
         u, ud = u - z, ud - zd
     pad = tm.kp * u + tm.cp * ud
-    f_w = f_w - (pad if tm.proj is None else tm.proj @ pad)
+    if tm.proj is None:
+        f_w = f_w - pad
+    else:
+        f_w = f_w - _unfold_modes(tm.fold @ pad, tm.k.shape[0])
     f_z = None if tm.ms is None else pad - tm.kb * z - tm.cb * zd
     return f_w, f_psi, f_z
 
