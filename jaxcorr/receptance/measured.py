@@ -6,34 +6,16 @@ Outside the measured range there is no data: the public entry points (``jaxcorr.
 inside compiled code the table is clamped to its end values, so nothing turns into NaN.
 """
 
-import csv
-
 import jax.numpy as jnp
 import numpy as np
+
+from .._csvread import read_rows
 
 
 def read_csv(path):
     """Read a receptance CSV: three numeric columns f_hz, re_m_per_N, im_m_per_N; an optional header
     row; at least 4 rows; frequencies > 0 and strictly increasing. Returns three float tuples."""
-    rows = []
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            for k, row in enumerate(csv.reader(fh)):
-                if not row or row[0].lstrip().startswith("#"):
-                    continue
-                try:
-                    values = [float(x) for x in row]
-                except ValueError:
-                    if not rows and k == 0:
-                        continue          # header
-                    raise ValueError(f"{path}: line {k + 1} is not three numbers: {row}") from None
-                if len(values) != 3:
-                    raise ValueError(f"{path}: line {k + 1} has {len(values)} columns, expected 3 "
-                                     "(frequency Hz, Re H, Im H in m/N)")
-                rows.append(values)
-    except OSError as err:
-        raise ValueError(f"cannot read measured receptance '{path}': {err.strerror}") from None
-    data = np.asarray(rows, dtype=float)
+    data = read_rows(path, 3, "three", "frequency Hz, Re H, Im H in m/N", "measured receptance")
     if data.shape[0] < 4:
         raise ValueError(f"{path}: needs at least 4 rows of (frequency Hz, Re H, Im H), got {data.shape[0]}")
     f = data[:, 0]

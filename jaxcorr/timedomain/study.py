@@ -1,9 +1,9 @@
 """The work behind ``jaxcorr simulate``: build the rail profile, run the pass (and the wear iteration),
 collect the spectra, and format the validation tables. Plain functions of concrete inputs."""
 
-import csv
-
 import numpy as np
+
+from .._csvread import read_rows
 
 from ..contact import geometry
 from . import validate as va
@@ -14,25 +14,7 @@ from .integrate import make_plan, simulate
 def read_roughness_csv(path):
     """A rail profile from CSV: two numeric columns, position x (m, from the wheel's start) and surface
     height (m, positive up); an optional header row; x strictly increasing. Returns (x, height)."""
-    rows = []
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            for k, row in enumerate(csv.reader(fh)):
-                if not row or row[0].lstrip().startswith("#"):
-                    continue
-                try:
-                    values = [float(v) for v in row]
-                except ValueError:
-                    if not rows and k == 0:
-                        continue
-                    raise ValueError(f"{path}: line {k + 1} is not two numbers: {row}") from None
-                if len(values) != 2:
-                    raise ValueError(f"{path}: line {k + 1} has {len(values)} columns, expected 2 "
-                                     "(x in m, height in m)")
-                rows.append(values)
-    except OSError as err:
-        raise ValueError(f"cannot read roughness '{path}': {err.strerror}") from None
-    data = np.asarray(rows, dtype=float).reshape(-1, 2)
+    data = read_rows(path, 2, "two", "x in m, height in m", "roughness")
     if data.shape[0] < 2 or not np.all(np.isfinite(data)) or np.any(np.diff(data[:, 0]) <= 0):
         raise ValueError(f"{path}: needs >= 2 rows of finite (x, height) with x strictly increasing")
     return data[:, 0], data[:, 1]
