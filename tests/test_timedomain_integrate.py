@@ -72,7 +72,7 @@ def test_energy_conservation_undamped_contact_free(beam):
     the track released from a random deflection of its normal modes below 2 kHz: over 1000 steps the energy
     changes exactly as RK4's amplification predicts, sum_j E_j |R(i omega_j dt)|^(2n) over the normal
     modes (|R|^2 = 1 - (omega dt)^6 / 72 + ..., a numerical damping ratio (omega dt)^5 / 144: 2e-6 at
-    1.5 kHz), to 1e-9 of the energy; the loss itself is < 1e-3 (measured 6.5e-4, Euler)."""
+    1.5 kHz), to 1e-9 of the energy; the loss itself is < 1e-3."""
     s = validation_system(beam, pad_damping=0.0, ballast_damping=0.0)
     from jaxcorr.timedomain import track as trk
     plan = ig.make_plan(s, 30.0, 0.6, margin=3.0, chunk=50)

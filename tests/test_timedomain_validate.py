@@ -45,7 +45,7 @@ def test_doppler_effect_is_small_and_quadratic_in_speed():
 
 def test_harmonics_agree_with_the_linear_model():
     """Issue 6 item 6 at three frequencies (small sizes): P1, Q1, Omega1, W1 within 1 % and 0.5 deg of
-    coupling.response with the steady law and no lag (the issue asks 3 % / 3 deg; measured <= 0.3 %,
+    coupling.response with the steady law and no lag (the issue asks 3 % / 3 deg; measured <= 0.32 %,
     0.11 deg; the full 300-1500 Hz table is the slow test below and `jaxcorr simulate --validate`)."""
     v = va.validation_table(validation_system(), 30.0, [300.0, 800.0, 1500.0], margin=5.0,
                             settle_time=0.03)
@@ -74,7 +74,7 @@ def test_full_validation_table_300_to_1500_hz(name):
 def test_loss_of_contact_and_departure_from_linearity():
     """At 1 kHz the linear model's |P1| reaches P0 for a ripple of about 38 um. A 1 % of that ripple is
     linear (P1 within 0.01 %); at twice it the wheel leaves the rail during a third of the record, the
-    first harmonic of P is 25 % below the linear prediction, while the mean load stays P0 (the wheel's
+    first harmonic of P is about a quarter below the linear prediction, while the mean load stays P0 (the wheel's
     vertical momentum balance) within 1 %."""
     s = validation_system()
     lam = 30.0 / 1000.0
