@@ -103,7 +103,10 @@ def build_parser():
     p = sub.add_parser("simulate", help="time-domain pass with nonlinear contact and wear iteration; "
                                         "--validate: agreement with the linear model")
     _add_system_args(p)
-    p.set_defaults(preset="grassie_br_concrete")
+    p.set_defaults(preset="grassie_br_concrete")   # the time domain needs a supported track
+    for action in p._actions:
+        if action.dest == "preset":
+            action.help = "shipped preset name or path to a preset .toml (default grassie_br_concrete)"
     p.add_argument("--speed", type=float, default=30.0, help="train speed V in m/s (default 30)")
     p.add_argument("--travel-m", type=float, help="distance the wheel travels (m; default 30 bays)")
     p.add_argument("--ripple-mm", help="harmonic ripple WAVELENGTH:AMPLITUDE in mm, e.g. 50:0.01")
@@ -273,6 +276,9 @@ def _simulate(args, system, ripple, roughness, _):
     from .timedomain import study
     travel = args.travel_m or 30 * float(getattr(system.track, "spacing", 0.7))
     t0 = time.perf_counter()
+    print(f"simulating {travel:.4g} m at {args.speed:g} m/s"
+          + (f", wear loop of {args.passes:g} passages in {args.iterations} iteration(s)" if args.passes else "")
+          + " ...", flush=True)
 
     def progress(i, n, rms):
         print(f"wear iteration {i}/{n}: rms profile {rms * 1e6:.4g} um ({time.perf_counter() - t0:.1f} s)",

@@ -59,7 +59,8 @@ def test_harmonics_agree_with_the_linear_model():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["validation", "grassie_br_concrete", "x2_uic60"])
 def test_full_validation_table_300_to_1500_hz(name):
-    """The issue's claim over 300-1500 Hz: 3 % and 3 deg (measured <= 0.6 % / 0.5 deg on these)."""
+    """The issue's claim over 300-1500 Hz: 3 % and 3 deg (measured, largest over P1, Q1, Omega1, W1:
+    0.06 % / 0.09 deg, 0.32 % / 0.24 deg, 0.56 % / 0.73 deg)."""
     if name == "validation":
         system = validation_system()
     else:
