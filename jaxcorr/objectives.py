@@ -220,6 +220,27 @@ def worst_growth(system, conditions):
     return values[0] if len(values) == 1 else jnp.min(jnp.stack(values))
 
 
+_value_and_grad = jax.jit(jax.value_and_grad(_weighted))
+
+
+def _without_position(grad, conditions):
+    """With ``conditions.positions`` the system's own position is not used: its gradient is 0."""
+    if conditions.positions is None:
+        return grad
+    track = dataclasses.replace(grad.track, position=jnp.zeros_like(grad.track.position))
+    return dataclasses.replace(grad, track=track)
+
+
+def worst_growth_and_grad(system, conditions):
+    """(g, dg/dsystem): :func:`worst_growth` and its gradient (a System-shaped pytree) from one cached
+    executable at the located point, without tracing the Python code again on every call (the fast way
+    to take gradients repeatedly, e.g. in optimisation loops)."""
+    speeds, found = _per_position(system, conditions)
+    results = [_value_and_grad(s, speeds, c, lam) for s, c, lam, _ in found]
+    j = int(np.argmin([float(v) for v, _ in results]))
+    return results[j][0], _without_position(results[j][1], conditions)
+
+
 def worst_wavelength(system, conditions):
     """lambda* (m) of the worst growth, differentiable: d lambda*/d theta = -f_lambda,theta /
     f_lambda,lambda at an interior minimiser (0 on a band edge). At the worst position if several."""

@@ -19,7 +19,8 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
-from .objectives import soft_worst_growth, worst_growth
+from .objectives import (_locate, _weighted, soft_worst_growth, systems_at_positions,
+                         worst_growth)
 from .params import ParameterError, check_value, get, replace
 from .progress import Progress
 from .receptance import receptance
@@ -134,19 +135,30 @@ def optimise(system, conditions, vary, constraints=(), starts=1, seed=0, learnin
     g0 = float(worst_growth(system, conditions))
     scale = max(abs(g0), 1e-30)
 
-    def objective(s):
-        if temperature is None:
-            return worst_growth(s, conditions)
-        return soft_worst_growth(s, conditions, temperature)
+    speeds = jnp.asarray(conditions.speeds)
 
-    def loss_fn(u):
+    def loss_fn(u, located):
         s = _apply(system, bounds, u)
-        g = objective(s)
+        if temperature is None:
+            # the worst point is located outside (parameters fixed) and passed in: envelope theorem
+            g = jnp.min(jnp.stack([_weighted(sp, speeds, c, lam)
+                                   for sp, (c, lam) in zip(systems_at_positions(s, conditions), located)]))
+        else:
+            g = soft_worst_growth(s, conditions, temperature)
         cs = [c(s) for c in constraints]
         violation = sum((jnp.minimum(c, 0.0) ** 2 for c in cs), jnp.asarray(0.0))
         return -g / scale + penalty * violation, (g, violation)
 
-    value_and_grad = jax.value_and_grad(loss_fn, has_aux=True)
+    compiled = jax.jit(jax.value_and_grad(loss_fn, has_aux=True))
+
+    def value_and_grad(u):
+        located = []
+        if temperature is None:
+            # Python floats keep the leaves weakly typed, as in the system: no new compilation of _locate
+            current = replace(system, {p: float(b.to_value(u[i])) for i, (p, b) in enumerate(bounds.items())})
+            located = [tuple(_locate(sp, conditions)[:2]) for sp in systems_at_positions(current, conditions)]
+        return compiled(u, located)
+
     optimiser = optax.adam(learning_rate, b2=ADAM_B2)
     rng = np.random.default_rng(seed)
     u_starts = [np.array([b.to_u(min(max(float(get(system, p)), b.lo), b.hi)) for p, b in bounds.items()])]

@@ -177,6 +177,8 @@ def forecast_figure(wavelengths, years, levels, iso_wavelengths, iso_levels, thr
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, ncol=2)
     ax.set_title(title, fontsize=8)
+    return fig
+
 
 def simulation_figure(out, title):
     """Time-domain pass (:func:`jaxcorr.timedomain.study.run` output): contact force and creepage

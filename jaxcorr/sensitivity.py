@@ -10,7 +10,7 @@ from typing import Any
 import jax
 import numpy as np
 
-from .objectives import locate, worst_growth, worst_wavelength
+from .objectives import locate, worst_growth, worst_growth_and_grad, worst_wavelength
 from .params import RANGES, check_value, get, parameter_paths, replace, ParameterError
 
 FD_STEP = 1e-4  # relative step of the finite-difference column (absolute 1e-6 SI for zero values)
@@ -119,7 +119,7 @@ def sensitivity(system, conditions, finite_differences=True, progress=None):
         # the refined minimiser itself: an independent check of the implicit-function gradient
         return locate(s, conditions).wavelength
 
-    g, d_g = jax.value_and_grad(g_fun)(system)
+    g, d_g = worst_growth_and_grad(system, conditions)
     d_l = jax.grad(lambda s: worst_wavelength(s, conditions))(system)
     g, lam = float(g), float(l_fun(system))
     values = np.array([float(get(system, p)) for p in paths])
