@@ -2,6 +2,7 @@
 plot), ``optimise`` (optax search within bounds, writes a preset) and ``sweep`` (worst growth over a
 grid of parameter values, chunked and sharded over devices). Shared checks come from :mod:`.cli`."""
 
+import argparse
 import time
 
 from .cli import UsageError, _add_system_args, _check_out, _load, parse_range
@@ -75,6 +76,9 @@ def add_parsers(sub):
     p.add_argument("--constraint", action="append", metavar="PATH>=VALUE",
                    help="PATH>=VALUE or PATH<=VALUE (repeatable); a varied PATH has its bounds tightened")
     p.add_argument("--max-deflection-mm", type=float, help="limit on the quasi-static rail deflection under P0")
+    p.add_argument("--also-preset", action="append", metavar="NAME",
+                   help="another preset (name or .toml) that gets the same design; the worst over all "
+                        "counts (repeatable; --set applies to each)")
     p.add_argument("--starts", type=int, default=3, help="number of starts (default 3; the first is the preset)")
     p.add_argument("--max-iter", type=int, default=150, help="iterations per start (default 150)")
     p.add_argument("--learning-rate", type=float, default=0.1, help="Adam step in the bounded coordinate")
@@ -184,6 +188,7 @@ def cmd_optimise(args):
     if args.soft is not None and not args.soft > 0:
         raise UsageError(f"--soft T must be > 0 (W), got {args.soft}")
     system = _load(args)
+    others = [_load(argparse.Namespace(preset=name, set=args.set)) for name in args.also_preset or ()]
     cond = conditions(args, system)
     bounds = _parse_vary(args.vary, with_n=False)
     constraints = _parse_constraints(args.constraint, bounds, system)
@@ -201,7 +206,8 @@ def cmd_optimise(args):
     t0 = time.perf_counter()
     try:
         res = optimise(system, cond, bounds, constraints=constraints, starts=args.starts, seed=args.seed,
-                       learning_rate=args.learning_rate, max_iter=args.max_iter, temperature=args.soft)
+                       learning_rate=args.learning_rate, max_iter=args.max_iter, temperature=args.soft,
+                       others=others)
     except ParameterError as err:
         raise UsageError(str(err)) from None
     elapsed = time.perf_counter() - t0

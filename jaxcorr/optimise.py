@@ -100,7 +100,7 @@ def maximum_deflection(limit):
 @dataclasses.dataclass(frozen=True)
 class Result:
     """Outcome of :func:`optimise`. system: the best design (feasible if any start found one); value:
-    its g (W, exact worst growth); initial_value: g of the starting system (W); parameters {path: value};
+    its g (W, exact worst growth, over ``others`` too); initial_value: g of the starting system(s) (W); parameters {path: value};
     history: {column: array} over all iterations (start, iteration, loss, worst_growth_w (g at that
     iterate; soft value when a temperature is used), violation, grad_norm, one column per varied
     path); converged: per start, whether the stopping rule ended it; iterations: per start;
@@ -120,32 +120,39 @@ def _apply(system, bounds, u):
 
 
 def optimise(system, conditions, vary, constraints=(), starts=1, seed=0, learning_rate=0.1,
-             max_iter=200, tol=1e-4, patience=15, penalty=100.0, temperature=None, progress=True):
+             max_iter=200, tol=1e-4, patience=15, penalty=100.0, temperature=None, others=(),
+             progress=True):
     """Raise the worst growth of ``system`` over ``conditions`` by varying ``vary`` = {path: (lo, hi)}.
 
     constraints: callables c(system) -> scalar, feasible when >= 0 (:func:`minimum_value`,
     :func:`maximum_value`, :func:`maximum_deflection`); penalty: weight of sum(min(c, 0)^2) in the loss.
     starts: number of starts, the first from the system's own values (clipped into the bounds), the others
     uniform in u in [-2.5, 2.5] (seeded by ``seed``). learning_rate: Adam step in u. temperature: None for
-    the exact objective, else the soft-minimum temperature (W). Every other parameter stays fixed.
-    Returns a :class:`Result`.
+    the exact objective, else the soft-minimum temperature (W). others: further Systems (e.g. other
+    presets: another track or vehicle) that receive the same varied values; g is then the worst over all
+    of them, and constraints apply to each. Every other parameter stays fixed. Returns a :class:`Result`
+    (its ``system`` is ``system`` with the best values).
     """
+    family = [system, *others]
     bounds = make_bounds(system, vary)
+    for other in others:
+        make_bounds(other, vary)
     paths = list(bounds)
-    g0 = float(worst_growth(system, conditions))
+    g0 = min(float(worst_growth(s, conditions)) for s in family)
     scale = max(abs(g0), 1e-30)
 
     speeds = jnp.asarray(conditions.speeds)
 
     def loss_fn(u, located):
-        s = _apply(system, bounds, u)
+        members = [_apply(m, bounds, u) for m in family]
         if temperature is None:
-            # the worst point is located outside (parameters fixed) and passed in: envelope theorem
+            # the worst points are located outside (parameters fixed) and passed in: envelope theorem
             g = jnp.min(jnp.stack([_weighted(sp, speeds, c, lam)
-                                   for sp, (c, lam) in zip(systems_at_positions(s, conditions), located)]))
+                                   for m, found in zip(members, located)
+                                   for sp, (c, lam) in zip(systems_at_positions(m, conditions), found)]))
         else:
-            g = soft_worst_growth(s, conditions, temperature)
-        cs = [c(s) for c in constraints]
+            g = jnp.min(jnp.stack([soft_worst_growth(m, conditions, temperature) for m in members]))
+        cs = [c(m) for m in members for c in constraints]
         violation = sum((jnp.minimum(c, 0.0) ** 2 for c in cs), jnp.asarray(0.0))
         return -g / scale + penalty * violation, (g, violation)
 
@@ -155,8 +162,9 @@ def optimise(system, conditions, vary, constraints=(), starts=1, seed=0, learnin
         located = []
         if temperature is None:
             # Python floats keep the leaves weakly typed, as in the system: no new compilation of _locate
-            current = replace(system, {p: float(b.to_value(u[i])) for i, (p, b) in enumerate(bounds.items())})
-            located = [tuple(_locate(sp, conditions)[:2]) for sp in systems_at_positions(current, conditions)]
+            values = {p: float(b.to_value(u[i])) for i, (p, b) in enumerate(bounds.items())}
+            located = [[tuple(_locate(sp, conditions)[:2])
+                        for sp in systems_at_positions(replace(m, values), conditions)] for m in family]
         return compiled(u, located)
 
     optimiser = optax.adam(learning_rate, b2=ADAM_B2)
@@ -200,7 +208,9 @@ def optimise(system, conditions, vary, constraints=(), starts=1, seed=0, learnin
     bar.close()
     best_system = _apply(system, bounds, jnp.asarray(best[1]))
     best_system = replace(system, {p: float(get(best_system, p)) for p in paths})
-    return Result(system=best_system, value=float(worst_growth(best_system, conditions)),
+    best_value = min(float(worst_growth(replace(m, {p: float(get(best_system, p)) for p in paths}), conditions))
+                     for m in family)
+    return Result(system=best_system, value=best_value,
                   initial_value=g0, parameters={p: float(get(best_system, p)) for p in paths},
                   history={k: np.asarray(v) for k, v in rows.items()}, converged=converged,
                   iterations=iterations, feasible=bool(best[2]))

@@ -78,3 +78,15 @@ def test_multistart_is_seeded_and_deflection_constraint_is_physical():
     assert sorted(set(a.history["start"])) == [0, 1, 2]
     assert a.history["wheel.inertia"][0] == pytest.approx(27.77)
     assert not math.isnan(a.value)
+
+
+def test_several_presets_share_the_design_and_the_worst_counts(paper):
+    paper = jc.replace(paper, {"contact.tractive_ratio": 0.5})
+    heavy = jc.replace(paper, {"contact.normal_load": 80e3})
+    res = optimise(paper, COND, {"contact.tractive_ratio": (0.2, 0.6)}, others=[heavy], max_iter=40,
+                   learning_rate=0.2, progress=False)
+    tau = res.parameters["contact.tractive_ratio"]
+    each = [float(worst_growth(jc.replace(s, {"contact.tractive_ratio": tau}), COND)) for s in (paper, heavy)]
+    assert res.value == pytest.approx(min(each), rel=1e-12)
+    assert res.initial_value == pytest.approx(min(float(worst_growth(s, COND)) for s in (paper, heavy)), rel=1e-12)
+    assert res.value > res.initial_value

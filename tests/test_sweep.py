@@ -50,13 +50,15 @@ def test_sweep_inputs_are_checked():
 
 
 SCRIPT = textwrap.dedent("""
+    import sys
     import jax, numpy as np
     jax.config.update("jax_enable_x64", True)
     import jaxcorr as jc
     from jaxcorr.sweep import map_chunked, parameter_sweep
     assert len(jax.devices()) == 4, jax.devices()
+    names = sys.argv[1].split(",")
     out = {}
-    for name in ("afferrante2009", "grassie_br_concrete"):
+    for name in names:
         s = jc.load_preset(name)
         v, lam = np.linspace(10, 60, 13), np.linspace(0.03, 0.2, 33)
         m4 = map_chunked(s, v, lam, chunk_points=8 * lam.size, n_devices=4)
@@ -77,12 +79,21 @@ SCRIPT = textwrap.dedent("""
 """)
 
 
-def test_four_cpu_devices_match_one_device():
+def run_on_four_devices(presets):
     env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
-    run = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, env=env,
+    run = subprocess.run([sys.executable, "-c", SCRIPT, ",".join(presets)], capture_output=True, text=True, env=env,
                          cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))), timeout=600)
     assert run.returncode == 0, run.stderr[-2000:]
     result = eval(run.stdout.strip().splitlines()[-1])
     assert result.pop("devices") == 4  # the grid really ran on 4 devices
     for key, rel in result.items():
         assert rel <= 1e-12, (key, rel)
+
+
+def test_four_cpu_devices_match_one_device():
+    run_on_four_devices(["afferrante2009"])
+
+
+@pytest.mark.slow
+def test_four_cpu_devices_match_one_device_on_a_discrete_track():
+    run_on_four_devices(["afferrante2009", "grassie_br_concrete"])

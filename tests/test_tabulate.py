@@ -24,7 +24,7 @@ def test_table_interpolation_matches_exact_receptance():
     assert np.max(err[np.abs(w / (2 * np.pi) - 945) > 20]) < 1e-7     # measured 6.2e-8
 
 
-def test_discrete_map_equals_pointwise_w1_and_is_differentiable():
+def test_discrete_map_equals_pointwise_w1():
     s = jc.load_preset("grassie_br_concrete")
     assert tabulated(s.track) and not tabulated(jc.load_preset("afferrante2009").track)
     speeds, waves = np.linspace(10, 60, 41), np.linspace(0.02, 0.2, 451)   # large enough to tabulate
@@ -32,6 +32,14 @@ def test_discrete_map_equals_pointwise_w1_and_is_differentiable():
     m = jc.growth_map(s, speeds, waves)
     exact = np.asarray(jc.w1(s, speeds[:, None], waves[None, :])).real
     np.testing.assert_allclose(m.re_w1, exact, rtol=5e-5, atol=1e-7 * np.max(np.abs(exact)))
+
+
+@pytest.mark.slow
+def test_discrete_map_through_the_table_is_differentiable():
+    # ~25 s of compilation; the default run differentiates discrete-track objectives in test_objectives
+    s = jc.load_preset("grassie_br_concrete")
+    speeds, waves = np.linspace(10, 60, 41), np.linspace(0.02, 0.2, 451)
+    assert speeds.size * waves.size > 4 * N_TABLE
     f = lambda s: jc.growth_map(s, speeds, waves).re_w1[3, 20]
     g = float(jax.grad(f)(s).track.pad_stiffness)
     kp = s.track.pad_stiffness
