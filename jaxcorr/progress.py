@@ -15,14 +15,15 @@ class Progress:
         self.every, self.width = every, width
         self.start = time.perf_counter()
         self._last = -1.0
+        self._shown = -1
 
     def update(self, done, note=""):
         if not self.enabled:
             return
         now = time.perf_counter()
-        if now - self._last < self.every and done < self.total:
+        if (now - self._last < self.every and done < self.total) or done == self._shown:
             return
-        self._last = now
+        self._last, self._shown = now, done
         frac = min(done / self.total, 1.0)
         bar = "#" * int(round(frac * self.width))
         elapsed = now - self.start
