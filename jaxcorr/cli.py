@@ -133,6 +133,10 @@ def build_parser():
     p.add_argument("--iterations", type=int, default=1, help="wear iterations sharing the passages (default 1)")
     p.add_argument("--creep-law", default="carter", choices=("carter", "johnson_vermeulen"))
     p.add_argument("--f-max-hz", type=float, default=5000.0, help="highest resolved frequency (default 5000)")
+    p.add_argument("--wheel-offsets", default="0", help="several wheels on the rail: S0,S1,... in m, each "
+                   "wheel's distance behind the leading one, starting at 0, e.g. 0,2.9 for a bogie "
+                   "(default 0: one wheel); wear is summed in rail coordinates; with --validate the "
+                   "reference is the several-wheelset model jaxcorr.bogie")
     p.add_argument("--validate", action="store_true", help="print the agreement table with the linear model")
     p.add_argument("--freq-hz", default="300:1500:13", help="--validate frequencies LO:HI:N in Hz")
     p.add_argument("--out", help="figure file (.png, .pdf or .svg); required unless --validate")
@@ -323,6 +327,7 @@ def cmd_simulate(args):
         if args.data:
             _check_out(args.data, (".npz",), "--data")
     ripple = _parse_ripple(args.ripple_mm) if args.ripple_mm else None
+    offsets = _parse_offsets(args.wheel_offsets)
     from .timedomain import study
     try:
         roughness = study.read_roughness_csv(args.roughness) if args.roughness else None
@@ -331,12 +336,20 @@ def cmd_simulate(args):
     system = _load(args)
     from .params import ParameterError
     try:
-        (_validate if args.validate else _simulate)(args, system, ripple, roughness, freq)
+        (_validate if args.validate else _simulate)(args, system, ripple, roughness, freq, offsets)
     except ParameterError as err:
         raise UsageError(str(err)) from None
 
 
-def _validate(args, system, ripple, roughness, freq):
+def _parse_offsets(text):
+    from .bogie import check_spacings
+    try:
+        return check_spacings([float(v) for v in text.split(",")])
+    except ValueError as err:
+        raise UsageError(f"--wheel-offsets = '{text}': {err}") from None
+
+
+def _validate(args, system, ripple, roughness, freq, offsets):
     import dataclasses
     from .outputs import write_csv
     from .timedomain import study, validate as va
@@ -347,10 +360,12 @@ def _validate(args, system, ripple, roughness, freq):
     system = dataclasses.replace(system, track=track)
     print(f"[1/2] {len(freq)} passes at {args.speed:g} m/s, ripple 0.1 um ...", flush=True)
     t0 = time.perf_counter()
-    v = va.validation_table(system, args.speed, freq, creep_law=args.creep_law, f_max_hz=args.f_max_hz)
+    v = va.validation_table(system, args.speed, freq, creep_law=args.creep_law, f_max_hz=args.f_max_hz,
+                            wheel_offsets=offsets)
     print(f"time-domain vs linear model (steady law, no lag): |X1_sim|/|X1_lin| - 1 (%), "
           f"arg(X1_sim/X1_lin) (deg); {time.perf_counter() - t0:.1f} s")
-    print("\n".join(study.validation_rows(v)))
+    for label, table in study.wheel_tables(v):
+        print("\n".join(([label] if label else []) + study.validation_rows(table)))
     print("[2/2] departure from linearity ...", flush=True)
     print("\n".join(study.nonlinearity_rows(system, args.speed, 1000.0)))
     if args.data:
@@ -358,13 +373,14 @@ def _validate(args, system, ripple, roughness, freq):
         print(f"wrote {args.data}")
 
 
-def _simulate(args, system, ripple, roughness, _):
+def _simulate(args, system, ripple, roughness, _, offsets):
     from .outputs import save_figure, write_npz
     from .plots import simulation_figure, system_label
     from .timedomain import study
     travel = args.travel_m or 30 * float(getattr(system.track, "spacing", 0.7))
     t0 = time.perf_counter()
     print(f"simulating {travel:.4g} m at {args.speed:g} m/s"
+          + (f", {len(offsets)} wheels at {', '.join(f'{o:g}' for o in offsets)} m" if len(offsets) > 1 else "")
           + (f", wear loop of {args.passes:g} passages in {args.iterations} iteration(s)" if args.passes else "")
           + " ...", flush=True)
 
@@ -373,7 +389,8 @@ def _simulate(args, system, ripple, roughness, _):
               flush=True)
     try:
         plan, out = study.run(system, args.speed, travel, ripple, roughness, args.passes, args.iterations,
-                              progress, creep_law=args.creep_law, f_max_hz=args.f_max_hz)
+                              progress, creep_law=args.creep_law, f_max_hz=args.f_max_hz,
+                              wheel_offsets=offsets)
     except ValueError as err:
         raise UsageError(str(err)) from None
     written = []

@@ -13,6 +13,15 @@ Hertz spring, the largest damping rate, the wheel-rotation rate R |dQ/dOmega| / 
 rate V / l. The rail keeps the modes up to 2 f_max plus the static correction of the rest
 (:func:`.track.residual_compliance`).
 
+Several wheels (``wheel_offsets``, the distances s_j of each wheel behind the leading one, as in
+:mod:`jaxcorr.bogie`): wheel j runs at x(t) - s_j with its own vertical (and sprung-mass) and rotational
+DOFs, static load, torque and Hertz contact; the rail feels the sum of the contact forces through the
+mode shapes at each contact point. Each contact keeps its own residual compliance; the static compliance
+of the left-out modes between two contacts is neglected, which keeps each contact's Newton solve scalar
+(measured on the BR validation track, modes to 10 kHz: 2.6e-3, 1.7e-3 and 5.6e-4 of the contact
+compliance 1/k_H at 0.3, 1.0 and 2.9 m). With one wheel, (0.0,), the one-wheel code path runs unchanged
+(scalar wheel states and records).
+
 The scan runs in chunks, each under ``jax.checkpoint``: reverse-mode gradients through a pass store one
 state per chunk and recompute inside a chunk, so memory grows as sqrt(steps), not steps.
 """
@@ -28,6 +37,7 @@ from jax import lax
 from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
+from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, validate
 from . import contact, track as trk, wheels
 
@@ -45,7 +55,9 @@ class Plan:
     the wheel has a sprung mass; creep_law: one of :data:`.contact.CREEP_LAWS`; kalker_c11: C11 of the
     Johnson–Vermeulen law (None: the frequency-domain C00); relaxation_length: l of the first-order creep
     transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz); n_supports:
-    sleepers of a discrete track (None for a continuous one).
+    sleepers of a discrete track (None for a continuous one); wheel_offsets: s_j (m), the distance of
+    each wheel behind the leading one, (0.0,) for one wheel. ``x_start`` and :meth:`positions` are the
+    leading wheel's; wheel j is at x - s_j.
     """
     speed: float
     dt: float
@@ -61,6 +73,17 @@ class Plan:
     relaxation_length: Any = None
     f_max_hz: float = 5000.0
     n_supports: Any = None
+    wheel_offsets: tuple = (0.0,)
+
+    @property
+    def n_wheels(self):
+        """Number of wheels."""
+        return len(self.wheel_offsets)
+
+    @property
+    def profile_lead(self):
+        """Profile samples before the leading wheel's start: ceil(2 s_max / (V dt)) (0 for one wheel)."""
+        return math.ceil(2 * self.wheel_offsets[-1] / self.step_length - 1e-9)
 
     @property
     def step_length(self):
@@ -71,15 +94,26 @@ class Plan:
         """Wheel positions at the recorded steps, x_start + k V dt, k = 0..n_steps-1 (m)."""
         return self.x_start + self.step_length * np.arange(self.n_steps)
 
+    def wheel_positions(self):
+        """Positions of every wheel at the recorded steps (m): (n_steps,) for one wheel, else
+        (n_steps, n_wheels), x - s_j."""
+        x = self.positions()
+        return x if self.n_wheels == 1 else x[:, None] - np.asarray(self.wheel_offsets)[None, :]
+
     def profile_positions(self):
-        """Where a rail profile is sampled: every half step, 2 n_steps + 1 points (m)."""
-        return self.x_start + 0.5 * self.step_length * np.arange(2 * self.n_steps + 1)
+        """Where a rail profile is sampled (m, rail coordinates): every half step, 2 n_steps + 1 points
+        from the leading wheel's start for one wheel; for several, :attr:`profile_lead` more before it,
+        so that the grid covers the last wheel (each wheel reads it by linear interpolation, exact when
+        s_j is a multiple of V dt / 2)."""
+        first = -self.profile_lead
+        return self.x_start + 0.5 * self.step_length * np.arange(first, 2 * self.n_steps + 1)
 
 
 class State(NamedTuple):
     """Integrator state: rail modal w, wd (N,); Timoshenko psi, psid (N,) or (0,); sleepers z, zd
     (n_pts,) or (0,); wheel zw, zwd; sprung mass zb, zbd ((0,) without suspension); wheel angular speed
-    om (rad/s); lagged creep force q (N)."""
+    om (rad/s); lagged creep force q (N). The wheel states are scalars ((1,) for zb, zbd) for one wheel,
+    (n_wheels,) for several."""
     w: Any
     wd: Any
     psi: Any
@@ -97,7 +131,8 @@ class State(NamedTuple):
 class Record(NamedTuple):
     """Per-step time histories (n_steps,), SI: position x (m), normal_force P (N), tangential_force Q
     (N), creepage eps (-), angular_speed Omega (rad/s), dissipation W = V eps Q (W), wheel_displacement
-    (m, down), rail_displacement at the contact (m, down)."""
+    (m, down), rail_displacement at the contact (m, down). With several wheels every field but x has
+    shape (n_steps, n_wheels); x stays the leading wheel's position."""
     x: Any
     normal_force: Any
     tangential_force: Any
@@ -124,24 +159,29 @@ def check_system(system):
 
 
 def _linear_rate(system, tm, length, x, speed, suspension):
-    """Largest |eigenvalue| bound of the model linearised about the static state (1/s), for the step rule."""
+    """Largest |eigenvalue| bound of the model linearised about the static state (1/s), for the step
+    rule. x: the wheel position(s) (m), a float or a sequence (one per wheel)."""
     mass, stiff, damp = (np.asarray(a) for a in trk.dense_matrices(tm))
     n, d = tm.k.shape[0], mass.shape[0]
     wheel = system.wheel
+    xs = np.atleast_1d(np.asarray(x, dtype=float))
     extra = 2 if suspension else 1
-    big_m = np.concatenate([mass, [float(wheel.mass)], [float(wheel.sprung_mass)] * (extra - 1)])
-    big_k = np.zeros((d + extra, d + extra))
+    size = d + extra * xs.size
+    big_m = np.concatenate([mass] + [[float(wheel.mass)] + [float(wheel.sprung_mass)] * (extra - 1)] * xs.size)
+    big_k = np.zeros((size, size))
     big_c = np.zeros_like(big_k)
     big_k[:d, :d], big_c[:d, :d] = stiff, damp
-    phi = np.zeros(d + extra)
-    phi[:n] = np.asarray(trk.mode_shapes(tm, x))
-    phi[d] = -1.0
-    big_k += float(fd_contact.geometry(system).k_hertz) * np.outer(phi, phi)
-    if suspension:
-        e = np.zeros(d + extra)
-        e[d], e[d + 1] = 1.0, -1.0
-        big_k += float(wheel.suspension_stiffness) * np.outer(e, e)
-        big_c += float(wheel.suspension_damping) * np.outer(e, e)
+    for j, xj in enumerate(xs):
+        dw = d + extra * j
+        phi = np.zeros(size)
+        phi[:n] = np.asarray(trk.mode_shapes(tm, xj))
+        phi[dw] = -1.0
+        big_k += float(fd_contact.geometry(system).k_hertz) * np.outer(phi, phi)
+        if suspension:
+            e = np.zeros(size)
+            e[dw], e[dw + 1] = 1.0, -1.0
+            big_k += float(wheel.suspension_stiffness) * np.outer(e, e)
+            big_c += float(wheel.suspension_damping) * np.outer(e, e)
     s = 1 / np.sqrt(big_m)
     omega_max = math.sqrt(max(np.linalg.eigvalsh(s[:, None] * big_k * s[None, :]).max(), 0.0))
     damp_max = max(np.linalg.eigvalsh(s[:, None] * big_c * s[None, :]).max(), 0.0)
@@ -153,16 +193,24 @@ def _linear_rate(system, tm, length, x, speed, suspension):
 
 
 def make_plan(system, speed, travel, margin=None, f_max_hz=5000.0, settle_time=0.03, creep_law="carter",
-              kalker_c11=None, relaxation_length=None, chunk=None):
-    """Plan a pass of the wheel over ``travel`` metres at ``speed`` V (m/s), checking every input.
+              kalker_c11=None, relaxation_length=None, chunk=None, wheel_offsets=(0.0,)):
+    """Plan a pass of the wheel(s) over ``travel`` metres at ``speed`` V (m/s), checking every input.
 
     margin: rail beyond the travel at each end (m; default max(5 m, 8 sleeper spacings), so that waves
     sent out by the wheel come back attenuated by twice the margin times the track decay rate: 30 dB at
     3 dB/m); the rail length is travel + 2 margin (a whole number of bays for a discrete track, the wheel
     starting at ``track.position`` in its bay). settle_time: the start of the pass excluded from wear and
-    harmonics (s). See the module docstring for the step rule.
+    harmonics (s). wheel_offsets: s_j (m), each wheel's distance behind the leading one (s_0 = 0,
+    increasing); the rail then extends the margin behind the last wheel, which starts at x_start - s_max
+    (on a discrete track, each wheel at position - s_j in its bay, as in :mod:`jaxcorr.bogie`). See the
+    module docstring for the step rule.
     """
     check_system(system)
+    try:
+        wheel_offsets = check_spacings(wheel_offsets)
+    except ValueError as err:
+        raise ParameterError(str(err)) from None
+    s_max = wheel_offsets[-1]
     speed, travel = float(speed), float(travel)
     for name, value in (("speed", speed), ("travel", travel), ("f_max_hz", f_max_hz)):
         if not (math.isfinite(value) and value > 0):
@@ -177,17 +225,17 @@ def make_plan(system, speed, travel, margin=None, f_max_hz=5000.0, settle_time=0
     if not margin > 0:
         raise ParameterError(f"margin = {margin:g} must be > 0 (m)")
     if isinstance(track, DiscreteTrack):
-        first = math.ceil(margin / spacing - 0.5)
+        first = math.ceil((margin + s_max) / spacing - 0.5)
         x_start = (first + 0.5) * spacing + float(track.position)
         n_bays = math.ceil((x_start + travel + margin) / spacing)
         length = n_bays * spacing
         n_supports = n_bays
     else:
-        x_start, length, n_supports = margin, travel + 2 * margin, None
+        x_start, length, n_supports = margin + s_max, travel + 2 * margin + s_max, None
     n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
     tm = trk.modal_track(track, length, n_modes)
     suspension = float(system.wheel.sprung_mass) > 0
-    rate = _linear_rate(system, tm, length, x_start, speed, suspension)
+    rate = _linear_rate(system, tm, length, x_start - np.asarray(wheel_offsets), speed, suspension)
     if relaxation_length is not None:
         rate = max(rate, speed / float(relaxation_length))
     dt = min(1 / (STEPS_PER_PERIOD * f_max_hz), STABILITY / rate)
@@ -201,7 +249,7 @@ def make_plan(system, speed, travel, margin=None, f_max_hz=5000.0, settle_time=0
                 n_modes=n_modes, settle=min(settle_time * speed, travel / 2), suspension=suspension,
                 creep_law=creep_law, kalker_c11=None if kalker_c11 is None else float(kalker_c11),
                 relaxation_length=None if relaxation_length is None else float(relaxation_length),
-                f_max_hz=float(f_max_hz), n_supports=n_supports)
+                f_max_hz=float(f_max_hz), n_supports=n_supports, wheel_offsets=wheel_offsets)
 
 
 def _split(tm, vec):
@@ -213,25 +261,55 @@ def _split(tm, vec):
     return w, psi, z
 
 
+def _start_positions(plan):
+    """Wheel positions at t = 0: x_start (one wheel) or x_start - s_j (n_wheels,)."""
+    if plan.n_wheels == 1:
+        return plan.x_start
+    return jnp.asarray(plan.x_start - np.asarray(plan.wheel_offsets))
+
+
 def initial_state(system, plan, profile):
-    """Static equilibrium under P0 at x_start, wheel rolling at the mean creepage eps0."""
+    """Static equilibrium under P0 at each wheel's start, the wheels rolling at the mean creepage eps0.
+    profile: as for :func:`simulate` (at ``plan.profile_positions()``)."""
+    return _initial_state(system, plan, _wheel_profiles(plan, profile)[0])
+
+
+def _initial_state(system, plan, r0):
+    """:func:`initial_state` from the profile height(s) r0 (m) under the wheel(s) at t = 0."""
     tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     p0 = system.contact.normal_load
-    w, psi, z = _split(tm, trk.static_deflection(tm, p0, plan.x_start))
-    phi = trk.mode_shapes(tm, plan.x_start)
-    g = trk.residual_compliance(system.track, tm, plan.length, plan.x_start, phi)
+    x0 = _start_positions(plan)
+    w, psi, z = _split(tm, trk.static_deflection(tm, p0, x0))
+    phi = trk.mode_shapes(tm, x0)
+    g = trk.residual_compliance(system.track, tm, plan.length, x0, phi)
     _, delta0 = contact.hertz_constant(system)
-    zw = phi @ w + g * p0 + delta0 - profile[0]
-    zb = (zw + p0 / system.wheel.suspension_stiffness)[None] if plan.suspension else jnp.zeros(0)
-    om = fd_contact.steady_angular_speed(system, plan.speed)
+    zw = phi @ w + g * p0 + delta0 - r0
+    if plan.suspension:
+        zb = zw + p0 / system.wheel.suspension_stiffness
+        zb = zb[None] if plan.n_wheels == 1 else zb
+    else:
+        zb = jnp.zeros(0)
+    ones = 1.0 if plan.n_wheels == 1 else jnp.ones(plan.n_wheels)
+    om = fd_contact.steady_angular_speed(system, plan.speed) * ones
     return State(w=w, wd=jnp.zeros_like(w), psi=psi, psid=jnp.zeros_like(psi), z=z, zd=jnp.zeros_like(z),
                  zw=zw, zwd=jnp.zeros_like(zw), zb=zb, zbd=jnp.zeros_like(zb), om=om,
-                 q=wheels.mean_tangential_force(system))
+                 q=wheels.mean_tangential_force(system) * ones)
+
+
+def _wheel_profiles(plan, profile):
+    """(wheel positions, profile heights) at every half step: (2 n_steps + 1,) for one wheel (the
+    profile itself), else (2 n_steps + 1, n_wheels), each wheel's heights interpolated at x - s_j."""
+    profile = jnp.asarray(profile)
+    x = plan.x_start + 0.5 * plan.step_length * np.arange(2 * plan.n_steps + 1)
+    if plan.n_wheels == 1:
+        return profile
+    xw = x[:, None] - np.asarray(plan.wheel_offsets)[None, :]
+    return jnp.interp(jnp.asarray(xw), jnp.asarray(plan.profile_positions()), profile)
 
 
 def _contact(system, plan, tm, c_hertz, state, x, r, phi):
     g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
-    w_modal = jnp.sum(phi * state.w)
+    w_modal = jnp.sum(phi * state.w, axis=-1)
     p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
     eps = 1 - state.om * system.wheel.radius / plan.speed
     q_steady = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11)
@@ -244,7 +322,7 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
     returns (P, Q, eps, rail displacement at the contact) for the record."""
     _, p, q, q_steady, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
     f_w, f_psi, f_z = trk.track_forces(tm, state.w, state.wd, state.psi, state.psid, state.z, state.zd)
-    a_w = (f_w + p * phi) / tm.m_w
+    a_w = (f_w + (p * phi if phi.ndim == 1 else p @ phi)) / tm.m_w
     a_psi = state.psi if f_psi is None else f_psi / tm.m_psi
     a_z = state.z if f_z is None else f_z / tm.ms
     a_zw, a_zb = wheels.vertical_accelerations(system.wheel, plan.suspension, system.contact.normal_load,
@@ -263,10 +341,11 @@ def _axpy(a, x, y):
 def _pass(system, plan, profile, state0=None):
     tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     c_hertz, _ = contact.hertz_constant(system)
-    profile = jnp.asarray(profile)
     dt = plan.dt
-    x = jnp.asarray(plan.profile_positions())
-    inputs = (jnp.stack([x[0:-1:2], x[1::2]], -1), jnp.stack([profile[0:-1:2], profile[1::2]], -1),
+    profile = _wheel_profiles(plan, profile)
+    x = plan.x_start + 0.5 * plan.step_length * np.arange(2 * plan.n_steps + 1)
+    x = jnp.asarray(x if plan.n_wheels == 1 else x[:, None] - np.asarray(plan.wheel_offsets)[None, :])
+    inputs = (jnp.stack([x[0:-1:2], x[1::2]], 1), jnp.stack([profile[0:-1:2], profile[1::2]], 1),
               x[2::2], profile[2::2])
     n_chunks = plan.n_steps // plan.chunk
     inputs = jax.tree_util.tree_map(lambda a: a.reshape((n_chunks, plan.chunk) + a.shape[1:]), inputs)
@@ -276,7 +355,7 @@ def _pass(system, plan, profile, state0=None):
     half = 0.5 * plan.step_length
     c_half, s_half = jnp.cos(tm.k * half), jnp.sin(tm.k * half)
 
-    state0 = initial_state(system, plan, profile) if state0 is None else state0
+    state0 = _initial_state(system, plan, profile[0]) if state0 is None else state0
     # the RK4 stages work on one flat vector (four fused vector operations per step, not one per leaf)
     y0, unravel = ravel_pytree(state0)
 
@@ -300,11 +379,12 @@ def _pass(system, plan, profile, state0=None):
     @jax.checkpoint
     def run_chunk(y, inp):
         x0 = inp[0][0, 0]
-        (y, _, _), rec = lax.scan(step, (y, jnp.sin(tm.k * x0), jnp.cos(tm.k * x0)), inp)
+        kx = x0[..., None] * tm.k
+        (y, _, _), rec = lax.scan(step, (y, jnp.sin(kx), jnp.cos(kx)), inp)
         return y, rec
 
     final, recs = lax.scan(run_chunk, y0, inputs)
-    recs = [a.reshape(-1) for a in recs]
+    recs = [a.reshape((plan.n_steps,) + a.shape[2:]) for a in recs]
     return unravel(final), Record(jnp.asarray(plan.positions()), *recs)
 
 
@@ -328,23 +408,24 @@ def mechanical_energy(system, plan, state, profile_height=0.0, x=None):
     """Mechanical energy of track and wheel (J): kinetic + elastic energy of the track, wheel (and
     sprung mass) kinetic energy, the potential -P0 z of the static load, the Hertz energy
     (2/5) C_H delta^2.5 and the residual-compliance energy g P^2 / 2 at the contact (x: wheel position,
-    default x_start). Conserved when every damper is zero and the contact transmits no creep force."""
+    default x_start; with several wheels, summed over them, x their positions, default x_start - s_j).
+    Conserved when every damper is zero and the contact transmits no creep force."""
     tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     mass, stiff, _ = trk.dense_matrices(tm)
     q = jnp.concatenate([state.w, state.psi, state.z])
     v = jnp.concatenate([state.wd, state.psid, state.zd])
     energy = 0.5 * v @ (mass * v) + 0.5 * q @ (stiff @ q)
     wheel, p0 = system.wheel, system.contact.normal_load
-    energy = energy + 0.5 * wheel.mass * state.zwd ** 2
+    energy = energy + 0.5 * wheel.mass * jnp.sum(state.zwd ** 2)
     if plan.suspension:
         energy = (energy + 0.5 * wheel.sprung_mass * jnp.sum(state.zbd ** 2) - p0 * jnp.sum(state.zb)
                   + 0.5 * wheel.suspension_stiffness * jnp.sum((state.zb - state.zw) ** 2))
     else:
-        energy = energy - p0 * state.zw
-    x = plan.x_start if x is None else x
+        energy = energy - p0 * jnp.sum(state.zw)
+    x = _start_positions(plan) if x is None else x
     c_hertz, _ = contact.hertz_constant(system)
     phi = trk.mode_shapes(tm, x)
     g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
     p = contact.normal_force(c_hertz, state.zw - phi @ state.w + profile_height, g)
     delta = (p / c_hertz) ** (2 / 3)
-    return energy + 0.4 * c_hertz * delta ** 2.5 + 0.5 * g * p ** 2
+    return energy + jnp.sum(0.4 * c_hertz * delta ** 2.5 + 0.5 * g * p ** 2)

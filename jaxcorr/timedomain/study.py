@@ -22,8 +22,9 @@ def read_roughness_csv(path):
 
 def build_profile(plan, ripple=None, roughness=None):
     """Rail profile at ``plan.profile_positions()`` (m): the sum of a ripple (wavelength m, amplitude m)
-    Delta cos(2 pi x / lambda) and a measured roughness (x from the wheel's start, height), linearly
-    interpolated; ValueError if the roughness does not cover the pass."""
+    Delta cos(2 pi x / lambda) and a measured roughness (x from the leading wheel's start, height; it
+    must begin s_max before it for several wheels), linearly interpolated; ValueError if the roughness
+    does not cover the pass."""
     x = plan.profile_positions()
     profile = np.zeros_like(x)
     if ripple is not None:
@@ -34,7 +35,7 @@ def build_profile(plan, ripple=None, roughness=None):
         s = x - plan.x_start
         if rx[0] > s[0] + 1e-12 or rx[-1] < s[-1] - 1e-12:
             raise ValueError(f"the roughness covers x = {rx[0]:g}..{rx[-1]:g} m but the pass needs "
-                             f"0..{s[-1]:.4g} m")
+                             f"{s[0]:.4g}..{s[-1]:.4g} m")
         profile += np.interp(s, rx, rh)
     return profile
 
@@ -44,7 +45,10 @@ def run(system, speed, travel, ripple=None, roughness=None, passes=0.0, iteratio
     """One pass (passes = 0) or the wear iteration loop (``iterations`` iterations of passes/iterations
     passages each). Returns a dict of NumPy arrays: the plan's positions and times, the record of the
     last pass, the initial and final profiles, spectra of P, creepage, and of the wear depth (per
-    passage of the last pass, and after all passages as the profile change)."""
+    passage of the last pass, and after all passages as the profile change). plan_options: of
+    :func:`~.integrate.make_plan`, e.g. wheel_offsets; with several wheels the record arrays and the
+    P and creepage spectra have a last axis per wheel, the wear depth spectrum is that of all wheels
+    in rail coordinates (:func:`~.wear.rail_depth`), and x_m is the leading wheel's position."""
     plan = make_plan(system, speed, travel, **plan_options)
     profile = build_profile(plan, ripple, roughness)
     if passes > 0:
@@ -58,9 +62,14 @@ def run(system, speed, travel, ripple=None, roughness=None, passes=0.0, iteratio
            "profile_final_m": final, "wear_depth_per_passage_m": depth}
     for field in record._fields[1:]:
         out[field] = np.asarray(getattr(record, field))
+    rail = plan.n_wheels > 1
+    if rail:
+        out["rail_wear_depth_per_passage_m"] = np.asarray(wear.rail_depth(plan, depth))
+        out["wheel_offsets_m"] = np.asarray(plan.wheel_offsets)
     for name, values, at_profile in (("normal_force", out["normal_force"], False),
                                      ("creepage", out["creepage"], False),
-                                     ("wear_depth", depth, False),
+                                     ("wear_depth", out["rail_wear_depth_per_passage_m"] if rail else depth,
+                                      rail),
                                      ("profile_change", final - profile, True)):
         lam, amp = wear.spectrum(plan, values, at_profile)
         out[f"{name}_spectrum_wavelength_m"], out[f"{name}_spectrum_amplitude"] = lam, amp
@@ -86,13 +95,29 @@ def validation_rows(v):
     return rows
 
 
+def wheel_tables(v):
+    """[(label, one-wheel Validation)]: [("", v)] for one wheel; per wheel j of a several-wheel table
+    ("wheel j, s_j = .. m behind the leading one", its columns)."""
+    if np.ndim(v.sim["p1"]) == 1:
+        return [("", v)]
+    return [(f"wheel {j}, {s:g} m behind the leading one (vs jaxcorr.bogie)",
+             v._replace(**{f: {k: d[k][:, j] for k in d} for f, d in
+                           (("sim", v.sim), ("linear", v.linear), ("magnitude_error", v.magnitude_error),
+                            ("phase_error_deg", v.phase_error_deg))}))
+            for j, s in enumerate(v.plan.wheel_offsets)]
+
+
 def validation_columns(v):
-    """CSV columns of a validation table."""
+    """CSV columns of a validation table (several wheels: each quantity's columns with a suffix _j)."""
     cols = {"frequency_hz": v.frequency_hz, "wavelength_m": v.wavelength}
-    for k in v.sim:
-        cols[f"{k}_sim_re"], cols[f"{k}_sim_im"] = v.sim[k].real, v.sim[k].imag
-        cols[f"{k}_linear_re"], cols[f"{k}_linear_im"] = v.linear[k].real, v.linear[k].imag
-        cols[f"{k}_magnitude_error"], cols[f"{k}_phase_error_deg"] = v.magnitude_error[k], v.phase_error_deg[k]
+    tables = wheel_tables(v)
+    for j, (_, t) in enumerate(tables):
+        end = "" if len(tables) == 1 else f"_{j}"
+        for k in t.sim:
+            cols[f"{k}_sim_re{end}"], cols[f"{k}_sim_im{end}"] = t.sim[k].real, t.sim[k].imag
+            cols[f"{k}_linear_re{end}"], cols[f"{k}_linear_im{end}"] = t.linear[k].real, t.linear[k].imag
+            cols[f"{k}_magnitude_error{end}"] = t.magnitude_error[k]
+            cols[f"{k}_phase_error_deg{end}"] = t.phase_error_deg[k]
     if v.doppler is not None:
         cols["doppler_magnitude_error"], cols["doppler_phase_deg"] = v.doppler
     return cols

@@ -246,10 +246,11 @@ def frf(tm, omega, x):
 
 def static_deflection(tm, force, x):
     """Static track state under a downward force (N) at x (m): the full DOF vector ordered as
-    :func:`dense_matrices`."""
+    :func:`dense_matrices`. x may be an array of positions (several wheels), each loaded by ``force``."""
     _, stiff, _ = dense_matrices(tm)
     n = tm.k.shape[0]
-    rhs = jnp.zeros(stiff.shape[0]).at[:n].set(force * mode_shapes(tm, x))
+    load = force * mode_shapes(tm, x)
+    rhs = jnp.zeros(stiff.shape[0]).at[:n].set(load if load.ndim == 1 else load.sum(axis=0))
     return jnp.linalg.solve(stiff, rhs)
 
 

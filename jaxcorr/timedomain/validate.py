@@ -20,6 +20,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from ..bogie import bogie_response
 from ..coupling import response
 from ..params import ContinuousTrack, Model, ParameterError, Ripple
 from ..receptance import receptance
@@ -75,9 +76,12 @@ def ripple_profiles(plan, wavelengths, amplitude):
 
 
 def validation_table(system, speed, frequencies_hz, amplitude=1e-7, window_time=0.04, margin=10.0,
-                     settle_time=0.1, **plan_options):
+                     settle_time=0.1, wheel_offsets=(0.0,), **plan_options):
     """Simulate one pass per frequency (batched with vmap) with a ripple of ``amplitude`` (m) at
     wavelength V/f, and compare P1, Q1, Omega1, W1 with the steady linear model (:class:`Validation`).
+    wheel_offsets: several wheels s_j behind the leading one (m): the reference is then
+    :func:`jaxcorr.bogie.bogie_response`, and every table entry has shape (n_freq, n_wheels), each
+    wheel's harmonics in the leading wheel's time frame (x = V t), as the bogie model gives them.
     window_time: settled record used for the fit (s); margin (m) and settle_time (s): as in
     :func:`make_plan`, larger by default than for a plain pass, because lightly damped tracks ring for
     long after the start and send waves back from the rail ends; plan_options: passed to make_plan."""
@@ -86,17 +90,22 @@ def validation_table(system, speed, frequencies_hz, amplitude=1e-7, window_time=
         raise ParameterError("frequencies must be > 0 (Hz)")
     speed = float(speed)
     plan = make_plan(system, speed, speed * (settle_time + window_time), margin=margin,
-                     settle_time=settle_time, **plan_options)
+                     settle_time=settle_time, wheel_offsets=wheel_offsets, **plan_options)
     wavelengths = speed / f
     profiles = ripple_profiles(plan, wavelengths, amplitude)
     recs = jax.vmap(lambda prof: simulate(system, plan, prof))(jnp.asarray(profiles))
-    lin = response(steady_linear(system, amplitude), speed, jnp.asarray(wavelengths))
+    if plan.n_wheels == 1:
+        lin = response(steady_linear(system, amplitude), speed, jnp.asarray(wavelengths))
+    else:
+        lin = bogie_response(steady_linear(system, amplitude), speed, jnp.asarray(wavelengths),
+                             plan.wheel_offsets)
     start = plan.x_start + plan.settle
     sim, ref, mag, phase = {}, {}, {}, {}
     for key, field in QUANTITIES:
         y = np.asarray(getattr(recs, field))
-        sim[key] = np.array([harmonic(plan.positions(), y[i], wavelengths[i], start)
-                             for i in range(len(f))])
+        sim[key] = np.array([[harmonic(plan.positions(), col, wavelengths[i], start)
+                              for col in np.atleast_2d(y[i].T)] for i in range(len(f))]
+                            ).reshape(y.shape[:1] + y.shape[2:])
         ref[key] = np.asarray(getattr(lin, key))
         mag[key] = np.abs(sim[key]) / np.abs(ref[key]) - 1
         phase[key] = np.degrees(np.angle(sim[key] / ref[key]))
@@ -131,9 +140,14 @@ def _dynamic_stiffness(track, k, omega):
     return d, ej * k ** 2 + kga - rho_j * w2
 
 
-def moving_receptance(track, omega, speed, k_max=400.0, n=400_001):
+def moving_receptance(track, omega, speed, k_max=400.0, n=400_001, distance=0.0):
     """Receptance seen by a harmonic load exp(i omega t) moving at ``speed`` (m/s) along the infinite
     continuously supported rail, H_V(omega) = (1/2 pi) int N/D(k, omega - k V) dk (m/N, complex).
+
+    distance d (m): the transfer receptance to a point moving with the load d behind it (d < 0: ahead),
+    (1/2 pi) int N/D(k, omega - k V) exp(-i k d) dk; unlike the point receptance it changes to first
+    order in V (waves run to a trailing wheel against the motion, to a leading one with it), which
+    the stationary cross-receptances of :mod:`jaxcorr.bogie` leave out.
 
     At V = 0 it is :func:`jaxcorr.receptance.receptance` (tested). Trapezoid rule on |k| <= k_max (rad/m)
     with n points (the integrand's peaks have a width of the decay rate, > 0.1 rad/m on a damped
@@ -145,7 +159,10 @@ def moving_receptance(track, omega, speed, k_max=400.0, n=400_001):
     out = []
     for w in np.atleast_1d(np.asarray(omega, dtype=float)):
         d, num = _dynamic_stiffness(track, k, w - k * speed)
-        val = np.trapezoid(num / d, k) / (2 * np.pi)
+        val = np.trapezoid(num / d * np.exp(-1j * k * distance), k) / (2 * np.pi)
+        if distance != 0:
+            out.append(val)   # the tail beyond k_max oscillates away, O(1 / (k_max^4 d))
+            continue
         rail = track.rail
         if track.beam == "euler":
             tail = 2 / (3 * rail.youngs_modulus * rail.second_moment * k_max ** 3)
@@ -208,3 +225,27 @@ def smeared(track):
         return track
     fields = {f.name: getattr(track, f.name) for f in dataclasses.fields(ContinuousTrack)}
     return ContinuousTrack(**fields)
+
+
+def moving_bogie_response(system, speed, wavelength, spacings):
+    """:func:`jaxcorr.bogie.bogie_response` (p1, q1, omega1, w1: complex (n_wavelength, n_wheels)) with
+    the receptances between the contacts of the moving loads (:func:`moving_receptance`, continuous
+    track) in place of the stationary ones: the linear reference that keeps the convection of the
+    track's response by V, to separate that physical difference from the numerics. Concrete NumPy."""
+    from ..bogie import check_spacings
+    from ..contact import geometry
+    from ..coupling import transfer
+    from ..receptance import wheel_receptance
+    s = np.asarray(check_spacings(spacings))
+    lam = np.atleast_1d(np.asarray(wavelength, dtype=float))
+    t = transfer(system, jnp.asarray(speed), jnp.asarray(lam))
+    omega = np.asarray(t.omega)
+    h = np.stack([[moving_receptance(system.track, omega, speed, distance=sj - sl) for sl in s]
+                  for sj in s], -1).transpose(1, 2, 0)  # (n_wavelength, j, l)
+    k_hertz = float(geometry(system).k_hertz)
+    h_own = np.asarray(wheel_receptance(system.wheel, omega)) + 1 / k_hertz
+    a = h + np.eye(s.size) * h_own[:, None, None]
+    phase = np.exp(-2j * np.pi * s[None, :] / lam[:, None])
+    p1 = float(system.ripple.amplitude) * np.linalg.solve(a, phase[..., None])[..., 0]
+    return {"p1": p1, "q1": np.asarray(t.q1)[:, None] * p1, "omega1": np.asarray(t.omega1)[:, None] * p1,
+            "w1": np.asarray(t.w1)[:, None] * p1}

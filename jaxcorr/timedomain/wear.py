@@ -9,6 +9,11 @@ excluded, as Johansson & Nielsen exclude the first sleeper bays. The uniform par
 over the settled window) is removed before the profile update: it lowers the rail head uniformly and
 does not excite the wheel; a short cosine taper just before the window keeps the update continuous
 (nothing beyond the end of the record is simulated, so the end needs none).
+
+Several wheels (``plan.wheel_offsets``): each wheel wears the rail at its own position x - s_j, and the
+depths are summed in rail coordinates (:func:`rail_depth`). Only the stretch that every wheel has
+crossed after settling, [x_start + settle, x_end - s_max], is worn (a taper at both ends), so the
+travel must exceed s_max + settle.
 """
 
 from typing import Any, NamedTuple
@@ -35,9 +40,41 @@ def window_weights(plan, x):
     return 0.5 - 0.5 * jnp.cos(jnp.pi * jnp.clip(s / TAPER, 0.0, 1.0))
 
 
+def rail_depth(plan, depth):
+    """Depth worn per passage by all wheels together, in rail coordinates at ``plan.profile_positions()``
+    (m): sum_j depth_j interpolated at x - s_j, zero where wheel j did not run. depth: (n_steps,
+    n_wheels) from :func:`wear_depth`; one wheel: (n_steps,)."""
+    xp = jnp.asarray(plan.profile_positions())
+    depth = jnp.reshape(jnp.asarray(depth), (plan.n_steps, -1))
+    xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1))
+    return sum(jnp.interp(xp, jnp.asarray(xw[:, j]), depth[:, j], left=0.0, right=0.0)
+               for j in range(depth.shape[1]))
+
+
+def common_end(plan):
+    """End of the rail stretch that every wheel crosses (m): x_end - s_max; +inf for one wheel."""
+    if plan.n_wheels == 1:
+        return np.inf
+    end = plan.positions()[-1] - plan.wheel_offsets[-1]
+    if end - 2 * TAPER <= plan.x_start + plan.settle:
+        raise ValueError(f"the travel ({plan.step_length * plan.n_steps:.4g} m) must exceed the wheel "
+                         f"spacing s_max = {plan.wheel_offsets[-1]:g} m plus the settling distance "
+                         f"{plan.settle:.4g} m plus {2 * TAPER:g} m, so that all wheels wear a common stretch")
+    return end
+
+
 def profile_change(plan, depth, passages):
     """Change of the rail profile (m, at ``plan.profile_positions()``) after ``passages`` passages that
-    each wear ``depth`` (at ``plan.positions()``): minus the windowed, mean-free depth times passages."""
+    each wear ``depth`` (at ``plan.positions()``, (n_steps, n_wheels) for several wheels): minus the
+    windowed, mean-free depth times passages (several wheels: of :func:`rail_depth`)."""
+    if plan.n_wheels > 1:
+        xp = plan.profile_positions()
+        end = common_end(plan)
+        wgt = window_weights(plan, xp) * (0.5 + 0.5 * jnp.cos(jnp.pi * jnp.clip(
+            (jnp.asarray(xp) - end + TAPER) / TAPER, 0.0, 1.0)))
+        total = rail_depth(plan, depth)
+        mean = jnp.sum(total * wgt) / jnp.sum(wgt)
+        return -passages * (total - mean) * wgt
     x = plan.positions()
     wgt = window_weights(plan, x)
     mean = jnp.sum(depth * wgt) / jnp.sum(wgt)
@@ -74,14 +111,16 @@ def iterate(system, plan, profile, iterations, passages_per_iteration, progress=
 
 def spectrum(plan, values, at_profile=False):
     """Single-sided amplitude spectrum of a record (or a profile, at_profile=True) over the settled
-    window, rectangular window: returns (wavelengths (m), amplitudes), the DC term dropped."""
+    window, rectangular window: returns (wavelengths (m), amplitudes), the DC term dropped. A record of
+    several wheels (n_steps, n_wheels) gives amplitudes (n_wavelengths, n_wheels); with several wheels
+    a profile's window ends at :func:`common_end`."""
     x = plan.profile_positions() if at_profile else plan.positions()
     y = np.asarray(values)
-    keep = x >= plan.x_start + plan.settle
-    y = y[keep] - y[keep].mean()
+    keep = (x >= plan.x_start + plan.settle) & (x <= (common_end(plan) if at_profile else np.inf))
+    y = y[keep] - y[keep].mean(axis=0)
     dx = x[1] - x[0]
-    amp = 2 * np.abs(np.fft.rfft(y)) / y.size
-    k = np.fft.rfftfreq(y.size, dx)
+    amp = 2 * np.abs(np.fft.rfft(y, axis=0)) / y.shape[0]
+    k = np.fft.rfftfreq(y.shape[0], dx)
     return 1 / k[1:], amp[1:]
 
 

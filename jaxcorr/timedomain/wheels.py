@@ -19,12 +19,13 @@ def mean_tangential_force(system):
 
 def vertical_accelerations(wheel, suspension, static_load, contact_force, zw, zwd, zb, zbd):
     """(d^2 z_w/dt^2, d^2 z_b/dt^2) in m/s^2 of the wheel and the sprung mass (shape (1,), or zb itself,
-    zero-size, without a suspension). static_load: P0 (N); contact_force: P (N, upward on the wheel)."""
+    zero-size, without a suspension). static_load: P0 (N); contact_force: P (N, upward on the wheel).
+    Several wheels: zw, zwd, zb, zbd and the force of shape (n_wheels,), each wheel on its own spring."""
     if not suspension:
         return (static_load - contact_force) / wheel.mass, zb
-    spring = wheel.suspension_stiffness * (zb[0] - zw) + wheel.suspension_damping * (zbd[0] - zwd)
-    return ((spring - contact_force) / wheel.mass,
-            ((static_load - spring) / wheel.sprung_mass)[None])
+    spring = wheel.suspension_stiffness * (zb - zw) + wheel.suspension_damping * (zbd - zwd)
+    return (jnp.reshape((spring - contact_force) / wheel.mass, jnp.shape(zw)),
+            (static_load - spring) / wheel.sprung_mass)
 
 
 def angular_acceleration(system, tangential_force):
