@@ -70,3 +70,25 @@ def test_simulate_validate_prints_the_table(tmp_path, capsys):
     for key in ("p1", "q1", "omega1", "w1"):
         assert np.all(np.abs(d[f"{key}_magnitude_error"]) < 0.03)
         assert np.all(np.abs(d[f"{key}_phase_error_deg"]) < 3.0)
+
+
+def test_simulate_several_wheels(tmp_path, capsys):
+    """--wheel-offsets: a record per wheel, the wear summed along the rail, usage errors before work."""
+    npz = tmp_path / "sim.npz"
+    code, out, err = run(capsys, "simulate", "--travel-m", "1.2", "--ripple-mm", "60:0.001",
+                         "--wheel-offsets", "0,0.4", "--passes", "1e5", "--out", str(tmp_path / "s.png"),
+                         "--data", str(npz))
+    assert code == 0, err
+    assert "2 wheels at 0, 0.4 m" in out and "wear iteration 1/1" in out
+    d = np.load(npz)
+    assert d["normal_force"].shape == (d["x_m"].size, 2) and np.all(d["normal_force"] > 0)
+    np.testing.assert_array_equal(d["wheel_offsets_m"], [0.0, 0.4])
+    assert d["rail_wear_depth_per_passage_m"].shape == d["profile_x_m"].shape
+    assert d["normal_force_spectrum_amplitude"].shape == (d["normal_force_spectrum_wavelength_m"].size, 2)
+    for offsets, needle in (("0.5,1", "must start at 0"), ("0,x", "--wheel-offsets"),
+                            ("0,1.0", "must exceed the wheel spacing")):
+        (tmp_path / "bad").mkdir(exist_ok=True)
+        code, _, err = run(capsys, "simulate", "--travel-m", "1.2", "--wheel-offsets", offsets,
+                           "--out", str(tmp_path / "bad" / "x.png"))
+        assert code == 2 and needle in err and err.count("\n") == 1
+        assert os.listdir(tmp_path / "bad") == []

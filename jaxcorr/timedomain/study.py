@@ -50,6 +50,7 @@ def run(system, speed, travel, ripple=None, roughness=None, passes=0.0, iteratio
     P and creepage spectra have a last axis per wheel, the wear depth spectrum is that of all wheels
     in rail coordinates (:func:`~.wear.rail_depth`), and x_m is the leading wheel's position."""
     plan = make_plan(system, speed, travel, **plan_options)
+    wear.common_end(plan)   # several wheels: the travel must leave a stretch that all of them wear
     profile = build_profile(plan, ripple, roughness)
     if passes > 0:
         it = wear.iterate(system, plan, profile, iterations, passes / iterations, progress=progress)
@@ -85,12 +86,17 @@ def validation_rows(v):
         f"{k.upper() + ' %':>8} {k.upper() + ' deg':>9}" for k in v.sim))
     if v.doppler is not None:
         head += f" {'Doppler %':>9} {'deg':>6}"
+    if v.moving:
+        head += f" {'P1 vs moving-load bogie %':>25} {'deg':>6}"
     rows = [head]
     for i, f in enumerate(v.frequency_hz):
         row = f"{f:7.0f} {v.wavelength[i] * 1e3:11.2f} " + " ".join(
             f"{v.magnitude_error[k][i] * 100:8.3f} {v.phase_error_deg[k][i]:9.3f}" for k in v.sim)
         if v.doppler is not None:
             row += f" {v.doppler[0][i] * 100:9.4f} {v.doppler[1][i]:6.3f}"
+        if v.moving:
+            r = v.moving["p1"][i]
+            row += f" {(abs(r) - 1) * 100:25.3f} {np.degrees(np.angle(r)):6.3f}"
         rows.append(row)
     return rows
 
@@ -103,7 +109,7 @@ def wheel_tables(v):
     return [(f"wheel {j}, {s:g} m behind the leading one (vs jaxcorr.bogie)",
              v._replace(**{f: {k: d[k][:, j] for k in d} for f, d in
                            (("sim", v.sim), ("linear", v.linear), ("magnitude_error", v.magnitude_error),
-                            ("phase_error_deg", v.phase_error_deg))}))
+                            ("phase_error_deg", v.phase_error_deg), ("moving", v.moving or {}))}))
             for j, s in enumerate(v.plan.wheel_offsets)]
 
 
@@ -118,6 +124,9 @@ def validation_columns(v):
             cols[f"{k}_linear_re{end}"], cols[f"{k}_linear_im{end}"] = t.linear[k].real, t.linear[k].imag
             cols[f"{k}_magnitude_error{end}"] = t.magnitude_error[k]
             cols[f"{k}_phase_error_deg{end}"] = t.phase_error_deg[k]
+            if t.moving:
+                cols[f"{k}_moving_magnitude_error{end}"] = np.abs(t.moving[k]) - 1
+                cols[f"{k}_moving_phase_error_deg{end}"] = np.degrees(np.angle(t.moving[k]))
     if v.doppler is not None:
         cols["doppler_magnitude_error"], cols["doppler_phase_deg"] = v.doppler
     return cols

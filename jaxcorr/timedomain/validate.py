@@ -58,7 +58,8 @@ class Validation(NamedTuple):
     """Agreement table: frequency_hz, wavelength (m) (n,); sim and linear: {"p1", "q1", "omega1", "w1"}
     -> complex (n,); magnitude_error = |sim|/|linear| - 1 and phase_error_deg = arg(sim/linear) (deg),
     same keys; doppler: |H_moving/H| - 1 and its phase (deg) on a continuous track, else None;
-    plan: the Plan of the passes."""
+    plan: the Plan of the passes; moving: several wheels on a continuous track, sim / the moving-load
+    bogie reference (:func:`moving_bogie_response`), same keys, complex (n, n_wheels), else None."""
     frequency_hz: Any
     wavelength: Any
     sim: Any
@@ -67,6 +68,7 @@ class Validation(NamedTuple):
     phase_error_deg: Any
     doppler: Any
     plan: Any
+    moving: Any = None
 
 
 def ripple_profiles(plan, wavelengths, amplitude):
@@ -114,8 +116,12 @@ def validation_table(system, speed, frequencies_hz, amplitude=1e-7, window_time=
         h0 = np.asarray(receptance(system.track, 2 * np.pi * f))
         hv = moving_receptance(system.track, 2 * np.pi * f, speed)
         doppler = (np.abs(hv / h0) - 1, np.degrees(np.angle(hv / h0)))
+    moving = None
+    if isinstance(system.track, ContinuousTrack) and plan.n_wheels > 1:
+        mv = moving_bogie_response(steady_linear(system, amplitude), speed, wavelengths, plan.wheel_offsets)
+        moving = {key: sim[key] / mv[key] for key in sim}
     return Validation(frequency_hz=f, wavelength=wavelengths, sim=sim, linear=ref, magnitude_error=mag,
-                      phase_error_deg=phase, doppler=doppler, plan=plan)
+                      phase_error_deg=phase, doppler=doppler, plan=plan, moving=moving)
 
 
 def _dynamic_stiffness(track, k, omega):
