@@ -398,7 +398,9 @@ def _simulate(args, system, ripple, roughness, _, offsets):
         write_npz(args.data, out)
         written.append(args.data)
     label = system_label(system, skip=("lag",))
-    save_figure(simulation_figure(out, f"{args.preset}: V = {args.speed:g} m/s, {label}"), args.out)
+    wheels = (f"; wheels at {', '.join(f'{o:g}' for o in offsets)} m behind the leading one (blue, orange, ...)"
+              if len(offsets) > 1 else "")
+    save_figure(simulation_figure(out, f"{args.preset}: V = {args.speed:g} m/s, {label}{wheels}"), args.out)
     written.append(args.out)
     p = out["normal_force"][out["x_m"] >= out["settle_m"]]
     print(f"{plan.n_steps} steps of {plan.dt * 1e6:.3g} us, {plan.n_modes} rail modes, "

@@ -70,7 +70,8 @@ def _harmonics(s, plan, profile, lam):
 
 def test_far_wheels_are_independent():
     """Two wheels 12 m apart on the validation track (waves decay >= 6 dB/m): each responds to a
-    ripple as the lone wheel does, the trailing one with the ripple's phase exp(-i k s) at its place."""
+    ripple as the lone wheel does, the trailing one with the ripple's phase exp(-i k s) at its place
+    (measured: P1 within 1.2e-4 and 1.6e-4)."""
     s = validation_system()
     lam, far = SPEED / 800.0, 12.0
     lone = ig.make_plan(s, SPEED, 1.5, settle_time=0.02)
@@ -79,8 +80,8 @@ def test_far_wheels_are_independent():
     p_lone, _ = _harmonics(s, lone, ripple(lone.profile_positions()), lam)
     p_pair, rec = _harmonics(s, pair, ripple(pair.profile_positions()), lam)
     np.testing.assert_allclose(np.asarray(rec.normal_force[0]), 50e3, rtol=1e-9)  # static start
-    assert abs(p_pair[0] / p_lone[0] - 1) < 2e-3
-    assert abs(p_pair[1] * np.exp(2j * np.pi * far / lam) / p_lone[0] - 1) < 2e-3
+    assert abs(p_pair[0] / p_lone[0] - 1) < 1e-3
+    assert abs(p_pair[1] * np.exp(2j * np.pi * far / lam) / p_lone[0] - 1) < 1e-3
     assert abs(p_lone[0]) > 10.0   # N, a real response to the 0.1 um ripple
 
 
@@ -99,7 +100,7 @@ def bogie_table(request):
 def test_each_wheel_agrees_with_the_bogie_model(bogie_table):
     """Issue 6 item 6 for a bogie: P1, Q1, Omega1, W1 of each of two wheels 2.9 m (and 1.0 m) apart
     within 3 % and 3 deg of jaxcorr.bogie.bogie_response with the steady law and no lag, at 300, 800
-    and 1500 Hz (measured, largest: 1.4 % / 1.4 deg at 2.9 m; 1.6 % / 1.8 deg at 1.0 m), where the
+    and 1500 Hz (measured, largest: 1.1 % / 1.4 deg at 2.9 m; 1.6 % / 1.8 deg at 1.0 m), where the
     interaction between the wheels changes P1 by 5-12 % (2.9 m) and 16-44 % (1.0 m)."""
     s, offsets, v, _ = bogie_table
     for key in v.sim:
@@ -162,7 +163,8 @@ def test_rail_depth_sums_the_wheels_in_rail_coordinates():
 def test_bogie_wear_along_the_rail_is_the_linear_w1_rail():
     """The wear of two wheels 1 m apart over a 0.1 um ripple at 800 Hz, summed in rail coordinates, has
     the harmonic kappa W1_rail of jaxcorr.bogie (W1_rail = sum_j W1_j exp(i k s_j)) within 3 % / 3 deg,
-    and of its moving-load form within 0.5 % / 0.3 deg."""
+    and of its moving-load form within 0.5 % / 0.3 deg (measured 0.60 % / 0.63 deg and 0.11 % / 0.05 deg;
+    the pair wears 1.85 times one wheel's W1 here)."""
     s = validation_system()
     offsets, lam = (0.0, 1.0), SPEED / 800.0
     plan = ig.make_plan(s, SPEED, SPEED * 0.1 + 1.0 + 1.0, margin=10.0, settle_time=0.1,

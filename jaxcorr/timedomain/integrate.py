@@ -296,15 +296,21 @@ def _initial_state(system, plan, r0):
                  q=wheels.mean_tangential_force(system) * ones)
 
 
-def _wheel_profiles(plan, profile):
-    """(wheel positions, profile heights) at every half step: (2 n_steps + 1,) for one wheel (the
-    profile itself), else (2 n_steps + 1, n_wheels), each wheel's heights interpolated at x - s_j."""
-    profile = jnp.asarray(profile)
+def _half_step_positions(plan):
+    """Wheel positions at every half step (m, NumPy): (2 n_steps + 1,) for one wheel, else
+    (2 n_steps + 1, n_wheels), x - s_j."""
     x = plan.x_start + 0.5 * plan.step_length * np.arange(2 * plan.n_steps + 1)
+    return x if plan.n_wheels == 1 else x[:, None] - np.asarray(plan.wheel_offsets)[None, :]
+
+
+def _wheel_profiles(plan, profile):
+    """Profile heights under the wheel(s) at every half step (m): the profile itself for one wheel,
+    else (2 n_steps + 1, n_wheels), each wheel's heights interpolated at x - s_j."""
+    profile = jnp.asarray(profile)
     if plan.n_wheels == 1:
         return profile
-    xw = x[:, None] - np.asarray(plan.wheel_offsets)[None, :]
-    return jnp.interp(jnp.asarray(xw), jnp.asarray(plan.profile_positions()), profile)
+    return jnp.interp(jnp.asarray(_half_step_positions(plan)), jnp.asarray(plan.profile_positions()),
+                      profile)
 
 
 def _contact(system, plan, tm, c_hertz, state, x, r, phi):
@@ -343,8 +349,7 @@ def _pass(system, plan, profile, state0=None):
     c_hertz, _ = contact.hertz_constant(system)
     dt = plan.dt
     profile = _wheel_profiles(plan, profile)
-    x = plan.x_start + 0.5 * plan.step_length * np.arange(2 * plan.n_steps + 1)
-    x = jnp.asarray(x if plan.n_wheels == 1 else x[:, None] - np.asarray(plan.wheel_offsets)[None, :])
+    x = jnp.asarray(_half_step_positions(plan))
     inputs = (jnp.stack([x[0:-1:2], x[1::2]], 1), jnp.stack([profile[0:-1:2], profile[1::2]], 1),
               x[2::2], profile[2::2])
     n_chunks = plan.n_steps // plan.chunk
