@@ -4,14 +4,13 @@ elasticities d ln|g| / d ln p = (p / g) dg/dp, and central finite differences be
 """
 
 import dataclasses
-import math
 from typing import Any
 
 import jax
 import numpy as np
 
 from .objectives import locate, worst_growth, worst_growth_and_grad, worst_wavelength
-from .params import RANGES, check_value, get, parameter_paths, replace, ParameterError
+from .params import ParameterError, check_value, get, parameter_paths, replace
 
 FD_STEP = 1e-4  # relative step of the finite-difference column (absolute 1e-6 SI for zero values)
 
@@ -140,8 +139,3 @@ def sensitivity(system, conditions, finite_differences=True, progress=None):
                        fd_gradient=fd[order], elasticity=elasticity[order], lambda_gradient=lgrad[order],
                        fd_lambda_gradient=lfd[order], lambda_elasticity=lam_el[order], worst=g,
                        wavelength=lam, skipped=skipped)
-
-
-def units(path):
-    """Unit of a dotted path ('' if unknown)."""
-    return RANGES.get(path, (0, math.inf, False, False, ""))[4]
