@@ -66,14 +66,21 @@ def _rk4_gain(y):
     return abs(1 + 1j * y - y ** 2 / 2 - 1j * y ** 3 / 6 + y ** 4 / 24)
 
 
-@pytest.mark.parametrize("beam", ["euler", "timoshenko"])
-def test_energy_conservation_undamped_contact_free(beam):
+def _discrete(s):
+    """The same system on discrete sleepers (every support field kept), 0.7 m apart."""
+    fields = {f.name: getattr(s.track, f.name) for f in dataclasses.fields(jc.ContinuousTrack)}
+    return dataclasses.replace(s, track=jc.DiscreteTrack(**fields))
+
+
+@pytest.mark.parametrize("beam, discrete", [("euler", False), ("timoshenko", False), ("euler", True)])
+def test_energy_conservation_undamped_contact_free(beam, discrete):
     """No dampers, the wheel 20 cm above the rail (contact-free; it falls under P0 and is exact in RK4),
     the track released from a random deflection of its normal modes below 2 kHz: over 1000 steps the energy
     changes exactly as RK4's amplification predicts, sum_j E_j |R(i omega_j dt)|^(2n) over the normal
     modes (|R|^2 = 1 - (omega dt)^6 / 72 + ..., a numerical damping ratio (omega dt)^5 / 144: 2e-6 at
     1.5 kHz), to 1e-9 of the energy; the loss itself is < 1e-3."""
     s = validation_system(beam, pad_damping=0.0, ballast_damping=0.0)
+    s = _discrete(s) if discrete else s
     from jaxcorr.timedomain import track as trk
     plan = ig.make_plan(s, 30.0, 0.6, margin=3.0, chunk=50)
     profile = jnp.zeros(2 * plan.n_steps + 1)
@@ -98,8 +105,10 @@ def test_energy_conservation_undamped_contact_free(beam):
     assert 0 < (e0 - e1) / e0 < 1e-3
 
 
-def test_jax_scan_equals_numpy_reference_loop():
+@pytest.mark.parametrize("discrete", [False, True])
+def test_jax_scan_equals_numpy_reference_loop(discrete):
     s = validation_system(beam="timoshenko")
+    s = _discrete(s) if discrete else s
     plan = ig.make_plan(s, 30.0, 0.15, margin=3.0)
     x = plan.profile_positions()
     profile = 20e-6 * np.cos(2 * np.pi * x / 0.05) + 5e-6 * np.sin(2 * np.pi * x / 0.021)

@@ -137,3 +137,31 @@ def test_folded_sleeper_coupling_equals_the_full_matrix(n, s):
     w, p = np.random.default_rng(n).normal(size=n), np.random.default_rng(s).normal(size=s)
     np.testing.assert_allclose(np.asarray(trk._fold_modes(jnp.asarray(w), s)) @ block, w @ proj, atol=1e-12)
     np.testing.assert_allclose(np.asarray(trk._unfold_modes(jnp.asarray(block @ p), n)), proj @ p, atol=1e-12)
+
+
+@pytest.mark.parametrize("beam", ["euler", "timoshenko"])
+@pytest.mark.parametrize("layers", [1, 2])
+def test_sleeper_mode_forces_equal_per_sleeper_forces(beam, layers):
+    # 40 modes on 10 sleepers: modes fold more than once (n > 2S), including n = 2S (no pad coupling)
+    s = jc.load_preset("grassie_br_concrete")
+    fields = {f.name: getattr(s.track, f.name) for f in dataclasses.fields(jc.ContinuousTrack)}
+    fields.update(beam=beam, layers=layers)
+    tm = trk.modal_track(jc.DiscreteTrack(**fields), 7.0, 40)
+    n, p = 40, trk.n_points(tm)
+    assert p == 10
+    w, wd, z, zd = (_random(k, key) for k, key in ((n, 3), (n, 4), (p, 5), (p, 6)))
+    psi, psid = (_random(n, 7), _random(n, 8)) if beam == "timoshenko" else (jnp.zeros(0),) * 2
+    if layers == 1:
+        z = zd = jnp.zeros(0)
+    zeta, zetad = trk.to_sleeper_modes(tm, z), trk.to_sleeper_modes(tm, zd)
+    np.testing.assert_allclose(trk.from_sleeper_modes(tm, zeta), z, atol=1e-13)
+    ref = trk.track_forces(tm, w, wd, psi, psid, z, zd)
+    got = trk.track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad)
+    scale = float(jnp.abs(ref[0]).max())
+    np.testing.assert_allclose(got[0], ref[0], rtol=1e-12, atol=1e-12 * scale)
+    if beam == "timoshenko":
+        np.testing.assert_allclose(got[1], ref[1], rtol=1e-12)
+    if layers == 2:
+        # the sleeper accelerations agree: z'' = zeta'' B
+        np.testing.assert_allclose(trk.from_sleeper_modes(tm, got[2]), ref[2], rtol=1e-10,
+                                   atol=1e-12 * float(jnp.abs(ref[2]).max()))

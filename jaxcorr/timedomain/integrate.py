@@ -324,10 +324,12 @@ def _contact(system, plan, tm, c_hertz, state, x, r, phi):
 
 
 def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
-    """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x); also
+    """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x), with the
+    sleepers of a discrete track in sleeper-mode coordinates (:func:`.track.to_sleeper_modes`); also
     returns (P, Q, eps, rail displacement at the contact) for the record."""
     _, p, q, q_steady, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
-    f_w, f_psi, f_z = trk.track_forces(tm, state.w, state.wd, state.psi, state.psid, state.z, state.zd)
+    f_w, f_psi, f_z = trk.track_forces_in_sleeper_modes(tm, state.w, state.wd, state.psi, state.psid,
+                                                        state.z, state.zd)
     a_w = (f_w + (p * phi if phi.ndim == 1 else p @ phi)) / tm.m_w
     a_psi = state.psi if f_psi is None else f_psi / tm.m_psi
     a_z = state.z if f_z is None else f_z / tm.ms
@@ -361,6 +363,9 @@ def _pass(system, plan, profile, state0=None):
     c_half, s_half = jnp.cos(tm.k * half), jnp.sin(tm.k * half)
 
     state0 = _initial_state(system, plan, profile[0]) if state0 is None else state0
+    # inside the pass a discrete track's sleepers move in sleeper-mode coordinates, in which the pads
+    # are diagonal (trk.track_forces_in_sleeper_modes); the State outside stays per sleeper
+    state0 = _sleepers(state0, lambda z: trk.to_sleeper_modes(tm, z))
     # the RK4 stages work on one flat vector (four fused vector operations per step, not one per leaf)
     y0, unravel = ravel_pytree(state0)
 
@@ -390,7 +395,12 @@ def _pass(system, plan, profile, state0=None):
 
     final, recs = lax.scan(run_chunk, y0, inputs)
     recs = [a.reshape((plan.n_steps,) + a.shape[2:]) for a in recs]
-    return unravel(final), Record(jnp.asarray(plan.positions()), *recs)
+    final = _sleepers(unravel(final), lambda zeta: trk.from_sleeper_modes(tm, zeta))
+    return final, Record(jnp.asarray(plan.positions()), *recs)
+
+
+def _sleepers(state, transform):
+    return state._replace(z=transform(state.z), zd=transform(state.zd))
 
 
 def _simulate(system, plan, profile):

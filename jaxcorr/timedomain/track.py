@@ -8,7 +8,11 @@ k_n = n pi / L. The supports are those of :mod:`jaxcorr.receptance` with the sam
   the rail. A uniform foundation is diagonal in the sine modes, so each mode n has its own pad (and, with
   two layers, its own modal sleeper layer of mass m_s L / (2 s) on the ballast).
 * :class:`~jaxcorr.params.DiscreteTrack`: one pad, sleeper mass and ballast per sleeper, at
-  x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j).
+  x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j). Phi is an S x S sine
+  block B after folding the modes onto S rows (n -> 2S - n and n -> n + 2S repeat the sleeper pattern,
+  :func:`_sine_block`), and B has orthogonal rows, so in the sleeper modes zeta (z = zeta B) each pad
+  force is diagonal: the integrator works in those coordinates (:func:`track_forces_in_sleeper_modes`),
+  with no matrix product per step.
 
 Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping of
 ratio eta/2 in every mode of the free rail, C = eta M^1/2 (M^-1/2 K M^-1/2)^1/2 M^1/2 per mode block
@@ -17,6 +21,7 @@ it at each mode's resonance. Pad and ballast loss factors are refused by :func:`
 Mass-normalisation is not used: the modal mass of a sine mode is m L / 2.
 """
 
+import functools
 from typing import Any, NamedTuple
 
 import jax.numpy as jnp
@@ -139,34 +144,45 @@ def _sine_block(n_sup):
     """The S x S block sin(r pi (j + 1/2) / S), r = 1..S, j = 0..S-1. With sleepers at the bay centres
     of a rail of S bays, sin(n pi (j + 1/2) / S) repeats in n: n -> 2S - n keeps it, n -> n + 2S flips
     its sign, n = 2S m gives zero; so the N x S coupling is this block after folding the N modes onto S
-    rows (:func:`_fold_modes`), and the pad forces cost two S x S products instead of two N x S ones."""
+    rows (:func:`_fold_modes`); in sleeper-mode coordinates (:func:`to_sleeper_modes`) it drops out of
+    the pad forces altogether."""
     j = np.arange(n_sup)
     return jnp.asarray(np.sin(np.arange(1, n_sup + 1)[:, None] * np.pi * (j[None, :] + 0.5) / n_sup))
 
 
+@functools.lru_cache(maxsize=64)
+def _fold_tables(n_modes, n_sup):
+    """Where each mode n = 1..N lands in the sine block: row r_n - 1 (0-based) and sign s_n, with
+    m = n mod 2S, r_n = m (m <= S) or 2S - m, s_n = (-1)^floor(n / 2S), and s_n = 0 when m = 0; and the
+    transpose as a (T, S) table of mode indices and signs (T: the most modes on one row; unused slots
+    have sign 0). NumPy arrays: constants of the traced code."""
+    n = np.arange(1, n_modes + 1)
+    m = n % (2 * n_sup)
+    row = np.where(m <= n_sup, m, 2 * n_sup - m) - 1
+    sign = np.where(m == 0, 0.0, np.where((n // (2 * n_sup)) % 2 == 0, 1.0, -1.0))
+    row = np.where(m == 0, 0, row)
+    coupled = np.flatnonzero(sign)
+    depth = max(int(np.bincount(row[coupled], minlength=n_sup).max()), 1)
+    index, table_sign = np.zeros((depth, n_sup), int), np.zeros((depth, n_sup))
+    used = np.zeros(n_sup, int)
+    for i in coupled:
+        index[used[row[i]], row[i]], table_sign[used[row[i]], row[i]] = i, sign[i]
+        used[row[i]] += 1
+    return row, sign, index, table_sign
+
+
 def _fold_modes(values, n_sup):
     """values (..., N) of modes n = 1..N -> (..., S), so that values @ proj = fold(values) @ block
-    (:func:`_sine_block`): static reshapes and sums, no scatter."""
-    n = values.shape[-1]
-    period = 2 * n_sup
-    m = -(-(n + 1) // period)
-    padded = jnp.concatenate([jnp.zeros(values.shape[:-1] + (1,), values.dtype), values,
-                              jnp.zeros(values.shape[:-1] + (m * period - n - 1,), values.dtype)], -1)
-    signs = np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
-    v = jnp.sum(padded.reshape(values.shape[:-1] + (m, period)) * signs[:, None], axis=-2)
-    mirror = jnp.concatenate([v[..., period - 1:n_sup:-1], jnp.zeros(values.shape[:-1] + (1,), v.dtype)], -1)
-    return v[..., 1:n_sup + 1] + mirror
+    (:func:`_sine_block`): one gather and a sum over at most ceil(N / S) + 1 modes per row, which
+    XLA fuses (a scatter or a dense N x S product costs several times more per RK4 stage)."""
+    _, _, index, sign = _fold_tables(values.shape[-1], n_sup)
+    return jnp.sum(values[..., index] * sign, axis=-2)
 
 
 def _unfold_modes(block_values, n_modes):
-    """The transpose of :func:`_fold_modes`: proj @ pad = unfold(block @ pad)."""
-    n_sup = block_values.shape[-1]
-    period = 2 * n_sup
-    m = -(-(n_modes + 1) // period)
-    one_period = jnp.concatenate([jnp.zeros(1, block_values.dtype), block_values,
-                                  block_values[n_sup - 2::-1]])
-    signs = np.where(np.arange(m) % 2 == 0, 1.0, -1.0)
-    return (signs[:, None] * one_period[None, :]).reshape(-1)[1:n_modes + 1]
+    """The transpose of :func:`_fold_modes`: proj @ pad = unfold(block @ pad), a signed gather."""
+    row, sign, _, _ = _fold_tables(n_modes, block_values.shape[-1])
+    return block_values[..., row] * sign
 
 
 def n_points(tm):
@@ -197,6 +213,50 @@ def track_forces(tm, w, wd, psi, psid, z, zd):
     else:
         f_w = f_w - _unfold_modes(tm.fold @ pad, tm.k.shape[0])
     f_z = None if tm.ms is None else pad - tm.kb * z - tm.cb * zd
+    return f_w, f_psi, f_z
+
+
+def sleeper_mode_norms(tm):
+    """n_r = sum_j B_rj^2 of the sine block B (:func:`_sine_block`): S/2 for r < S, S for r = S
+    (the rows of B are orthogonal, B B^T = diag(n_r)). Shape (S,)."""
+    n_sup = tm.fold.shape[0]
+    return jnp.full(n_sup, 0.5 * n_sup).at[-1].set(float(n_sup))
+
+
+def to_sleeper_modes(tm, z):
+    """Sleeper displacements z_j (..., S) of a discrete track -> sleeper-mode amplitudes zeta_r with
+    z = zeta B (:func:`_sine_block`): zeta = z B^T / n_r. The identity for a continuous track."""
+    return z if tm.fold is None or z.shape[-1] == 0 else (z @ tm.fold.T) / sleeper_mode_norms(tm)
+
+
+def from_sleeper_modes(tm, zeta):
+    """The inverse of :func:`to_sleeper_modes`: z = zeta B."""
+    return zeta if tm.fold is None or zeta.shape[-1] == 0 else zeta @ tm.fold
+
+
+def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
+    """:func:`track_forces` with a discrete track's sleepers in sleeper-mode coordinates (zeta, zetad:
+    :func:`to_sleeper_modes`; f_Z is returned per sleeper mode, to be divided by the sleeper mass).
+
+    With uniform sleepers at the bay centres, z = zeta B and rail displacement at the sleepers
+    u = fold(W) B, so the pad forces are pi B with pi = k_p (fold(W) - zeta) + c_p (fold(Wd) - zetad),
+    the rail feels -unfold(B B^T pi) = -unfold(n_r pi), and each sleeper mode obeys
+    m_s zeta_r'' = pi_r - k_b zeta_r - c_b zeta_r': the same model with every S x S product gone
+    (tested against :func:`track_forces`). A continuous track is already in this form.
+    """
+    if tm.proj is None:
+        return track_forces(tm, w, wd, psi, psid, zeta, zetad)
+    f_w = -tm.kww * w - tm.cww * wd
+    f_psi = None
+    if tm.m_psi is not None:
+        f_w = f_w - tm.kwp * psi - tm.cwp * psid
+        f_psi = -tm.kwp * w - tm.kpp * psi - tm.cwp * wd - tm.cpp * psid
+    u, ud = _fold_modes(jnp.stack([w, wd]), tm.fold.shape[0])
+    if tm.ms is not None:
+        u, ud = u - zeta, ud - zetad
+    pad = tm.kp * u + tm.cp * ud
+    f_w = f_w - _unfold_modes(sleeper_mode_norms(tm) * pad, tm.k.shape[0])
+    f_z = None if tm.ms is None else pad - tm.kb * zeta - tm.cb * zetad
     return f_w, f_psi, f_z
 
 
