@@ -190,17 +190,23 @@ def n_points(tm):
     return tm.k.shape[0] if tm.proj is None else tm.proj.shape[1]
 
 
+def _rail_forces(tm, w, wd, psi, psid):
+    """The free rail's modal forces (f_W, f_Psi or None), N: stiffness and modal damping."""
+    f_w = -tm.kww * w - tm.cww * wd
+    f_psi = None
+    if tm.m_psi is not None:
+        f_w = f_w - tm.kwp * psi - tm.cwp * psid
+        f_psi = -tm.kwp * w - tm.kpp * psi - tm.cwp * wd - tm.cpp * psid
+    return f_w, f_psi
+
+
 def track_forces(tm, w, wd, psi, psid, z, zd):
     """Generalised elastic and damping forces of the track: (f_W (N,), f_Psi, f_Z) in N.
 
     w, wd: rail modal displacements and velocities; psi, psid: rotations (Timoshenko, else None);
     z, zd: sleeper displacements and velocities (two layers, else None).
     """
-    f_w = -tm.kww * w - tm.cww * wd
-    f_psi = None
-    if tm.m_psi is not None:
-        f_w = f_w - tm.kwp * psi - tm.cwp * psid
-        f_psi = -tm.kwp * w - tm.kpp * psi - tm.cwp * wd - tm.cpp * psid
+    f_w, f_psi = _rail_forces(tm, w, wd, psi, psid)
     if tm.proj is None:
         u, ud = w, wd
     else:
@@ -246,11 +252,7 @@ def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
     """
     if tm.proj is None:
         return track_forces(tm, w, wd, psi, psid, zeta, zetad)
-    f_w = -tm.kww * w - tm.cww * wd
-    f_psi = None
-    if tm.m_psi is not None:
-        f_w = f_w - tm.kwp * psi - tm.cwp * psid
-        f_psi = -tm.kwp * w - tm.kpp * psi - tm.cwp * wd - tm.cpp * psid
+    f_w, f_psi = _rail_forces(tm, w, wd, psi, psid)
     u, ud = _fold_modes(jnp.stack([w, wd]), tm.fold.shape[0])
     if tm.ms is not None:
         u, ud = u - zeta, ud - zetad
