@@ -10,7 +10,10 @@ tau = 0.5) with a 50 mm, 10 um ripple:
     the same RK4 on the dense matrices, one Python iteration per step), median of 3 on the same pass;
   * their agreement (max difference of the contact force, relative to P0);
   * the reverse-mode gradient of the pass's mean-square wear with respect to the pad stiffness and the
-    wheel inertia, as a multiple of one forward pass.
+    wheel inertia, as a multiple of one forward pass;
+  * with --ablation: the pass with each ingredient of the discrete-track step swapped out (per-sleeper
+    coordinates; the fold as a scatter; the fold as dense products), the gradient with a custom_vjp
+    fold, and XLA's flop count of one derivative evaluation (the flop floor of RESULTS.md).
 """
 
 import argparse
@@ -25,13 +28,16 @@ import jax
 jax.config.update("jax_enable_x64", True)
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
+from jax.flatten_util import ravel_pytree  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import jaxcorr as jc  # noqa: E402
+from jaxcorr.timedomain import contact as tc  # noqa: E402
 from jaxcorr.timedomain import integrate as ig  # noqa: E402
+from jaxcorr.timedomain import track as trk  # noqa: E402
 from jaxcorr.timedomain import wear  # noqa: E402
 from jaxcorr.timedomain.validate import smeared  # noqa: E402
 from timedomain_reference import simulate_numpy  # noqa: E402
@@ -42,6 +48,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--json")
+    ap.add_argument("--ablation", action="store_true",
+                    help="also time the pass with each ingredient of the discrete-track step swapped out")
     a = ap.parse_args()
     bays, reps = (3, 2) if a.quick else (30, 5)
     system = jc.load_preset("grassie_br_concrete")
@@ -96,10 +104,92 @@ def main():
     res["grad_over_forward"] = res["grad_s"] / res["jax_s"]
     print(f"gradient (2 parameters, reverse mode): {res['grad_s']:.3f} s = {res['grad_over_forward']:.2f} "
           f"forward passes", flush=True)
+    if a.ablation:
+        res["ablation"] = ablation(system, plan, profile, reps, objective)
     if a.json:
         with open(a.json, "w", encoding="utf-8") as fh:
             json.dump(res, fh, indent=1)
     return res
+
+
+def _fold_matrix(n_modes, n_sup):
+    """The N x S matrix F of +-1 and 0 with proj = F block (trk._fold_tables)."""
+    row, sign, _, _ = trk._fold_tables(n_modes, n_sup)
+    f = np.zeros((n_modes, n_sup))
+    f[np.arange(n_modes), row] = sign
+    return jnp.asarray(f), jnp.asarray(row), jnp.asarray(sign)
+
+
+def _linear_pair(fold, unfold):
+    """fold/unfold as custom_vjp functions transposing into each other (both gathers; no forward mode)."""
+    def make(n_sup, n_modes):
+        @jax.custom_vjp
+        def f(v):
+            return fold(v, n_sup)
+
+        @jax.custom_vjp
+        def u(b):
+            return unfold(b, n_modes)
+        f.defvjp(lambda v: (f(v), None), lambda _, c: (u(c),))
+        u.defvjp(lambda b: (u(b), None), lambda _, c: (f(c),))
+        return f, u
+    return (lambda v, n_sup: make(n_sup, v.shape[-1])[0](v),
+            lambda b, n_modes: make(b.shape[-1], n_modes)[1](b))
+
+
+def ablation(system, plan, profile, reps, objective):
+    """Seconds per pass with one ingredient of the discrete-track step swapped out (trk's module functions
+    patched, the pass re-jitted; max |dP| against the production pass), the gradient with fold/unfold
+    transposing into each other by custom_vjp, and XLA's flop count of one derivative evaluation."""
+    names = ("_fold_modes", "_unfold_modes", "track_forces_in_sleeper_modes", "to_sleeper_modes",
+             "from_sleeper_modes")
+    saved = {n: getattr(trk, n) for n in names}
+    ref = np.asarray(ig.simulate(system, plan, profile).normal_force)
+    f_mat, row, sign = _fold_matrix(plan.n_modes, plan.n_supports)
+    variants = {
+        "per-sleeper coordinates (two S x S products per stage)": dict(
+            track_forces_in_sleeper_modes=trk.track_forces, to_sleeper_modes=lambda tm, z: z,
+            from_sleeper_modes=lambda tm, z: z),
+        "fold as a segment sum (scatter)": dict(
+            _fold_modes=lambda v, s: jax.ops.segment_sum((v * sign).T, row, num_segments=s).T),
+        "fold and unfold as dense +-1 products": dict(
+            _fold_modes=lambda v, s: v @ f_mat, _unfold_modes=lambda b, n: f_mat @ b),
+    }
+    out = {}
+    try:
+        for label, patch in variants.items():
+            for n, fun in patch.items():
+                setattr(trk, n, fun)
+            run = jax.jit(lambda s, p, r: ig._simulate(s, p, r), static_argnums=1)
+            diff = float(np.max(np.abs(np.asarray(run(system, plan, profile).normal_force) - ref)) / 50e3)
+            out[label] = median_time(lambda: run(system, plan, profile).normal_force.block_until_ready(), reps)
+            print(f"ablation, {label}: {out[label]:.3f} s per pass (max |dP|/P0 = {diff:.1e})", flush=True)
+            for n in names:
+                setattr(trk, n, saved[n])
+        trk._fold_modes, trk._unfold_modes = _linear_pair(saved["_fold_modes"], saved["_unfold_modes"])
+        grad = jax.jit(jax.grad(lambda p, i: objective(p, i), argnums=(0, 1)))
+        out["gradient, custom_vjp fold"] = median_time(lambda: jax.block_until_ready(grad(280e6, 27.77)), 3)
+        print(f"ablation, gradient with custom_vjp fold/unfold: {out['gradient, custom_vjp fold']:.3f} s",
+              flush=True)
+    finally:
+        for n in names:
+            setattr(trk, n, saved[n])
+
+    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
+    c_hertz, _ = tc.hertz_constant(system)
+    state = ig.initial_state(system, plan, profile)
+    y, unravel = ravel_pytree(state._replace(z=trk.to_sleeper_modes(tm, state.z),
+                                             zd=trk.to_sleeper_modes(tm, state.zd)))
+    x = plan.x_start
+    phi = trk.mode_shapes(tm, x)
+    deriv = jax.jit(lambda yy: ravel_pytree(ig._derivative(system, plan, tm, c_hertz, unravel(yy), x, 0.0,
+                                                           phi)[0])[0])
+    cost = deriv.lower(y).compile().cost_analysis()
+    cost = cost[0] if isinstance(cost, list) else cost
+    out["derivative_flops"], out["state_length"] = float(cost["flops"]), int(y.size)
+    print(f"one derivative evaluation: {out['derivative_flops']:.3g} flops (XLA cost analysis), state of "
+          f"{y.size}", flush=True)
+    return out
 
 
 if __name__ == "__main__":
