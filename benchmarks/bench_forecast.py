@@ -1,5 +1,5 @@
 """Benchmark: a 10-year roughness forecast of a 3-class traffic mix over 25 one-third-octave bands
-(issue 5 target: < 5 s on this CPU after compilation).
+(target: < 5 s on this CPU after compilation).
 
 Run from the repository root:  python benchmarks/bench_forecast.py   (add --quick for a smoke run)
 

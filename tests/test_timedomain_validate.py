@@ -44,8 +44,8 @@ def test_doppler_effect_is_small_and_quadratic_in_speed():
 
 
 def test_harmonics_agree_with_the_linear_model():
-    """Issue 6 item 6 at three frequencies (small sizes): P1, Q1, Omega1, W1 within 1 % and 0.5 deg of
-    coupling.response with the steady law and no lag (the issue asks 3 % / 3 deg; measured <= 0.32 %,
+    """The linear check at three frequencies (small sizes): P1, Q1, Omega1, W1 within 1 % and 0.5 deg of
+    coupling.response with the steady law and no lag (the target is 3 % / 3 deg; measured <= 0.32 %,
     0.11 deg; the full 300-1500 Hz table is the slow test below and `jaxcorr simulate --validate`)."""
     v = va.validation_table(validation_system(), 30.0, [300.0, 800.0, 1500.0], margin=5.0, settle_time=0.03)
     for key in v.sim:
@@ -58,7 +58,7 @@ def test_harmonics_agree_with_the_linear_model():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["validation", "grassie_br_concrete", "x2_uic60"])
 def test_full_validation_table_300_to_1500_hz(name):
-    """The issue's claim over 300-1500 Hz: 3 % and 3 deg (measured, largest over P1, Q1, Omega1, W1:
+    """The target over 300-1500 Hz: 3 % and 3 deg (measured, largest over P1, Q1, Omega1, W1:
     0.06 % / 0.09 deg, 0.32 % / 0.24 deg, 0.56 % / 0.73 deg)."""
     if name == "validation":
         system = validation_system()

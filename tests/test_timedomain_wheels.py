@@ -1,4 +1,4 @@
-"""Several wheels in the time-domain simulator (issue 6 item 2): the plan covers every wheel, static
+"""Several wheels in the time-domain simulator: the plan covers every wheel, static
 equilibrium under all loads, far wheels are independent, each wheel's harmonics against the
 several-wheelset frequency-domain model (jaxcorr.bogie) and its moving-load form, wear summed in rail
 coordinates, and the gradient of the bogie's wear."""
@@ -100,7 +100,7 @@ def bogie_table(request):
 
 
 def test_each_wheel_agrees_with_the_bogie_model(bogie_table):
-    """Issue 6 item 6 for a bogie: P1, Q1, Omega1, W1 of each of two wheels 2.9 m (and 1.0 m) apart
+    """For a bogie, the linear check: P1, Q1, Omega1, W1 of each of two wheels 2.9 m (and 1.0 m) apart
     within 3 % and 3 deg of jaxcorr.bogie.bogie_response with the steady law and no lag, at 300, 800
     and 1500 Hz (measured, largest: 1.1 % / 1.4 deg at 2.9 m; 1.6 % / 1.8 deg at 1.0 m), where the
     interaction between the wheels changes P1 by 5-12 % (2.9 m) and 16-44 % (1.0 m)."""
