@@ -186,8 +186,9 @@ def test_gradients_against_central_differences(clearance):
         c = cv.bogie_creepages(b._replace(yaw_stiffness=k_psi, conicity=lam), radius, speed, cant)
         return jnp.sum(weights[0] * c.longitudinal * 1e3 + weights[1] * c.lateral * 1e3 + weights[2] * c.spin)
 
+    f = jax.jit(f)
     x0 = jnp.array([R, V, 0.03, 1.094e6, 0.1])
-    g = np.asarray(jax.grad(f)(x0))
+    g = np.asarray(jax.jit(jax.grad(f))(x0))
     for i in range(5):
         h = 1e-5 * float(x0[i])
         e = jnp.zeros(5).at[i].set(h)
