@@ -84,7 +84,7 @@ def _mode_peaks(system, spacing):
 def test_local_bending_modes_between_x2_wheelsets(x2):
     """Johansson & Nielsen (2007) Sec 5.2.2: local rail bending modes between the two wheelsets of the
     bogie (2.9 m) at about 570, 830, 1100 and 1410 Hz (and 1750, 2200 Hz). The force at the trailing
-    wheel per unit roughness under the leading one peaks at 587, 821, 1106, 1415, 1749, 2097 Hz here."""
+    wheel per unit roughness under the leading one peaks at 589, 825, 1113, 1422, 1756, 2105 Hz here."""
     peaks = _mode_peaks(x2, 2.9)
     for f_seed in (570.0, 830.0, 1100.0, 1410.0, 1750.0):
         assert np.min(np.abs(peaks - f_seed)) / f_seed < 0.035, (f_seed, peaks)
