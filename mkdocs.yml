@@ -68,6 +68,7 @@ nav:
       - contact.md
       - kalker.md
   - Tracks and wheels: tracks.md
+  - Steady curving: curving.md
   - Design studies: design.md
   - Long-term growth: longterm.md
   - Time domain: timedomain.md
@@ -93,6 +94,8 @@ nav:
       - jaxcorr.receptances: api/receptances.md
       - jaxcorr.coupling: api/coupling.md
       - jaxcorr.bogie: api/bogie.md
+      - jaxcorr.curving: api/curving.md
+      - jaxcorr.curving_cases: api/curving_cases.md
       - jaxcorr.growth: api/growth.md
       - jaxcorr.objectives: api/objectives.md
       - jaxcorr.sensitivities: api/sensitivities.md

@@ -6,7 +6,7 @@ Table 2 (masses, primary stiffnesses, 2.5 m bogie wheelbase), Sec 5.2 (flange co
 offset of 9-10 mm, contact angle near zero on the inner wheel, the outer wheel on the rail shoulder),
 Sec 5.3 (840 mm wheels, LMA tread, CN60 rail). X2: A. Johansson and J. C. O. Nielsen (2007), "Rail
 corrugation growth - influence of powered wheelsets with wheel tread irregularities", Wear 262: tangent
-track, UIC60 rail inclined 1:30, S1002 wheel (Sec 4.2), wheel circumference 3.46 m (Sec 5.2.1).
+track, UIC60 rail inclined 1:30, S1002 wheel (Sec 3.2), wheel circumference 3.46 m (Sec 5.2.1).
 
 Every value the papers do not give is marked "assumption (ours)" here and in docs/curving.md, with the
 reason. Shapes and conventions of the results: :class:`jaxcorr.curving.Creepages`.
@@ -69,7 +69,7 @@ def metro_creepages(rigid: bool = False) -> Creepages:
 
 # X2 case (Johansson & Nielsen 2007)
 X2_ROLLING_RADIUS = 3.46 / (2 * math.pi)  # m, Sec 5.2.1: one wheel circumference is 3.46 m
-# assumption (ours): the contact angle of a centred new S1002 wheel on UIC60 inclined 1:30 (Sec 4.2);
+# assumption (ours): the contact angle of a centred new S1002 wheel on UIC60 inclined 1:30 (Sec 3.2);
 # the paper gives no contact angle, we take the rail inclination
 X2_CONTACT_ANGLE = math.atan(1 / 30)
 
