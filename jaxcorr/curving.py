@@ -157,16 +157,24 @@ def check_bogie(bogie: BogieData) -> None:
         _check(f"bogie.{name}", getattr(bogie, name), "rad", -math.pi / 2, math.pi / 2, True, True)
 
 
-def pure_rolling_offset(radius: ArrayLike, rolling_radius: ArrayLike, half_gauge: ArrayLike, conicity: ArrayLike):
+def pure_rolling_offset(
+    radius: ArrayLike, rolling_radius: ArrayLike, half_gauge: ArrayLike, conicity: ArrayLike
+):
     """Lateral offset y0 = r0 l0 / (lambda R) [m] at which a coned wheelset rolls round a curve of radius
     ``radius`` (m, in (0, inf]) without longitudinal creepage; 0 on straight track (R = inf)."""
     _check_radius(radius)
-    for name, value in (("rolling_radius", rolling_radius), ("half_gauge", half_gauge), ("conicity", conicity)):
+    for name, value in (
+        ("rolling_radius", rolling_radius),
+        ("half_gauge", half_gauge),
+        ("conicity", conicity),
+    ):
         _check(name, value, "", 0.0, math.inf, True, True)
     return rolling_radius * half_gauge / (conicity * jnp.asarray(radius))
 
 
-def unbalanced_acceleration(speed: ArrayLike, radius: ArrayLike, cant: ArrayLike = 0.0, cant_base: ArrayLike = 1.5):
+def unbalanced_acceleration(
+    speed: ArrayLike, radius: ArrayLike, cant: ArrayLike = 0.0, cant_base: ArrayLike = 1.5
+):
     """Unbalanced lateral acceleration in the plane of the track, a_nc = (V^2/R) cos(theta) - g sin(theta)
     [m/s^2] with sin(theta) = cant / cant_base (> 0 outward: cant deficiency; < 0: cant excess).
 
@@ -177,7 +185,9 @@ def unbalanced_acceleration(speed: ArrayLike, radius: ArrayLike, cant: ArrayLike
     _check("speed", speed, "m/s", 0.0, math.inf, False, True)
     _check_radius(radius)
     _check("cant_base", cant_base, "m", 0.0, math.inf, True, True)
-    _check("cant", cant, "m", 0.0, float(np.min(cant_base)) if _is_concrete(cant_base) else math.inf, False, True)
+    _check(
+        "cant", cant, "m", 0.0, float(np.min(cant_base)) if _is_concrete(cant_base) else math.inf, False, True
+    )
     s = jnp.asarray(cant) / cant_base
     return jnp.asarray(speed) ** 2 / radius * jnp.sqrt(1.0 - s**2) - GRAVITY * s
 
@@ -203,12 +213,18 @@ def wheelset_creepages(
     (inner -, outer +) [1/m], rolling radius r = r0 ∓ lambda y [m]. Formulas: module docstring.
     """
     _check_radius(radius)
-    for name, value in (("rolling_radius", rolling_radius), ("half_gauge", half_gauge), ("conicity", conicity)):
+    for name, value in (
+        ("rolling_radius", rolling_radius),
+        ("half_gauge", half_gauge),
+        ("conicity", conicity),
+    ):
         _check(name, value, "", 0.0, math.inf, True, True)
     curvature = 1.0 / jnp.asarray(radius)
     y, psi = jnp.asarray(lateral_offset), jnp.asarray(angle_of_attack)
     xi_out = half_gauge * curvature - conicity * y / rolling_radius
-    gamma = jnp.stack(jnp.broadcast_arrays(jnp.asarray(contact_angle_inner), jnp.asarray(contact_angle_outer)), -1)
+    gamma = jnp.stack(
+        jnp.broadcast_arrays(jnp.asarray(contact_angle_inner), jnp.asarray(contact_angle_outer)), -1
+    )
     side = jnp.array([-1.0, 1.0])
     r = rolling_radius + side * (conicity * y)[..., None]
     xi = side * xi_out[..., None]
@@ -222,7 +238,9 @@ def _law_weights(stiffness, reference):
     k = jnp.asarray(stiffness, dtype=jnp.result_type(stiffness, float))
     rigid = jnp.isinf(k)
     k_safe = jnp.where(rigid, 0.0, k)
-    return jnp.where(rigid, 1.0, k_safe / (k_safe + reference)), jnp.where(rigid, 0.0, 1.0 / (k_safe + reference))
+    return jnp.where(rigid, 1.0, k_safe / (k_safe + reference)), jnp.where(
+        rigid, 0.0, 1.0 / (k_safe + reference)
+    )
 
 
 def _solve_balance(bogie: BogieData, curvature, a_nc, flange_side):
@@ -281,14 +299,18 @@ def _solve_balance(bogie: BogieData, curvature, a_nc, flange_side):
     vec = jnp.stack([jnp.asarray(v, dtype) for v in rhs])
     # scale the columns (m, rad, N, N m) so that the solve is well conditioned whatever the units
     scale = jnp.stack(
-        [jnp.asarray(s, dtype) for s in (1e-2, 1e-3, 1e-2, 1e-2, 1e-3, 1e-3, f22 * 1e-3, f22 * 1e-3, f22 * 1e-3)]
+        [
+            jnp.asarray(s, dtype)
+            for s in (1e-2, 1e-3, 1e-2, 1e-2, 1e-3, 1e-3, f22 * 1e-3, f22 * 1e-3, f22 * 1e-3)
+        ]
         + [jnp.asarray(l0 * f11 * 1e-3, dtype)] * 2
     )
     return jnp.linalg.solve(mat * scale, vec) * scale
 
 
-def bogie_curving(bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: ArrayLike = 0.0,
-                  cant_base: ArrayLike = 1.5) -> CurvingState:
+def bogie_curving(
+    bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: ArrayLike = 0.0, cant_base: ArrayLike = 1.5
+) -> CurvingState:
     """Steady curving position of a two-axle bogie (linear theory; equations: module docstring).
 
     bogie: :class:`BogieData` (scalars). radius: R [m], in (0, inf]. speed: V [m/s], >= 0. cant: h
@@ -301,7 +323,9 @@ def bogie_curving(bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: A
     a_nc = unbalanced_acceleration(speed, radius, cant, cant_base)
     curvature = 1.0 / jnp.asarray(radius, dtype=jnp.result_type(radius, float))
     free = _solve_balance(bogie, curvature, a_nc, 0.0)
-    side = jnp.where(free[2] > bogie.flange_clearance, 1.0, jnp.where(free[2] < -bogie.flange_clearance, -1.0, 0.0))
+    side = jnp.where(
+        free[2] > bogie.flange_clearance, 1.0, jnp.where(free[2] < -bogie.flange_clearance, -1.0, 0.0)
+    )
     side = jax.lax.stop_gradient(side)
     held = _solve_balance(bogie, curvature, a_nc, side)
     u = jnp.where(side == 0.0, free, held)
@@ -315,8 +339,9 @@ def bogie_curving(bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: A
     )
 
 
-def bogie_creepages(bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: ArrayLike = 0.0,
-                    cant_base: ArrayLike = 1.5) -> Creepages:
+def bogie_creepages(
+    bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: ArrayLike = 0.0, cant_base: ArrayLike = 1.5
+) -> Creepages:
     """Creepages of the four wheels of a bogie in steady curving (:func:`bogie_curving`, then
     :func:`wheelset_creepages` with the tread contact angle, and the flange contact angle on the flanging
     wheel of the leading wheelset). Arguments as :func:`bogie_curving`; result: :class:`Creepages`."""
@@ -329,11 +354,18 @@ def bogie_creepages(bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant:
     g_in = jnp.stack([lead_inner, tread])
     g_out = jnp.stack([lead_outer, tread])
     xi, eta, phi, r = wheelset_creepages(
-        radius, state.lateral_offset, state.angle_of_attack, bogie.rolling_radius, bogie.half_gauge,
-        bogie.conicity, g_in, g_out,
+        radius,
+        state.lateral_offset,
+        state.angle_of_attack,
+        bogie.rolling_radius,
+        bogie.half_gauge,
+        bogie.conicity,
+        g_in,
+        g_out,
     )
-    return Creepages(longitudinal=xi, lateral=eta, spin=phi, contact_angle=jnp.stack([g_in, g_out], -1),
-                     rolling_radius=r)
+    return Creepages(
+        longitudinal=xi, lateral=eta, spin=phi, contact_angle=jnp.stack([g_in, g_out], -1), rolling_radius=r
+    )
 
 
 def creep_coefficients(system):

@@ -117,7 +117,7 @@ def test_inner_and_outer_wheel_symmetry():
     # on straight track the offset -y is the mirror image: the two wheels swap
     a = [np.asarray(v) for v in cv.wheelset_creepages(math.inf, y, 0.0, 0.42, 0.75, 0.1, 0.03, 0.03)]
     b = [np.asarray(v) for v in cv.wheelset_creepages(math.inf, -y, 0.0, 0.42, 0.75, 0.1, 0.03, 0.03)]
-    for u, w in zip(a, b):
+    for u, w in zip(a, b, strict=True):
         np.testing.assert_allclose(u, w[::-1], rtol=1e-15, atol=1e-18)
 
 
@@ -150,18 +150,24 @@ def test_against_numpy_balance(cant):
     a_nc = float(cv.unbalanced_acceleration(V, R, cant))
     ref = numpy_balance(BOGIE, R, a_nc)
     s = cv.bogie_curving(BOGIE, R, V, cant)
-    got = np.r_[float(s.frame_offset), float(s.frame_yaw), np.asarray(s.lateral_offset), np.asarray(s.angle_of_attack)]
+    got = np.r_[
+        float(s.frame_offset), float(s.frame_yaw), np.asarray(s.lateral_offset), np.asarray(s.angle_of_attack)
+    ]
     np.testing.assert_allclose(got, ref[:6], rtol=1e-10, atol=1e-15)
     # with the flange touching at 8 mm (below the free offset of the leading wheelset)
     b = BOGIE._replace(flange_clearance=0.008)
     ref = numpy_balance(b, R, a_nc, flange_y=0.008)
     s = cv.bogie_curving(b, R, V, cant)
     assert float(s.flange_contact) == 1.0 and float(s.lateral_offset[0]) == pytest.approx(0.008, rel=1e-13)
-    got = np.r_[float(s.frame_offset), float(s.frame_yaw), np.asarray(s.lateral_offset), np.asarray(s.angle_of_attack)]
+    got = np.r_[
+        float(s.frame_offset), float(s.frame_yaw), np.asarray(s.lateral_offset), np.asarray(s.angle_of_attack)
+    ]
     np.testing.assert_allclose(got, ref[:6], rtol=1e-10, atol=1e-15)
     assert float(s.flange_force) == pytest.approx(ref[6], rel=1e-10) and ref[6] > 0
     # the lateral forces of the whole bogie balance
-    total = 2 * b.f22 * float(jnp.sum(s.angle_of_attack)) - float(s.flange_force) + (2 * 1420.0 + 17440.0) * a_nc
+    total = (
+        2 * b.f22 * float(jnp.sum(s.angle_of_attack)) - float(s.flange_force) + (2 * 1420.0 + 17440.0) * a_nc
+    )
     assert abs(total) < 1e-9 * float(s.flange_force)
 
 
