@@ -264,3 +264,17 @@ def test_x2_case_on_tangent_track():
     np.testing.assert_allclose(np.asarray(eta), 0.0, atol=1e-18)
     np.testing.assert_allclose(np.asarray(r), 3.46 / (2 * math.pi), rtol=1e-15)
     np.testing.assert_allclose(np.asarray(phi), math.sin(math.atan(1 / 30)) * 2 * math.pi / 3.46, rtol=1e-14)
+
+
+def test_metro_preset_p2_resonance_is_the_papers_35_hz():
+    """Cologne Egg paper Sec 5.3: the basic frequency of the rail wear, 35.1 Hz, is the P2 resonance (the
+    unsprung mass and the track on the resilient foundation). The contact force per unit roughness of one
+    wheel of the corrected preset peaks within 1 Hz of it."""
+    import jaxcorr as jc
+    from jaxcorr import bogie
+
+    s = jc.load_preset("metro_cologne_egg")
+    f = np.arange(20.0, 60.01, 0.25)
+    m = np.abs(np.asarray(bogie.contact_force_matrix(s, 2 * np.pi * f, (0.0,)))[:, 0, 0])
+    assert 0 < np.argmax(m) < f.size - 1
+    assert abs(f[np.argmax(m)] - 35.1) < 1.0
