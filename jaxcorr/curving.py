@@ -140,11 +140,20 @@ def _check_radius(radius) -> None:
     _check("radius", radius, "m", 0.0, math.inf, True, False)
 
 
+def _check_wheel_geometry(rolling_radius, half_gauge, conicity) -> None:
+    for name, value, unit in (
+        ("rolling_radius", rolling_radius, "m"),
+        ("half_gauge", half_gauge, "m"),
+        ("conicity", conicity, ""),
+    ):
+        _check(name, value, unit, 0.0, math.inf, True, True)
+
+
 def check_bogie(bogie: BogieData) -> None:
     """Refuse concrete bogie data outside their ranges (ValueError naming the field); tracers pass."""
-    positive = ("rolling_radius", "half_gauge", "conicity", "flange_clearance", "half_wheelbase")
-    for name in positive:
-        _check(f"bogie.{name}", getattr(bogie, name), "", 0.0, math.inf, True, True)
+    positive = {"rolling_radius": "m", "half_gauge": "m", "conicity": "", "flange_clearance": "m"}
+    for name, unit in {**positive, "half_wheelbase": "m"}.items():
+        _check(f"bogie.{name}", getattr(bogie, name), unit, 0.0, math.inf, True, True)
     # a frame without lateral springs has no defined position, and a wheelset free to yaw cannot be held
     # at the flange in the linear theory (its yaw balance would need xi = 0, i.e. y = y0)
     _check("bogie.yaw_stiffness", bogie.yaw_stiffness, "N m/rad", 0.0, math.inf, True, False)
@@ -159,22 +168,17 @@ def check_bogie(bogie: BogieData) -> None:
 
 def pure_rolling_offset(
     radius: ArrayLike, rolling_radius: ArrayLike, half_gauge: ArrayLike, conicity: ArrayLike
-):
+) -> jax.Array:
     """Lateral offset y0 = r0 l0 / (lambda R) [m] at which a coned wheelset rolls round a curve of radius
     ``radius`` (m, in (0, inf]) without longitudinal creepage; 0 on straight track (R = inf)."""
     _check_radius(radius)
-    for name, value in (
-        ("rolling_radius", rolling_radius),
-        ("half_gauge", half_gauge),
-        ("conicity", conicity),
-    ):
-        _check(name, value, "", 0.0, math.inf, True, True)
+    _check_wheel_geometry(rolling_radius, half_gauge, conicity)
     return rolling_radius * half_gauge / (conicity * jnp.asarray(radius))
 
 
 def unbalanced_acceleration(
     speed: ArrayLike, radius: ArrayLike, cant: ArrayLike = 0.0, cant_base: ArrayLike = 1.5
-):
+) -> jax.Array:
     """Unbalanced lateral acceleration in the plane of the track, a_nc = (V^2/R) cos(theta) - g sin(theta)
     [m/s^2] with sin(theta) = cant / cant_base (> 0 outward: cant deficiency; < 0: cant excess).
 
@@ -201,7 +205,7 @@ def wheelset_creepages(
     conicity: ArrayLike,
     contact_angle_inner: ArrayLike,
     contact_angle_outer: ArrayLike,
-):
+) -> tuple[jax.Array, jax.Array, jax.Array, jax.Array]:
     """Creepages of the inner and the outer wheel of a free-rolling wheelset in steady curving.
 
     radius: R [m], in (0, inf]. lateral_offset: y [m], > 0 outward. angle_of_attack: psi [rad], > 0 to
@@ -213,12 +217,7 @@ def wheelset_creepages(
     (inner -, outer +) [1/m], rolling radius r = r0 ∓ lambda y [m]. Formulas: module docstring.
     """
     _check_radius(radius)
-    for name, value in (
-        ("rolling_radius", rolling_radius),
-        ("half_gauge", half_gauge),
-        ("conicity", conicity),
-    ):
-        _check(name, value, "", 0.0, math.inf, True, True)
+    _check_wheel_geometry(rolling_radius, half_gauge, conicity)
     curvature = 1.0 / jnp.asarray(radius)
     y, psi = jnp.asarray(lateral_offset), jnp.asarray(angle_of_attack)
     xi_out = half_gauge * curvature - conicity * y / rolling_radius
@@ -233,7 +232,7 @@ def wheelset_creepages(
     return xi, eta, phi, r
 
 
-def _law_weights(stiffness, reference):
+def _law_weights(stiffness: ArrayLike, reference: ArrayLike) -> tuple[jax.Array, jax.Array]:
     """(k/(k + k_ref), 1/(k + k_ref)), with the limits (1, 0) at k = inf; NaN-free in value and gradient."""
     k = jnp.asarray(stiffness, dtype=jnp.result_type(stiffness, float))
     rigid = jnp.isinf(k)
@@ -243,7 +242,9 @@ def _law_weights(stiffness, reference):
     )
 
 
-def _solve_balance(bogie: BogieData, curvature, a_nc, flange_side):
+def _solve_balance(
+    bogie: BogieData, curvature: jax.Array, a_nc: jax.Array, flange_side: ArrayLike
+) -> jax.Array:
     """Solve the seven linear equations for (y_b, psi_b, y_1, y_2, psi_1, psi_2, N).
 
     flange_side = 0: no flange contact (N = 0); ±1: y_1 = ±y_f. The suspension enters as compliances
@@ -368,7 +369,7 @@ def bogie_creepages(
     )
 
 
-def creep_coefficients(system):
+def creep_coefficients(system) -> tuple[jax.Array, jax.Array]:
     """Linear creep coefficients (f11, f22) = G a b (C11, C22) [N] of one wheel of ``system`` (a
     :class:`jaxcorr.params.System`): the Hertz semi-axes a0, b and the shear modulus G of
     :func:`jaxcorr.contact.geometry`, Kalker's coefficients of :func:`jaxcorr.creep.kalker.kalker_coefficients`

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 
+import jax
 import jax.numpy as jnp
 
 from .curving import GRAVITY, BogieData, Creepages, bogie_creepages, creep_coefficients, wheelset_creepages
@@ -74,7 +75,7 @@ X2_ROLLING_RADIUS = 3.46 / (2 * math.pi)  # m, Sec 5.2.1: one wheel circumferenc
 X2_CONTACT_ANGLE = math.atan(1 / 30)
 
 
-def x2_creepages() -> tuple:
+def x2_creepages() -> tuple[jax.Array, jax.Array, jax.Array, jax.Array]:
     """Steady creepages of a centred X2 wheelset on the paper's tangent track (R = inf, y = psi = 0):
     (xi, eta, phi, r) of :func:`jaxcorr.curving.wheelset_creepages`, each of shape (2,) for (inner,
     outer) = (left, right). The curving parts vanish: xi = eta = 0; only the spin of the tread cone
