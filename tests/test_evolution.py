@@ -131,7 +131,7 @@ def test_example_traffic_file(base):
     traffic, law = ev.read_traffic(ev.example_traffic_path(), jc.load_preset("x2_uic60"))
     assert [c.name for c in traffic] == ["X2 power bogie", "intercity coach", "freight locomotive"]
     assert isinstance(law, wear.ArchardWear) and float(law.wear_coefficient) == 1e-4
-    assert traffic[0].spacings == (0.0, 2.9) and float(traffic[0].system.contact.tractive_ratio) == 0.17
+    assert traffic[0].spacings == (0.0, 2.9) and float(traffic[0].system.contact.tractive_ratio) == 0.212
     assert float(traffic[2].system.contact.normal_load) == 110e3
     assert all(isinstance(c.system.track, jc.DiscreteTrack) for c in traffic)
 
