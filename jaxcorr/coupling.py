@@ -12,7 +12,7 @@ import jax.numpy as jnp
 
 from . import contact
 from ._numerics import reciprocal
-from .params import LAG_OPTIONS
+from .params import CREEP_OPTIONS, LAG_OPTIONS
 from .receptances import receptance, wheel_receptance
 from .receptances.tabulate import hermite_interpolate
 
@@ -87,18 +87,46 @@ class Transfer(NamedTuple):
     k_hertz: Any
 
 
+def contact_coefficients(system, speed, wavelength):
+    """(Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), their zeroth-order values, whether
+    ``model.lag`` applies) for the creep law ``model.creep``:
+
+    - ``"carter"``: the 3D Carter law (eqs 16-19) times the Carter/Barber functions (eqs 21-22);
+    - ``"fastsim"``: steady FASTSIM linearised by AD (:func:`jaxcorr.creep.law.zeroth_order`) times the
+      same Carter/Barber functions (1 with ``model.transient = False``);
+    - ``"transient_fastsim"``: the linearised transient FASTSIM
+      (:func:`jaxcorr.creep.transient_law.coefficients`), W from the wear at a fixed rail point, so the
+      lag factor does not apply.
+    """
+    creep = system.model.creep
+    if creep not in CREEP_OPTIONS:
+        raise ValueError(f"model.creep = {creep!r} is not one of {', '.join(CREEP_OPTIONS)}")
+    if creep == "carter":
+        c0 = contact.zeroth_order(system, speed)
+        return contact.coefficients(system, speed, wavelength, c0), c0, True
+    if creep == "fastsim":
+        from .creep import law  # imported on first use: the FASTSIM modules are not needed for carter
+
+        c0 = law.zeroth_order(system, speed)
+        return contact.coefficients(system, speed, wavelength, c0), c0, True
+    from .creep import transient_law
+
+    c, c0 = transient_law.coefficients(system, speed, wavelength)
+    return c, c0, False
+
+
 def transfer(system, speed, wavelength):
     """The :class:`Transfer` coefficients at (speed V in m/s, wavelength lambda in m), broadcast."""
     g = contact.geometry(system)
     omega = 2 * jnp.pi * speed / wavelength
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
-    c0 = contact.zeroth_order(system, speed)
-    c = contact.coefficients(system, speed, wavelength, c0)
+    c, c0, lagged = contact_coefficients(system, speed, wavelength)
     gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
     omega1 = c.q_p * gi  # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi)  # eq 26
     w1 = c.w_p + c.w_omega * c.q_p * gi  # eq 28
-    w1 = w1 * lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
+    if lagged:
+        w1 = w1 * lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
     return Transfer(q1=q1, omega1=omega1, w1=w1, omega=omega, zeta=zeta, k_hertz=g.k_hertz)
 
 

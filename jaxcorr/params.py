@@ -31,6 +31,9 @@ Values: TypeAlias = tuple[float, ...] | np.ndarray | jax.Array
 """A dynamic leaf holding one value per item (wheel modes, measured frequencies)."""
 
 LAG_OPTIONS = ("paper", "none", "trailing_edge")
+CREEP_OPTIONS = ("carter", "fastsim", "transient_fastsim")
+CREEP_GRID_OPTIONS = (8, 16, 24, 32, 48, 64)
+CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
 
 _META_KEY = "jaxcorr"
 
@@ -357,6 +360,20 @@ class Contact:
     d_over_a: Scalar = param(
         unit="-", range="(0, inf)", symbol="n = d/a0", doc="contact shape: d = 2b, the lateral width over a0"
     )
+    lateral_creepage: Scalar = param(
+        0.0,
+        unit="-",
+        range="(-inf, inf)",
+        symbol="η",
+        doc="lateral creepage (Kalker's sign), used by model.creep = fastsim and transient_fastsim",
+    )
+    spin: Scalar = param(
+        0.0,
+        unit="1/m",
+        range="(-inf, inf)",
+        symbol="φ",
+        doc="spin creepage, about sin(γ)/R at contact angle γ; used by the FASTSIM creep laws",
+    )
 
 
 @pytree_dataclass
@@ -381,6 +398,23 @@ class Model:
         True,
         choices=(True, False),
         doc="Carter/Barber transient contact functions, or the steady model (false)",
+    )
+    creep: str = option(
+        "carter",
+        choices=CREEP_OPTIONS,
+        doc="creep law of the contact coefficients: carter (3D Carter law, eqs 12-19), fastsim (steady "
+        "FASTSIM linearised by AD, times the transient functions), transient_fastsim (linearised transient "
+        "FASTSIM; wear at a rail point, model.lag and model.transient not applied)",
+    )
+    creep_grid: int = option(
+        32,
+        choices=CREEP_GRID_OPTIONS,
+        doc="FASTSIM elements along each semi-axis pair: an n x n grid on the patch (FASTSIM creep laws only)",
+    )
+    creep_pressure: str = option(
+        "elliptic",
+        choices=CREEP_PRESSURE_OPTIONS,
+        doc="FASTSIM normal pressure: elliptic (Hertz) or parabolic (Kalker's FASTSIM choice)",
     )
 
 

@@ -1,0 +1,157 @@
+"""The FASTSIM creep laws of the growth model (``model.creep = "fastsim"``): the zeroth-order
+coefficients Q_P, Q_Omega, W_P, W_Omega of Afferrante & Ciavarella (2009, "Short-pitch rail
+corrugation: a possible resonance-free regime as a step forward to explain the 'enigma'?", Wear, eq 6)
+from steady FASTSIM (Kalker 1982, "A fast algorithm for the simplified theory of rolling contact",
+Vehicle System Dynamics 11, 1–13) linearised by automatic differentiation, and the lateral distribution
+of the dissipation (and so of the Archard wear) across the contact strips.
+
+The steady contact at load N and wheel speed Omega: creepages (xi, eta, phi) with xi = 1 - Omega R / V
+and eta, phi from ``system.contact``; Hertz semi-axes a = a0 (N/P0)^(1/3), b = b0 (N/P0)^(1/3) with
+a0, b0 of :func:`jaxcorr.contact.geometry` (fixed curvatures); FASTSIM on an n x n grid fitted to the
+patch (``model.creep_grid``), Kalker's three flexibilities, ``model.creep_pressure``. Then
+
+    Q(N, Omega) = Fx,    W(N, Omega) = V D,   D = xi Fx + eta Fy + phi Mz = sum_j D_j,
+
+D_j = sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dA the rigid-slip power (per unit speed) of
+strip j. In steady rolling the material of a strip enters and leaves the patch without traction, so its
+stored elastic energy is steady and D_j is the frictional work of the strip per unit rolled length: the
+frictional power of the contact. FASTSIM's element friction work (``Fastsim.power``) converges to the
+same value as the slip zone is resolved, but at the small tractive ratios of corrugation problems the
+slip zone of the elliptic pressure is a fraction of an element (it grows like tau^2) and the element
+work is then wrong by a large factor on any affordable grid (docs/contact.md, "Creep laws in the growth
+model"), so the rigid-slip form is used. With Archard's law (wear depth k_w p |s| dx / H per element,
+the friction work over mu, Johansson & Nielsen 2007, Wear 262, eq 4) the depth worn per passage on
+strip j is k_w D_j / (mu H dy) and the worn volume per metre of rail k_w W / (mu H V): the wear and the
+dissipation are exactly proportional for constant friction.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import jax.numpy as jnp
+
+from .. import contact, coupling
+from ..params import CREEP_OPTIONS
+from .fastsim import HARDNESS, WEAR_COEFFICIENT, patch_grid
+from .kalker import creepage_flexibilities
+from .operating import ContactState, Linearisation, linearise, mean_creepage
+
+
+def check_creep(system) -> str:
+    """``system.model.creep``, or a ValueError naming the valid options."""
+    creep = system.model.creep
+    if creep not in CREEP_OPTIONS:
+        raise ValueError(f"model.creep = {creep!r} is not one of {', '.join(CREEP_OPTIONS)}")
+    return creep
+
+
+def contact_state(system) -> ContactState:
+    """The FASTSIM contact of ``system`` at its load P0: semi-axes a0, b of :func:`jaxcorr.contact.geometry`,
+    Kalker's flexibilities, creepages eta, phi from ``system.contact``."""
+    g = contact.geometry(system)
+    c = system.contact
+    l1, l2, l3 = creepage_flexibilities(g.a0, g.b, g.shear_modulus, system.rail.poisson_ratio)
+    return ContactState(
+        eta=c.lateral_creepage,
+        phi=c.spin,
+        normal_load=c.normal_load,
+        a=g.a0,
+        b=g.b,
+        friction=c.friction,
+        l1=l1,
+        l2=l2,
+        l3=l3,
+    )
+
+
+def steady_creepage(system):
+    """Mean longitudinal creepage xi0 (-) with FASTSIM Fx(xi0) = tau mu P0 (differentiable,
+    :func:`jaxcorr.creep.operating.mean_creepage`) on the system's FASTSIM grid."""
+    m, c = system.model, system.contact
+    n = m.creep_grid
+    target = c.tractive_ratio * c.friction * c.normal_load
+    return mean_creepage(target, contact_state(system), nx=n, ny=n, pressure_shape=m.creep_pressure)
+
+
+def linearisation(system) -> Linearisation:
+    """:class:`jaxcorr.creep.operating.Linearisation` of the system's FASTSIM contact at tau mu P0."""
+    m, c = system.model, system.contact
+    n = m.creep_grid
+    target = c.tractive_ratio * c.friction * c.normal_load
+    return linearise(target, contact_state(system), nx=n, ny=n, pressure_shape=m.creep_pressure)
+
+
+def strip_grid(system):
+    """The system's FASTSIM grid (:class:`jaxcorr.creep.fastsim.Grid`: strip centres y, width dy)."""
+    g = contact.geometry(system)
+    n = system.model.creep_grid
+    return patch_grid(g.a0, g.b, n, n)
+
+
+def zeroth_order(system, speed) -> contact.Coefficients:
+    """Zeroth-order coefficients of steady FASTSIM at speed V (m/s): Q_P = dFx/dN,
+    Q_Omega = -(R/V) dFx/dxi, W_P = V dD/dN, W_Omega = -R dD/dxi (D = sum_j D_j; xi = 1 - Omega R/V)."""
+    lin = linearisation(system)
+    radius = system.wheel.radius
+    return contact.Coefficients(
+        q_p=lin.fx_n + 0 * speed,
+        q_omega=-radius / speed * lin.fx_xi,
+        w_p=speed * jnp.sum(lin.strips_n),
+        w_omega=-radius * jnp.sum(lin.strips_xi) + 0 * speed,
+    )
+
+
+class WearDistribution(NamedTuple):
+    """The first-order dissipation and Archard wear per lateral strip of the contact.
+
+    y: strip centres (ny,) (m); strip_width (m); w1: complex W1 share of each strip, shape
+    broadcast(speed, wavelength) + (ny,) (W), summing over the last axis to :func:`jaxcorr.w1`;
+    depth1: complex first-order Archard depth worn per passage on each strip, k_w w1 / (mu H V dy) (m),
+    same shape; w0: steady dissipation of each strip (ny,) at the speed (W), and depth0 its depth (m).
+    """
+
+    y: Any
+    strip_width: Any
+    w1: Any
+    depth1: Any
+    w0: Any
+    depth0: Any
+
+
+def wear_distribution(
+    system, speed, wavelength, wear_coefficient=WEAR_COEFFICIENT, hardness=HARDNESS
+) -> WearDistribution:
+    """Lateral distribution of W1 and of the first-order Archard wear for ``model.creep = "fastsim"``.
+
+    speed V (m/s) and wavelength lambda (m) broadcast together; wear_coefficient k_w (-) and hardness H
+    (Pa) of Archard's law (defaults of :mod:`jaxcorr.creep.fastsim`). Each strip's W1 share is
+    (W_P,j P1 + W_Omega,j Omega1) times the same transient function and lag factor as the total:
+    W_P,j = V dD_j/dN, W_Omega,j = -R dD_j/dxi. ``model.creep = "carter"`` has no lateral resolution
+    and raises a ValueError.
+    """
+    creep = check_creep(system)
+    if creep != "fastsim":
+        raise ValueError(
+            f"model.creep = {creep!r} has no lateral wear distribution: use model.creep = 'fastsim'"
+        )
+    speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
+    lin = linearisation(system)
+    grid = strip_grid(system)
+    r = coupling.response(system, speed, wavelength)
+    radius = system.wheel.radius
+    g = contact.geometry(system)
+    if system.model.transient:
+        _, _, hw_p, hw_omega = contact.transient_functions(contact.dimensionless_frequency(g.a0, wavelength), g.alpha)
+    else:
+        hw_p = hw_omega = jnp.ones_like(r.zeta)
+    lag = coupling.lag_factor(system.model.lag, r.zeta, system.contact.tractive_ratio)
+    v = speed[..., None]
+    w1 = (
+        v * lin.strips_n * (hw_p * r.p1)[..., None] - radius * lin.strips_xi * (hw_omega * r.omega1)[..., None]
+    ) * lag[..., None]
+    per_watt = wear_coefficient / (system.contact.friction * hardness * v * grid.dy)
+    w0 = v * lin.strips
+    return WearDistribution(
+        y=grid.y, strip_width=grid.dy, w1=w1, depth1=per_watt * w1, w0=w0, depth0=per_watt * w0
+    )
