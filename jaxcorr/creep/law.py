@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
+import jax
 import jax.numpy as jnp
 
 from .. import contact, coupling
@@ -65,6 +66,7 @@ def contact_state(system) -> ContactState:
     )
 
 
+@jax.jit
 def steady_creepage(system):
     """Mean longitudinal creepage xi0 (-) with FASTSIM Fx(xi0) = tau mu P0 (differentiable,
     :func:`jaxcorr.creep.operating.mean_creepage`) on the system's FASTSIM grid."""
@@ -74,8 +76,11 @@ def steady_creepage(system):
     return mean_creepage(target, contact_state(system), nx=n, ny=n, pressure_shape=m.creep_pressure)
 
 
+@jax.jit
 def linearisation(system) -> Linearisation:
-    """:class:`jaxcorr.creep.operating.Linearisation` of the system's FASTSIM contact at tau mu P0."""
+    """:class:`jaxcorr.creep.operating.Linearisation` of the system's FASTSIM contact at tau mu P0.
+    Jitted (the System is a pytree, its options static): eager growth calls reuse one compiled program
+    per set of model options, and inside a traced computation it is inlined."""
     m, c = system.model, system.contact
     n = m.creep_grid
     target = c.tractive_ratio * c.friction * c.normal_load
@@ -122,35 +127,62 @@ class WearDistribution(NamedTuple):
 def wear_distribution(
     system, speed, wavelength, wear_coefficient=WEAR_COEFFICIENT, hardness=HARDNESS
 ) -> WearDistribution:
-    """Lateral distribution of W1 and of the first-order Archard wear for ``model.creep = "fastsim"``.
+    """Lateral distribution of W1 and of the first-order Archard wear, for the FASTSIM creep laws.
 
     speed V (m/s) and wavelength lambda (m) broadcast together; wear_coefficient k_w (-) and hardness H
-    (Pa) of Archard's law (defaults of :mod:`jaxcorr.creep.fastsim`). Each strip's W1 share is
-    (W_P,j P1 + W_Omega,j Omega1) times the same transient function and lag factor as the total:
-    W_P,j = V dD_j/dN, W_Omega,j = -R dD_j/dxi. ``model.creep = "carter"`` has no lateral resolution
-    and raises a ValueError.
+    (Pa) of Archard's law (defaults of :mod:`jaxcorr.creep.fastsim`; with ``"transient_fastsim"`` the
+    wear itself is computed with the defaults, which the conversion to watts then cancels).
+
+    - ``"fastsim"``: each strip's share is (W_P,j P1 + W_Omega,j Omega1) times the same transient
+      function and lag factor as the total, W_P,j = V dD_j/dN, W_Omega,j = -R dD_j/dxi
+      (:func:`jaxcorr.creep.operating.strip_power`); depth1 = k_w w1 / (mu H V dy).
+    - ``"transient_fastsim"``: the wear of each strip at a fixed rail point from the linearised
+      transient FASTSIM (:mod:`jaxcorr.creep.transient_law`), w1 = (mu H V / k_w) dy depth1.
+    - ``"carter"`` has no lateral resolution: ValueError.
     """
     creep = check_creep(system)
-    if creep != "fastsim":
+    if creep == "carter":
         raise ValueError(
-            f"model.creep = {creep!r} has no lateral wear distribution: use model.creep = 'fastsim'"
+            "model.creep = 'carter' has no lateral wear distribution: use model.creep = 'fastsim' or "
+            "'transient_fastsim'"
         )
     speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
-    lin = linearisation(system)
     grid = strip_grid(system)
     r = coupling.response(system, speed, wavelength)
     radius = system.wheel.radius
+    mu = system.contact.friction
+    v = speed[..., None]
+    per_watt = wear_coefficient / (mu * hardness * v * grid.dy)
+    if creep == "transient_fastsim":
+        from .transient_law import response as transient_response
+
+        g = contact.geometry(system)
+        t = transient_response(system, contact.dimensionless_frequency(g.a0, wavelength))
+        p0 = system.contact.normal_load
+        inv_xi = jnp.where(t.xi0 > 0, 1 / jnp.where(t.xi0 > 0, t.xi0, 1.0), 0.0)
+        # the default wear law of the linearisation, converted to the dissipation scale and back to
+        # the requested one
+        to_watts = mu * HARDNESS / WEAR_COEFFICIENT * v * grid.dy
+        w1 = to_watts * (
+            t.load.wear_strips / p0 * r.p1[..., None]
+            - radius / v * t.creepage.wear_strips * inv_xi * r.omega1[..., None]
+        )
+        w0 = to_watts * t.mean.wear_strips
+        return WearDistribution(
+            y=grid.y, strip_width=grid.dy, w1=w1, depth1=per_watt * w1, w0=w0, depth0=per_watt * w0
+        )
+    lin = linearisation(system)
     g = contact.geometry(system)
     if system.model.transient:
-        _, _, hw_p, hw_omega = contact.transient_functions(contact.dimensionless_frequency(g.a0, wavelength), g.alpha)
+        zeta = contact.dimensionless_frequency(g.a0, wavelength)
+        _, _, hw_p, hw_omega = contact.transient_functions(zeta, g.alpha)
     else:
         hw_p = hw_omega = jnp.ones_like(r.zeta)
     lag = coupling.lag_factor(system.model.lag, r.zeta, system.contact.tractive_ratio)
-    v = speed[..., None]
     w1 = (
-        v * lin.strips_n * (hw_p * r.p1)[..., None] - radius * lin.strips_xi * (hw_omega * r.omega1)[..., None]
+        v * lin.strips_n * (hw_p * r.p1)[..., None]
+        - radius * lin.strips_xi * (hw_omega * r.omega1)[..., None]
     ) * lag[..., None]
-    per_watt = wear_coefficient / (system.contact.friction * hardness * v * grid.dy)
     w0 = v * lin.strips
     return WearDistribution(
         y=grid.y, strip_width=grid.dy, w1=w1, depth1=per_watt * w1, w0=w0, depth0=per_watt * w0

@@ -138,7 +138,7 @@ def _root(nx: int, ny: int, pressure_shape: str, target, state: ContactState):
 
     hi0 = creepage_bracket(state)
     lo, hi = jax.lax.fori_loop(0, BISECTION_STEPS, body, (jnp.zeros_like(hi0), hi0))
-    return (lo + hi) / 2
+    return jnp.where(target > 0, (lo + hi) / 2, 0.0)
 
 
 @_root.defjvp
