@@ -44,6 +44,7 @@ _LAZY = {
     "worst_growth": "objectives",
     "worst_wavelength": "objectives",
     "LAG_OPTIONS": "params",
+    "CREEP_OPTIONS": "params",
     "Contact": "params",
     "ContinuousTrack": "params",
     "DiscreteTrack": "params",
@@ -85,6 +86,7 @@ _LAZY = {
     "wear_rate": "wear",
     "kalker_coefficients": "creep.kalker",
     "rolling_transfer": "creep.transfer",
+    "wear_distribution": "creep.law",
     "enable_compilation_cache": "compilation_cache",
 }
 
