@@ -90,6 +90,9 @@ nav:
       - jaxcorr.creep.fastsim: api/creep/fastsim.md
       - jaxcorr.creep.transient: api/creep/transient.md
       - jaxcorr.creep.transfer: api/creep/transfer.md
+      - jaxcorr.creep.operating: api/creep/operating.md
+      - jaxcorr.creep.law: api/creep/law.md
+      - jaxcorr.creep.transient_law: api/creep/transient_law.md
       - jaxcorr.receptances: api/receptances.md
       - jaxcorr.coupling: api/coupling.md
       - jaxcorr.bogie: api/bogie.md
