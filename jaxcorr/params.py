@@ -409,7 +409,7 @@ class Model:
     creep_grid: int = option(
         32,
         choices=CREEP_GRID_OPTIONS,
-        doc="FASTSIM elements along each semi-axis pair: an n x n grid on the patch (FASTSIM creep laws only)",
+        doc="FASTSIM grid of the FASTSIM creep laws: n x n elements fitted to the contact patch",
     )
     creep_pressure: str = option(
         "elliptic",

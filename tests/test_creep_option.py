@@ -108,7 +108,7 @@ def test_lean_march_is_fastsim_on_grid():
     for shape in ("elliptic", "parabolic"):
         t = jax.jit(operating.steady_tractions, static_argnums=(2, 3, 4))(2e-4, st, 12, 10, shape)
         flex = flexibilities(2e-4, st.eta, st.phi, st.a, st.b, contact.geometry(s).shear_modulus, 0.3)
-        ref = fastsim_on_grid(
+        ref = jax.jit(fastsim_on_grid, static_argnames="pressure_shape")(
             2e-4, st.eta, st.phi, st.normal_load, st.a, st.b, st.friction, flex,
             patch_grid(st.a, st.b, 12, 10), pressure_shape=shape,
         )  # fmt: skip
@@ -117,7 +117,9 @@ def test_lean_march_is_fastsim_on_grid():
         fx, strips = jax.jit(operating.strip_power, static_argnums=(2, 3, 4))(2e-4, st, 12, 10, shape)
         np.testing.assert_allclose(fx, ref.fx, rtol=1e-12)
         # the rigid-slip power of the strips sums to xi Fx + eta Fy + phi Mz
-        np.testing.assert_allclose(jnp.sum(strips), 2e-4 * ref.fx + st.eta * ref.fy + st.phi * ref.mz, rtol=1e-12)
+        np.testing.assert_allclose(
+            jnp.sum(strips), 2e-4 * ref.fx + st.eta * ref.fy + st.phi * ref.mz, rtol=1e-12
+        )
 
 
 def test_element_friction_work_tends_to_the_rigid_slip_power():
@@ -134,7 +136,9 @@ def test_element_friction_work_tends_to_the_rigid_slip_power():
     _, strips = jax.jit(operating.strip_power, static_argnums=(2, 3, 4))(xi0, st, 64, 64, "parabolic")
     assert abs(float(r.power) / (30.0 * float(jnp.sum(strips))) - 1) < 0.02
     volume = jnp.sum(r.wear) * r.grid.dy  # worn cross-section per passage (m^2)
-    np.testing.assert_allclose(volume, WEAR_COEFFICIENT * r.power / (st.friction * HARDNESS * 30.0), rtol=1e-12)
+    np.testing.assert_allclose(
+        volume, WEAR_COEFFICIENT * r.power / (st.friction * HARDNESS * 30.0), rtol=1e-12
+    )
     # the strip distribution: the element wear of the strips near the centre against k_w D_j/(mu H dy)
     depth = WEAR_COEFFICIENT * strips / (st.friction * HARDNESS * r.grid.dy)
     mid = slice(16, 48)
@@ -184,13 +188,14 @@ def _fd_coefficients(system, speed, h=1e-7):
     xi0 = float(law.steady_creepage(system))
     radius = system.wheel.radius
 
+    @jax.jit
     def run(xi, load):
         scale = (load / st.normal_load) ** (1 / 3)
         a, b = st.a * scale, st.b * scale
         flex = flexibilities(xi, st.eta, st.phi, a, b, g.shear_modulus, system.rail.poisson_ratio)
         r = fastsim_on_grid(xi, st.eta, st.phi, load, a, b, st.friction, flex, patch_grid(a, b, n, n),
                             pressure_shape=shape)  # fmt: skip
-        return r, np.array([r.fx, xi * r.fx + st.eta * r.fy + st.phi * r.mz])
+        return r, jnp.stack([r.fx, xi * r.fx + st.eta * r.fy + st.phi * r.mz])
 
     p0 = st.normal_load
     rp, fp = run(xi0, p0 * (1 + h))
@@ -221,7 +226,9 @@ def test_kalker_linear_limit():
     g = contact.geometry(s)
     c11 = kalker_coefficients(g.a0 / g.b, s.rail.poisson_ratio)[0]
     c = law.zeroth_order(s, 30.0)
-    np.testing.assert_allclose(c.q_omega, -s.wheel.radius / 30.0 * g.shear_modulus * g.a0 * g.b * c11, rtol=2e-3)
+    np.testing.assert_allclose(
+        c.q_omega, -s.wheel.radius / 30.0 * g.shear_modulus * g.a0 * g.b * c11, rtol=2e-3
+    )
     np.testing.assert_allclose(c.q_p, 2 / 3 * tau * s.contact.friction, rtol=2e-3)
 
 
@@ -269,9 +276,7 @@ def test_wear_distribution_sums_to_w1_and_is_archard(transient):
         xi0, st.eta, st.phi, st.normal_load, st.a, st.b, st.friction, (st.l1, st.l2, st.l3),
         patch_grid(st.a, st.b, 8, 8),
     )  # fmt: skip
-    np.testing.assert_allclose(
-        jnp.sum(d.w0), 30.0 * (xi0 * r.fx + st.eta * r.fy + st.phi * r.mz), rtol=1e-12
-    )
+    np.testing.assert_allclose(jnp.sum(d.w0), 30.0 * (xi0 * r.fx + st.eta * r.fy + st.phi * r.mz), rtol=1e-12)
     assert np.allclose(d.y, -d.y[::-1])
 
 
