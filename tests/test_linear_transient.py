@@ -1,0 +1,220 @@
+"""The linearised transient FASTSIM (jaxcorr.creep.linear_transient): it is the small-amplitude limit of
+the time-marched rolling transfer functions, its zeta -> 0 limit is the derivative of steady FASTSIM, it
+meets closed forms derived for one strip, its gradients match finite differences, and it is NaN-free,
+jittable and checks its input."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import jaxcorr as jc
+from jaxcorr.creep import fastsim as fs
+from jaxcorr.creep import linear_transient as lt
+from jaxcorr.creep import transfer as tf
+from jaxcorr.creep.kalker import creepage_flexibilities
+
+A, B, N, MU, G, NU = 6e-3, 4e-3, 1e5, 0.3, 8e10, 0.28
+ZETA = np.array([0.1, 0.5, 2.0, 5.0])
+# the grid of the rolling_transfer comparison (its tests use the same): even counts, so that both models
+# have the same element centres; Kalker's parabolic pressure, whose slip zone two elements resolve at the
+# preset's tractive ratio
+SMALL = {"nx": 16, "ny": 6, "pressure_shape": "parabolic"}
+RATIOS = ("force", "dissipation", "centroid", "wear")
+
+
+@pytest.fixture(scope="module")
+def system():
+    return jc.load_preset("afferrante2009")
+
+
+@pytest.fixture(scope="module")
+def linear(system):
+    a0 = tf.setup(system).a0
+    r = lt.linear_transient_system(system, 4 * np.pi * a0 / ZETA, **SMALL)
+    return {drive: lt.transfer_ratios(r, drive) for drive in tf.DRIVE_OPTIONS}
+
+
+@pytest.mark.parametrize("amplitude", [0.01, 0.001])
+@pytest.mark.parametrize("drive", tf.DRIVE_OPTIONS)
+def test_matches_rolling_transfer(system, linear, drive, amplitude):
+    """The time march's first harmonic at amplitude e against the linearisation.
+
+    A smooth response changes its first harmonic by O(e^2) (the cubic term; the quadratic one only
+    shifts the mean and feeds the second harmonic), so at e = 0.001 the two agree to 2e-5 = 20 e^2. At
+    e = 0.01 the load drive moves each strip's ends by e a / 3 = 3e-3 a and some end then crosses an
+    element edge during the cycle (element length a / 8): a kink whose share of the first harmonic is of
+    the order of e, so there the bound is 3 e. The creepage drive's force is piecewise linear in the
+    creepage at fixed load and no element changes its stick/slip state: equal to round-off.
+    """
+    a0 = tf.setup(system).a0
+    rt = tf.rolling_transfer(system, 4 * np.pi * a0 / ZETA, drive, amplitude=amplitude, **SMALL)
+    lin = linear[drive]
+    assert float(lin.creepage) == pytest.approx(rt.creepage, rel=1e-12)
+    np.testing.assert_allclose(np.asarray(lin.zeta), ZETA, rtol=1e-12)
+    errors = {name: np.abs(np.asarray(getattr(lin, name)) - getattr(rt, name)).max() for name in RATIOS}
+    bound = 20 * amplitude**2 if amplitude < 0.005 else 3 * amplitude
+    for name in RATIOS:
+        assert errors[name] < bound, (name, errors[name])
+    if drive == "creepage":
+        assert errors["force"] < 1e-12
+    elif amplitude > 0.005:
+        # the difference at 1 % is the nonlinearity of the march, not the method: it is well above the
+        # O(e^2) bound of a smooth response
+        assert max(errors.values()) > 20 * amplitude**2
+
+
+def steady_outputs(xi0, eta, phi, nx, ny, flexibility, shape):
+    """Steady FASTSIM on the fixed grid at relative load and creepage changes (e_load, e_xi)."""
+    grid = fs.patch_grid(A, B, nx, ny)
+
+    def outputs(e):
+        load = N * (1 + e[0])
+        xi = xi0 * (1 + e[1])
+        scale = (load / N) ** (1 / 3)
+        a, b = A * scale, B * scale
+        flex = fs.flexibilities(xi, eta, phi, a, b, G, NU, flexibility)
+        r = fs.fastsim_on_grid(xi, eta, phi, load, a, b, MU, flex, grid, pressure_shape=shape)
+        return jnp.concatenate(
+            [jnp.stack([r.fx, r.fy, r.power, r.centroid * r.power, jnp.sum(r.wear) * grid.dy]), r.wear]
+        )
+
+    return outputs
+
+
+def flat(h: lt.Harmonics):
+    return np.concatenate([np.asarray([h.fx, h.fy, h.power, h.moment, h.wear]), np.asarray(h.wear_strips)])
+
+
+@pytest.mark.parametrize(
+    "flexibility, shape, nx, ny",
+    [("three", "parabolic", 16, 6), ("weighted", "elliptic", 12, 4)],
+)
+def test_zero_frequency_is_the_steady_derivative(flexibility, shape, nx, ny):
+    """zeta -> 0: the recursion at z = 1 is the derivative of steady FASTSIM on the same grid by the
+    relative load (patch, pressure and flexibilities following it) and by the relative creepage."""
+    xi0, eta, phi = 8e-4, 3e-4, 0.6
+    r = lt.linear_transient(
+        xi0, eta, phi, N, A, B, MU, G, NU, ZETA, nx=nx, ny=ny, flexibility=flexibility, pressure_shape=shape
+    )
+    outputs = steady_outputs(xi0, eta, phi, nx, ny, flexibility, shape)
+    jac = np.asarray(jax.jit(jax.jacfwd(outputs))(jnp.zeros(2)))
+    mean = np.asarray(jax.jit(outputs)(jnp.zeros(2)))
+    for got, want in ((flat(r.load_steady), jac[:, 0]), (flat(r.creepage_steady), jac[:, 1]), (flat(r.mean), mean)):
+        np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12 * np.abs(want).max())
+    # and the harmonic at small zeta tends to it linearly (zeta of ZETA's shape: the same compiled program)
+    small = lt.linear_transient(
+        xi0, eta, phi, N, A, B, MU, G, NU, 1e-4 * 2.0 ** np.arange(4), nx=nx, ny=ny,
+        flexibility=flexibility, pressure_shape=shape,
+    )  # fmt: skip
+    dev = np.abs(np.asarray(small.load.fx) - float(r.load_steady.fx))
+    np.testing.assert_allclose(dev[1:] / dev[:-1], 2.0, rtol=1e-3)
+
+
+# One strip pair (ny = 2: strips at y = +-b/2, half-length h = a sqrt(3)/2), longitudinal creepage,
+# parabolic pressure p_n = p_c (1 - x^2/h^2), flexibility L = L1; continuum limit of the march (derived
+# in docs/contact.md, "Linearised transient FASTSIM"). k = zeta / (2 a0).
+STRIP_NX = 400
+
+
+def strip_constants():
+    l1 = float(creepage_flexibilities(A, B, G, NU)[0])
+    h = A * np.sqrt(3) / 2
+    p_c = 2 * N / (np.pi * A * B) * 0.75
+    return l1, h, p_c, ZETA / (2 * A)
+
+
+def entry_integral(k, d):
+    """(1 - e^{-i k d}) / (i k): the displacement harmonic of material that has stuck for a length d."""
+    return (1 - np.exp(-1j * k * d)) / (1j * k)
+
+
+def test_strip_creepage_drive_closed_form():
+    """Partial slip, creepage drive. The stick zone is d = 2h - xi h^2 / (L mu p_c) long; its
+    displacement harmonic is xi0 (1 - e^{-iks})/(ik) at a distance s from the leading edge, the slip
+    zone's traction mu p_n does not change, and the stick/slip boundary moves by u/s there. Then
+    force: (2/(ikd)) (1 - (1 - e^{-ikd})/(ikd)); dissipation: (p_s E + Pi)/(p_s d + Pi); wear at a rail
+    point: (int_slip p_n e^{-ikx} dx + p_s E e^{-ik x_s})/(Pi + p_s d), with E = (1 - e^{-ikd})/(ik),
+    p_s = p_n(x_s), Pi = int_slip p_n dx. The march resolves the boundaries to one element, a phase of
+    at most k dx = zeta / nx: the bound."""
+    xi0 = 4e-4
+    l1, h, p_c, k = strip_constants()
+    d = 2 * h - xi0 * h * h / (l1 * MU * p_c)
+    x_s = h - d
+    assert 0.5 * h < d < 2 * h  # partial slip
+    nodes, weights = np.polynomial.legendre.leggauss(20)  # exact for the polynomial pressure
+    x = (x_s - h) / 2 + (x_s + h) / 2 * nodes
+    w = (x_s + h) / 2 * weights
+    p = p_c * (1 - x**2 / h**2)
+    p_s = p_c * (1 - x_s**2 / h**2)
+    big_pi = np.sum(w * p)
+    e = entry_integral(k, d)
+    want = {
+        "force": 2 / (1j * k * d) * (1 - e / d),
+        "dissipation": (p_s * e + big_pi) / (p_s * d + big_pi),
+        "wear": (np.exp(-1j * k[:, None] * x) @ (w * p) + p_s * e * np.exp(-1j * k * x_s)) / (big_pi + p_s * d),
+    }
+    r = lt.linear_transient(xi0, 0.0, 0.0, N, A, B, MU, G, NU, ZETA, nx=STRIP_NX, ny=2, pressure_shape="parabolic")
+    got = lt.transfer_ratios(r, "creepage")
+    for name, value in want.items():
+        err = np.abs(np.asarray(getattr(got, name)) - value)
+        assert np.all(err < ZETA / STRIP_NX), (name, err)
+        # the transient effect is resolved: well above the bound from zeta = 0.5
+        assert np.all(np.abs(value - 1)[1:] > 3 * ZETA[1:] / STRIP_NX), name
+
+
+def test_strip_load_drive_closed_form():
+    """Full stick (creepage so small that no element slips), load drive. The displacement is carried
+    with the material, u = xi (h(t_entry) - x), so its harmonic is xi delta_h delayed by the transit
+    from the leading edge; the trailing edge adds u(-h) delta_h and the flexibility L ~ a scales the
+    traction by -delta_a / a. With beta = delta_h / h = (1/3) / (1 - y^2/b^2) (the strip at fixed y
+    lengthens faster than a, since b grows too) and alpha = 1/3 per unit relative load, the ratio is
+    (beta R + beta - alpha) / (2 beta - alpha), R = (1 - e^{-2ikh}) / (2ikh); here beta = 4/9: (4R + 1)/5.
+    Bound as above."""
+    _, h, _, k = strip_constants()
+    big_r = entry_integral(k, 2 * h) / (2 * h)
+    r = lt.linear_transient(1e-8, 0.0, 0.0, N, A, B, MU, G, NU, ZETA, nx=STRIP_NX, ny=2, pressure_shape="parabolic")
+    got = np.asarray(lt.transfer_ratios(r, "load").force)
+    err = np.abs(got - (4 * big_r + 1) / 5)
+    assert np.all(err < ZETA / STRIP_NX), err
+    # quasi-steady: F ~ h^2 / L, d ln F / d ln N = 2 beta - alpha = 5/9 (to the grid error)
+    assert float(r.load_steady.fx / r.mean.fx) == pytest.approx(5 / 9, rel=1e-2)
+
+
+def test_strip_load_closed_form_has_teeth():
+    _, h, _, k = strip_constants()
+    ratio = (4 * entry_integral(k, 2 * h) / (2 * h) + 1) / 5
+    assert np.all(np.abs(ratio - 1)[1:] > 3 * ZETA[1:] / STRIP_NX)
+
+
+STATE = {"xi0": 6e-4, "load": N, "friction": MU}
+
+
+def responses(xi0, load, friction):
+    """A few real outputs of both drives at zeta = 0.5 and 2."""
+    r = lt.linear_transient(xi0, 2e-4, 0.3, load, A, B, friction, G, NU, jnp.asarray([0.5, 2.0]), **SMALL)
+    parts = [r.load.fx, r.load.power, r.load.wear, r.creepage.fx, r.creepage.power, r.creepage.wear]
+    c = jnp.concatenate(parts)
+    return jnp.concatenate([c.real, c.imag])
+
+
+def test_gradients_match_central_differences():
+    """d/d(xi0, load, friction) against central differences with a relative step 1e-5 (the truncation
+    error is 1e-10 relative), at a state whose stick/slip map is the same on both sides of every step."""
+    args = tuple(STATE.values())
+    jac = np.asarray(jax.jit(jax.jacfwd(responses, argnums=(0, 1, 2)))(*args))
+    f = jax.jit(responses)
+    for n, (name, value) in enumerate(STATE.items()):
+        step = 1e-5 * value
+        hi, lo = list(args), list(args)
+        hi[n] += step
+        lo[n] -= step
+        for sign in (1, -1):
+            moved = list(args)
+            moved[n] += sign * step
+            st = fs.fastsim(moved[0], 2e-4, 0.3, moved[1], A, B, moved[2], G, NU, nx=16, ny=6, pressure_shape="parabolic")
+            base = fs.fastsim(args[0], 2e-4, 0.3, args[1], A, B, args[2], G, NU, nx=16, ny=6, pressure_shape="parabolic")
+            np.testing.assert_array_equal(np.asarray(st.slip), np.asarray(base.slip))
+        fd = (np.asarray(f(*hi)) - np.asarray(f(*lo))) / (2 * step)
+        scale = np.abs(fd).max()
+        np.testing.assert_allclose(jac[n], fd, rtol=1e-6, atol=1e-6 * scale, err_msg=name)
