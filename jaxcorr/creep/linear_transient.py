@@ -57,7 +57,6 @@ from .fastsim import (
     WEAR_COEFFICIENT,
     element_pressure,
     element_update,
-    fastsim_on_grid,
     patch_grid,
     rigid_increments,
     strip_half_length,
@@ -183,21 +182,21 @@ def _linear_transient(
             return ell, ell, ell
         return l1, l2, l3
 
-    flex0 = flex_at(xi0, 1.0)
-    steady = fastsim_on_grid(
-        xi0, eta, phi, n0, a0, b, mu, flex0, grid, speed, wear_coefficient, hardness, pressure_shape
-    )
-    x = grid.x[None, :]
-    y = grid.y[:, None]
+    y = grid.y
+    # the quasi-steady limit is the same recursion at zeta = 0, appended to the batch
+    flat = jnp.concatenate([jnp.ravel(zeta), jnp.zeros(1, dtype)])
+    z = jnp.exp(-1j * flat / nx)[:, None, None, None]  # (m, 1, 1, 1): one step's delay, e^{-i w dx / V}
+    k = flat / (2 * a0)  # wavenumber w / V (1/m)
 
-    def element(px_in, py_in, load_prev, xi, load):
-        """The step of every element from the traction its material carried one element upstream
-        (outputs N_OUT arrays (ny, nx))."""
+    def element(x, px_in, py_in, load_prev, xi, load):
+        """The step of the strips' elements at column x from the traction their material carried one
+        element upstream: N_OUT arrays (ny,) stacked (traction, force, power and moment contributions,
+        Archard depth)."""
         scale = (load / n0) ** (1 / 3)
         a, bb = a0 * scale, b * scale
         ratio = (load_prev / n0) ** (1 / 3) / scale
         l1, l2, l3 = flex_at(xi, scale)
-        half = strip_half_length(a, bb, y)
+        half = strip_half_length(a, bb, y)  # a(y) at fixed y: the strip lengthens faster than a
         inc_x, inc_y, spin_y = rigid_increments(xi, eta, phi, y, l1, l2, l3)
         pe = element_pressure(load, a, bb, x, y, grid.dx, pressure_shape)
         s = element_update(
@@ -209,51 +208,45 @@ def _linear_transient(
         wear = wear_depth(s.work, pe.fraction, grid.dx, mu, wear_coefficient, hardness)
         return jnp.stack([s.px, s.py, s.px * area, s.py * area, density * area, x * density * area, wear])
 
-    def upstream(field):
-        return jnp.concatenate([jnp.zeros_like(field[:, :1]), field[:, :-1]], axis=1)
-
-    primal = (upstream(steady.traction_x), upstream(steady.traction_y), n0, xi0, n0)
-    values, linear = jax.linearize(element, *primal)
-    # five tangents at once, in the order of the arguments: unit upstream px, unit upstream py,
-    # relative load one step earlier, relative creepage, relative load now
+    # five tangents, in the order of the arguments: unit upstream px, unit upstream py, relative load
+    # one step earlier, relative creepage, relative load now (the element rule acts strip by strip, so
+    # a tangent of ones gives the diagonal of its Jacobian)
     unit = jnp.eye(5, dtype=dtype)
-    maps = jnp.ones_like(primal[0])[None] * unit[:, :2, None, None]
-    d_px, d_py, d_prev, d_xi, d_load = jax.vmap(linear)(
-        maps[:, 0], maps[:, 1], unit[:, 2] * n0, unit[:, 3] * xi0, unit[:, 4] * n0
-    )
-    # (drive, N_OUT, ny, nx): the forcing by the current input and by the previous step's load
-    current = jnp.stack([d_load, d_xi])
-    previous = jnp.stack([d_prev, jnp.zeros_like(d_prev)])
-    columns = (
-        jnp.moveaxis(d_px, -1, 0),
-        jnp.moveaxis(d_py, -1, 0),
-        jnp.moveaxis(current, -1, 0),
-        jnp.moveaxis(previous, -1, 0),
-        grid.x,
+    tangents = (
+        unit[:, 0:1] * jnp.ones(ny, dtype),
+        unit[:, 1:2] * jnp.ones(ny, dtype),
+        unit[:, 2] * n0,
+        unit[:, 3] * xi0,
+        unit[:, 4] * n0,
     )
 
-    def respond(z, k):
-        """Sums of the output harmonics for both drives at step factor z and wavenumber k (1/m):
-        (drive, 5, ny) complex (fx, fy, power, moment, wear at the rail point)."""
+    def column(carry, x):
+        """One column: the steady traction u* and the harmonics û of both drives at every zeta."""
+        (px_up, py_up), u_hat, acc, mean = carry
+        primal = (px_up, py_up, n0, xi0, n0)
+        values, d = jax.vmap(lambda *t: jax.jvp(partial(element, x), primal, t))(*tangents)
+        values = values[0]
+        d_px, d_py, d_prev, d_xi, d_load = d  # (N_OUT, ny) each
+        current = jnp.stack([d_load, d_xi])  # (drive, N_OUT, ny)
+        previous = jnp.stack([d_prev, jnp.zeros_like(d_prev)])
+        c = z * u_hat  # (m, drive, 2, ny): the harmonic the material brings from upstream
+        out = d_px * c[:, :, 0:1] + d_py * c[:, :, 1:2] + current + z * previous  # (m, drive, N_OUT, ny)
+        # element i's wear lands on the rail point X = V t + x_i: referred to e^{i k X}, e^{-i k x_i}
+        wear = out[:, :, 6:] * jnp.exp(-1j * k * x)[:, None, None, None]
+        acc = acc + jnp.concatenate([out[:, :, 2:6], wear], axis=2)
+        return ((values[0], values[1]), out[:, :, :2], acc, mean + values[2:]), None
 
-        def column(carry, col):
-            u, acc = carry  # u: (drive, 2, ny) upstream traction harmonic; acc: (drive, 5, ny)
-            jx, jy, fc, fp, xi_col = col
-            c = z * u
-            out = jx * c[:, 0:1] + jy * c[:, 1:2] + fc + z * fp
-            # element i's wear lands on the rail point X = V t + x_i: referred to e^{i k X}, e^{-i k x_i}
-            wear = out[:, 6:] * jnp.exp(-1j * k * xi_col)
-            return (out[:, :2], acc + jnp.concatenate([out[:, 2:6], wear], axis=1)), None
-
-        ctype = jnp.result_type(dtype, jnp.complex64)
-        init = (jnp.zeros((2, 2, ny), ctype), jnp.zeros((2, N_OUT - 2, ny), ctype))
-        (_, acc), _ = jax.lax.scan(column, init, columns)
-        return acc
-
-    # the quasi-steady limit is the same recursion at zeta = 0, appended to the batch
-    flat = jnp.concatenate([jnp.ravel(zeta), jnp.zeros(1, dtype)])
-    every = jax.vmap(respond)(jnp.exp(-1j * flat / nx), flat / (2 * a0))  # (n + 1, drive, 5, ny)
-    acc, acc0 = every[:-1], every[-1].real
+    ctype = jnp.result_type(dtype, jnp.complex64)
+    m = flat.shape[0]
+    zero = jnp.zeros(ny, dtype)
+    init = (
+        (zero, zero),
+        jnp.zeros((m, 2, 2, ny), ctype),
+        jnp.zeros((m, 2, N_OUT - 2, ny), ctype),
+        jnp.zeros((N_OUT - 2, ny), dtype),
+    )
+    (_, _, every, mean_sums), _ = jax.lax.scan(column, init, grid.x)
+    acc, acc0 = every[:-1], every[-1].real  # (n, drive, 5, ny), (drive, 5, ny)
 
     def harmonics(sums, shape):
         strips = sums[..., 4, :]
@@ -267,7 +260,6 @@ def _linear_transient(
         )
 
     shape = jnp.shape(zeta)
-    mean_sums = jnp.sum(values[2:], axis=-1)  # (5, ny)
     return LinearTransient(
         load=harmonics(acc[:, 0], shape),
         creepage=harmonics(acc[:, 1], shape),
