@@ -100,7 +100,11 @@ def test_zero_frequency_is_the_steady_derivative(flexibility, shape, nx, ny):
     outputs = steady_outputs(xi0, eta, phi, nx, ny, flexibility, shape)
     jac = np.asarray(jax.jit(jax.jacfwd(outputs))(jnp.zeros(2)))
     mean = np.asarray(jax.jit(outputs)(jnp.zeros(2)))
-    for got, want in ((flat(r.load_steady), jac[:, 0]), (flat(r.creepage_steady), jac[:, 1]), (flat(r.mean), mean)):
+    for got, want in (
+        (flat(r.load_steady), jac[:, 0]),
+        (flat(r.creepage_steady), jac[:, 1]),
+        (flat(r.mean), mean),
+    ):
         np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-12 * np.abs(want).max())
     # and the harmonic at small zeta tends to it linearly (zeta of ZETA's shape: the same compiled program)
     small = lt.linear_transient(
@@ -152,9 +156,12 @@ def test_strip_creepage_drive_closed_form():
     want = {
         "force": 2 / (1j * k * d) * (1 - e / d),
         "dissipation": (p_s * e + big_pi) / (p_s * d + big_pi),
-        "wear": (np.exp(-1j * k[:, None] * x) @ (w * p) + p_s * e * np.exp(-1j * k * x_s)) / (big_pi + p_s * d),
+        "wear": (np.exp(-1j * k[:, None] * x) @ (w * p) + p_s * e * np.exp(-1j * k * x_s))
+        / (big_pi + p_s * d),
     }
-    r = lt.linear_transient(xi0, 0.0, 0.0, N, A, B, MU, G, NU, ZETA, nx=STRIP_NX, ny=2, pressure_shape="parabolic")
+    r = lt.linear_transient(
+        xi0, 0.0, 0.0, N, A, B, MU, G, NU, ZETA, nx=STRIP_NX, ny=2, pressure_shape="parabolic"
+    )
     got = lt.transfer_ratios(r, "creepage")
     for name, value in want.items():
         err = np.abs(np.asarray(getattr(got, name)) - value)
@@ -173,7 +180,9 @@ def test_strip_load_drive_closed_form():
     Bound as above."""
     _, h, _, k = strip_constants()
     big_r = entry_integral(k, 2 * h) / (2 * h)
-    r = lt.linear_transient(1e-8, 0.0, 0.0, N, A, B, MU, G, NU, ZETA, nx=STRIP_NX, ny=2, pressure_shape="parabolic")
+    r = lt.linear_transient(
+        1e-8, 0.0, 0.0, N, A, B, MU, G, NU, ZETA, nx=STRIP_NX, ny=2, pressure_shape="parabolic"
+    )
     got = np.asarray(lt.transfer_ratios(r, "load").force)
     err = np.abs(got - (4 * big_r + 1) / 5)
     assert np.all(err < ZETA / STRIP_NX), err
@@ -188,33 +197,126 @@ def test_strip_load_closed_form_has_teeth():
 
 
 STATE = {"xi0": 6e-4, "load": N, "friction": MU}
+EDGE_ZETA = jnp.asarray([0.5, 2.0, 0.5, 2.0])  # ZETA's shape: one compiled program for every call here
 
 
-def responses(xi0, load, friction):
-    """A few real outputs of both drives at zeta = 0.5 and 2."""
-    r = lt.linear_transient(xi0, 2e-4, 0.3, load, A, B, friction, G, NU, jnp.asarray([0.5, 2.0]), **SMALL)
+def responses(xi0, load, friction, zeta=EDGE_ZETA):
+    """A few real outputs of both drives."""
+    r = lt.linear_transient(xi0, 2e-4, 0.3, load, A, B, friction, G, NU, zeta, **SMALL)
     parts = [r.load.fx, r.load.power, r.load.wear, r.creepage.fx, r.creepage.power, r.creepage.wear]
     c = jnp.concatenate(parts)
     return jnp.concatenate([c.real, c.imag])
 
 
+@jax.jit
+def slip_map(xi0, load, friction):
+    return fs.fastsim(
+        xi0, 2e-4, 0.3, load, A, B, friction, G, NU, nx=16, ny=6, pressure_shape="parabolic"
+    ).slip
+
+
 def test_gradients_match_central_differences():
-    """d/d(xi0, load, friction) against central differences with a relative step 1e-5 (the truncation
-    error is 1e-10 relative), at a state whose stick/slip map is the same on both sides of every step."""
-    args = tuple(STATE.values())
+    """d/d(xi0, load, friction) against central differences with a relative step 1e-5 (truncation error
+    1e-10 relative), at a state whose stick/slip map is the same on both sides of every step."""
+    args = tuple(float(v) for v in STATE.values())
     jac = np.asarray(jax.jit(jax.jacfwd(responses, argnums=(0, 1, 2)))(*args))
     f = jax.jit(responses)
-    for n, (name, value) in enumerate(STATE.items()):
-        step = 1e-5 * value
+    base = np.asarray(slip_map(*args))
+    assert 0 < base.sum() < base.size  # partial slip
+    for n, name in enumerate(STATE):
+        step = 1e-5 * args[n]
         hi, lo = list(args), list(args)
         hi[n] += step
         lo[n] -= step
-        for sign in (1, -1):
-            moved = list(args)
-            moved[n] += sign * step
-            st = fs.fastsim(moved[0], 2e-4, 0.3, moved[1], A, B, moved[2], G, NU, nx=16, ny=6, pressure_shape="parabolic")
-            base = fs.fastsim(args[0], 2e-4, 0.3, args[1], A, B, args[2], G, NU, nx=16, ny=6, pressure_shape="parabolic")
-            np.testing.assert_array_equal(np.asarray(st.slip), np.asarray(base.slip))
+        for moved in (hi, lo):
+            np.testing.assert_array_equal(np.asarray(slip_map(*moved)), base)
         fd = (np.asarray(f(*hi)) - np.asarray(f(*lo))) / (2 * step)
-        scale = np.abs(fd).max()
-        np.testing.assert_allclose(jac[n], fd, rtol=1e-6, atol=1e-6 * scale, err_msg=name)
+        np.testing.assert_allclose(jac[n], fd, rtol=1e-6, atol=1e-6 * np.abs(fd).max(), err_msg=name)
+
+
+@pytest.mark.parametrize("xi0", [0.0, 1e-12, 2e-2])
+def test_finite_at_tiny_creepage_and_full_slip(xi0):
+    """Every harmonic and every gradient finite at zero and tiny creepage (all stick; the trial
+    traction's norm is masked at zero) and at a creepage where every element slips."""
+    if xi0 > 0.01:
+        assert np.all(np.asarray(slip_map(xi0, N, MU)) == (np.asarray(slip_map(1.0, N, MU))))
+    out = responses(xi0, N, MU)
+    jac = jax.jit(jax.jacfwd(responses, argnums=(0, 1, 2)))(xi0, N, MU)
+    assert np.all(np.isfinite(np.asarray(out)))
+    assert all(np.all(np.isfinite(np.asarray(j))) for j in jac)
+    if xi0 > 0:
+        r = lt.linear_transient(xi0, 2e-4, 0.3, N, A, B, MU, G, NU, EDGE_ZETA, **SMALL)
+        for drive in tf.DRIVE_OPTIONS:
+            for name in RATIOS:
+                assert np.all(np.isfinite(np.asarray(getattr(lt.transfer_ratios(r, drive), name)))), (
+                    drive,
+                    name,
+                )
+
+
+def test_jit_vmap_and_shapes():
+    zeta = jnp.asarray(np.linspace(0.2, 4.0, 8).reshape(2, 4))
+    run = jax.jit(lt.linear_transient, static_argnames=("nx", "ny", "flexibility", "pressure_shape"))
+    r = run(6e-4, 2e-4, 0.3, N, A, B, MU, G, NU, zeta, **SMALL)
+    for h in (r.load, r.creepage):
+        for name in ("fx", "fy", "power", "moment", "wear"):
+            assert getattr(h, name).shape == (2, 4) and jnp.iscomplexobj(getattr(h, name))
+        assert h.wear_strips.shape == (2, 4, SMALL["ny"])
+        np.testing.assert_allclose(
+            np.asarray(h.wear), np.asarray(h.wear_strips.sum(-1) * 2 * B / SMALL["ny"])
+        )
+    for h in (r.load_steady, r.creepage_steady, r.mean):
+        assert h.fx.shape == () and h.wear_strips.shape == (SMALL["ny"],)
+    assert r.y.shape == (SMALL["ny"],)
+    rows = jax.vmap(lambda zr: lt.linear_transient(6e-4, 2e-4, 0.3, N, A, B, MU, G, NU, zr, **SMALL).load.fx)(
+        zeta
+    )
+    np.testing.assert_allclose(np.asarray(rows), np.asarray(r.load.fx), rtol=1e-12)
+    ratios = lt.transfer_ratios(r, "creepage")
+    assert ratios.force.shape == (2, 4) and ratios.zeta.shape == (2, 4)
+
+
+GOOD = {
+    "xi0": 6e-4,
+    "eta": 0.0,
+    "phi": 0.0,
+    "normal_load": N,
+    "a0": A,
+    "b": B,
+    "friction": MU,
+    "shear_modulus": G,
+    "poisson_ratio": NU,
+    "zeta": ZETA,
+}
+
+
+@pytest.mark.parametrize(
+    "change, name",
+    [
+        ({"nx": 0}, "nx"),
+        ({"ny": 2.0}, "ny"),
+        ({"flexibility": "four"}, "flexibility"),
+        ({"pressure_shape": "flat"}, "pressure_shape"),
+        ({"normal_load": -1.0}, "normal_load"),
+        ({"a0": 0.0}, "a0"),
+        ({"b": np.inf}, "b"),
+        ({"friction": np.nan}, "friction"),
+        ({"shear_modulus": 0.0}, "shear_modulus"),
+        ({"poisson_ratio": 0.5}, "poisson_ratio"),
+        ({"zeta": np.array([0.5, -1.0])}, "zeta"),
+        ({"xi0": np.nan}, "xi0"),
+        ({"speed": 0.0}, "speed"),
+    ],
+)
+def test_bad_input(change, name):
+    kwargs = {**GOOD, **SMALL, **change}
+    with pytest.raises(ValueError, match=rf"^{name} = .* (must|is not one of)"):
+        lt.linear_transient(**kwargs)
+
+
+def test_bad_drive_and_wavelength(system):
+    r = lt.linear_transient(**GOOD, **SMALL)
+    with pytest.raises(ValueError, match="drive = 'speed'"):
+        lt.transfer_ratios(r, "speed")
+    with pytest.raises(ValueError, match="wavelength"):
+        lt.linear_transient_system(system, np.array([0.05, -0.01]), **SMALL)
