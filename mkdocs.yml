@@ -90,6 +90,7 @@ nav:
       - jaxcorr.creep.fastsim: api/creep/fastsim.md
       - jaxcorr.creep.transient: api/creep/transient.md
       - jaxcorr.creep.transfer: api/creep/transfer.md
+      - jaxcorr.creep.linear_transient: api/creep/linear_transient.md
       - jaxcorr.receptances: api/receptances.md
       - jaxcorr.coupling: api/coupling.md
       - jaxcorr.bogie: api/bogie.md
