@@ -13,6 +13,7 @@ from jaxcorr.creep import fastsim as fs
 from jaxcorr.creep import linear_transient as lt
 from jaxcorr.creep import transfer as tf
 from jaxcorr.creep.kalker import creepage_flexibilities
+from jaxcorr.creep.transient import covering_grid, transient_fastsim
 
 A, B, N, MU, G, NU = 6e-3, 4e-3, 1e5, 0.3, 8e10, 0.28
 ZETA = np.array([0.1, 0.5, 2.0, 5.0])
@@ -21,6 +22,7 @@ ZETA = np.array([0.1, 0.5, 2.0, 5.0])
 # preset's tractive ratio
 SMALL = {"nx": 16, "ny": 6, "pressure_shape": "parabolic"}
 RATIOS = ("force", "dissipation", "centroid", "wear")
+MARCH = jax.jit(lambda *args: transient_fastsim(*args, pressure_shape="parabolic"))
 
 
 @pytest.fixture(scope="module")
@@ -62,6 +64,47 @@ def test_matches_rolling_transfer(system, linear, drive, amplitude):
         # the difference at 1 % is the nonlinearity of the march, not the method: it is well above the
         # O(e^2) bound of a smooth response
         assert max(errors.values()) > 20 * amplitude**2
+
+
+@pytest.mark.parametrize("drive", tf.DRIVE_OPTIONS)
+def test_matches_the_march_per_strip(drive):
+    """Every output, per strip, against the first harmonic of transient_fastsim itself, with lateral
+    creepage and spin (so the slip direction turns): 12 x 4 elements, parabolic pressure, a period of
+    exactly 60 steps (zeta = 2 pi nx / 60) fitted over two whole periods after the warm-up, amplitude
+    e = 1e-4. No element switches at that amplitude, so the difference is the O(e^2) of a smooth
+    response: bound 10 e^2 relative."""
+    nx, ny, period, e = 12, 4, 60, 1e-4
+    xi0, eta, phi = 8e-4, 2e-4, 0.4
+    zeta = 2 * np.pi * nx / period
+    dx = 2 * A / nx
+    grid = covering_grid(A, B, dx, 2 * B / ny)  # patch_grid's centres plus a rim of empty elements
+    n = grid.x.shape[0] + 1 + 2 * period
+    t = np.arange(n) * dx  # V = 1
+    omega = zeta / (2 * A)
+    mod = 1 + e * np.cos(omega * t)
+    load = N * mod if drive == "load" else np.full(n, N)
+    xi = xi0 * mod if drive == "creepage" else np.full(n, xi0)
+    h = MARCH(
+        jnp.asarray(xi), jnp.full(n, eta), jnp.full(n, phi), jnp.asarray(load), A, B, N, MU, G, NU, grid
+    ).history
+    fit = slice(n - 2 * period, n)
+
+    def harmonic(series):
+        return tf.first_harmonic(np.asarray(series)[fit], t[fit], omega) / e
+
+    exit_phase = np.exp(-1j * omega * float(grid.x[-1]))  # the exiting rail point is at X = V t + x_exit
+    strips = np.array([harmonic(h.wear_exit[:, j]) for j in range(1, ny + 1)]) * exit_phase
+    r = lt.linear_transient(xi0, eta, phi, N, A, B, MU, G, NU, zeta, nx=nx, ny=ny, pressure_shape="parabolic")
+    got = getattr(r, drive)
+    for name, want in (("fx", harmonic(h.fx)), ("fy", harmonic(h.fy)), ("power", harmonic(h.power))):
+        assert abs(complex(getattr(got, name)) - want) < 10 * e**2 * abs(want), name
+    want_m = harmonic(h.centroid * h.power)
+    assert abs(complex(got.moment) - want_m) < 10 * e**2 * abs(want_m)
+    np.testing.assert_allclose(
+        np.asarray(got.wear_strips), strips, rtol=0, atol=10 * e**2 * np.abs(strips).max()
+    )
+    # the rim rows of the covering grid stay empty
+    assert np.abs(np.asarray(h.wear_exit)[:, [0, -1]]).max() == 0
 
 
 def steady_outputs(xi0, eta, phi, nx, ny, flexibility, shape):
