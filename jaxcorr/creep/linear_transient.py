@@ -23,10 +23,13 @@ state, with each element's stick/slip state, and its being in the patch or not, 
 the traction is mu p_n along the trial (stick) traction, so J_i is the projection that keeps the
 direction change of the trial traction, and K_i carries the pressure perturbation mu dp_n along the
 steady direction. The map is real-linear, so applying the real Jacobians to a complex û is applying
-them to its real and imaginary parts separately. The Jacobians come from one ``jax.linearize`` of the
-whole grid's element rule (it acts element by element, so a tangent of ones gives the diagonal); the
-recursion runs along each strip (``lax.scan`` over the columns, vectorised over the strips) and is
-vmapped over zeta. zeta = 2 w a0 / V (Afferrante & Ciavarella 2009, eq 8), dx = 2 a0 / nx.
+them to its real and imaginary parts separately. A steady march (``lax.scan`` over the columns,
+vectorised over the strips) gives each column's upstream traction; the Jacobians of every element come
+at once from ``jax.jvp`` of the element rule, vmapped over the columns and five tangents (the rule acts
+element by element, so a tangent of ones gives the diagonal); the complex recursion then runs along the
+strips (a second ``lax.scan``) for both drives and every zeta at once. zeta = 2 w a0 / V (L. Afferrante
+& M. Ciavarella, "Short-pitch rail corrugation: a possible resonance-free regime as a step forward to
+explain the 'enigma'?", Wear (2009), eq 8), dx = 2 a0 / nx.
 
 Outputs, per unit relative perturbation (drive "load": N = N0 (1 + e^{i w t}) at fixed creepage; drive
 "creepage": xi = xi0 (1 + e^{i w t}) at fixed load), are sums over the elements of the output harmonics.
@@ -220,33 +223,41 @@ def _linear_transient(
         unit[:, 4] * n0,
     )
 
-    def column(carry, x):
-        """One column: the steady traction u* and the harmonics û of both drives at every zeta."""
-        (px_up, py_up), u_hat, acc, mean = carry
+    def steady_column(carry, x):
+        values = element(x, *carry, n0, xi0, n0)
+        return (values[0], values[1]), (carry, values)
+
+    zero = jnp.zeros(ny, dtype)
+    # the steady march: the upstream traction of every column and the steady outputs
+    _, (upstream, values) = jax.lax.scan(steady_column, (zero, zero), grid.x)
+
+    def jacobians(x, px_up, py_up):
         primal = (px_up, py_up, n0, xi0, n0)
-        values, d = jax.vmap(lambda *t: jax.jvp(partial(element, x), primal, t))(*tangents)
-        values = values[0]
-        d_px, d_py, d_prev, d_xi, d_load = d  # (N_OUT, ny) each
-        current = jnp.stack([d_load, d_xi])  # (drive, N_OUT, ny)
-        previous = jnp.stack([d_prev, jnp.zeros_like(d_prev)])
+        return jax.vmap(lambda *t: jax.jvp(partial(element, x), primal, t)[1])(*tangents)
+
+    # (nx, 5 tangents, N_OUT, ny): independent elements, so no scan is needed here
+    d = jax.vmap(jacobians)(grid.x, *upstream)
+    d_px, d_py, d_prev, d_xi, d_load = (d[:, j] for j in range(5))  # (nx, N_OUT, ny) each
+    current = jnp.stack([d_load, d_xi], axis=1)  # (nx, drive, N_OUT, ny)
+    previous = jnp.stack([d_prev, jnp.zeros_like(d_prev)], axis=1)
+    phases = jnp.exp(-1j * k[None, :] * grid.x[:, None])  # (nx, m)
+
+    def column(carry, col):
+        """One column: the harmonics û of both drives at every zeta (a linear recursion)."""
+        u_hat, acc = carry
+        jx, jy, fc, fp, phase = col
         c = z * u_hat  # (m, drive, 2, ny): the harmonic the material brings from upstream
-        out = d_px * c[:, :, 0:1] + d_py * c[:, :, 1:2] + current + z * previous  # (m, drive, N_OUT, ny)
+        out = jx * c[:, :, 0:1] + jy * c[:, :, 1:2] + fc + z * fp  # (m, drive, N_OUT, ny)
         # element i's wear lands on the rail point X = V t + x_i: referred to e^{i k X}, e^{-i k x_i}
-        wear = out[:, :, 6:] * jnp.exp(-1j * k * x)[:, None, None, None]
-        acc = acc + jnp.concatenate([out[:, :, 2:6], wear], axis=2)
-        return ((values[0], values[1]), out[:, :, :2], acc, mean + values[2:]), None
+        wear = out[:, :, 6:] * phase[:, None, None, None]
+        return (out[:, :, :2], acc + jnp.concatenate([out[:, :, 2:6], wear], axis=2)), None
 
     ctype = jnp.result_type(dtype, jnp.complex64)
     m = flat.shape[0]
-    zero = jnp.zeros(ny, dtype)
-    init = (
-        (zero, zero),
-        jnp.zeros((m, 2, 2, ny), ctype),
-        jnp.zeros((m, 2, N_OUT - 2, ny), ctype),
-        jnp.zeros((N_OUT - 2, ny), dtype),
-    )
-    (_, _, every, mean_sums), _ = jax.lax.scan(column, init, grid.x)
+    init = (jnp.zeros((m, 2, 2, ny), ctype), jnp.zeros((m, 2, N_OUT - 2, ny), ctype))
+    (_, every), _ = jax.lax.scan(column, init, (d_px, d_py, current, previous, phases))
     acc, acc0 = every[:-1], every[-1].real  # (n, drive, 5, ny), (drive, 5, ny)
+    mean_sums = jnp.sum(values[:, 2:], axis=0)  # (5, ny)
 
     def harmonics(sums, shape):
         strips = sums[..., 4, :]
