@@ -239,31 +239,47 @@ def test_strip_load_closed_form_has_teeth():
     assert np.all(np.abs(ratio - 1)[1:] > 3 * ZETA[1:] / STRIP_NX)
 
 
-STATE = {"xi0": 6e-4, "load": N, "friction": MU}
+STATE = {
+    "xi0": 6e-4,
+    "load": N,
+    "friction": MU,
+    "eta": 2e-4,
+    "phi": 0.3,
+    "a0": A,
+    "b": B,
+    "shear_modulus": G,
+    "poisson_ratio": NU,
+}
 EDGE_ZETA = jnp.asarray([0.5, 2.0, 0.5, 2.0])  # ZETA's shape: one compiled program for every call here
 
 
-def responses(xi0, load, friction, zeta=EDGE_ZETA):
+def responses(xi0, load, friction, eta=2e-4, phi=0.3, a0=A, b=B, g=G, nu=NU):
     """A few real outputs of both drives."""
-    r = lt.linear_transient(xi0, 2e-4, 0.3, load, A, B, friction, G, NU, zeta, **SMALL)
+    r = lt.linear_transient(xi0, eta, phi, load, a0, b, friction, g, nu, EDGE_ZETA, **SMALL)
     parts = [r.load.fx, r.load.power, r.load.wear, r.creepage.fx, r.creepage.power, r.creepage.wear]
     c = jnp.concatenate(parts)
     return jnp.concatenate([c.real, c.imag])
 
 
+RESPONSES = jax.jit(responses)
+# forward mode by every float argument of the state, compiled once for the tests below
+JACOBIAN = jax.jit(jax.jacfwd(responses, argnums=tuple(range(len(STATE)))))
+
+
 @jax.jit
-def slip_map(xi0, load, friction):
+def slip_map(xi0, load, friction, eta=2e-4, phi=0.3, a0=A, b=B, g=G, nu=NU):
     return fs.fastsim(
-        xi0, 2e-4, 0.3, load, A, B, friction, G, NU, nx=16, ny=6, pressure_shape="parabolic"
+        xi0, eta, phi, load, a0, b, friction, g, nu, nx=16, ny=6, pressure_shape="parabolic"
     ).slip
 
 
 def test_gradients_match_central_differences():
-    """d/d(xi0, load, friction) against central differences with a relative step 1e-5 (truncation error
-    1e-10 relative), at a state whose stick/slip map is the same on both sides of every step."""
+    """d/d(xi0, load, friction, eta, phi, a0, b, G, nu) against central differences with a relative step
+    1e-5 (truncation error 1e-10 relative), at a state whose stick/slip map is the same on both sides of
+    every step."""
     args = tuple(float(v) for v in STATE.values())
-    jac = np.asarray(jax.jit(jax.jacfwd(responses, argnums=(0, 1, 2)))(*args))
-    f = jax.jit(responses)
+    jac = np.asarray(JACOBIAN(*args))
+    f = RESPONSES
     base = np.asarray(slip_map(*args))
     assert 0 < base.sum() < base.size  # partial slip
     for n, name in enumerate(STATE):
@@ -277,14 +293,43 @@ def test_gradients_match_central_differences():
         np.testing.assert_allclose(jac[n], fd, rtol=1e-6, atol=1e-6 * np.abs(fd).max(), err_msg=name)
 
 
+@pytest.mark.slow
+def test_reverse_mode_gradients():
+    """Reverse mode (jax.grad, what an objective uses) by every float argument, zeta and speed included,
+    finite; d/d(eta, phi, a0, b, G, nu) of a scalar of the ratios and harmonics (weighted flexibility,
+    elliptic pressure) against central differences (step 1e-5). Slow: the reverse-mode program takes a
+    minute to compile on a loaded two-core machine; forward mode is checked in the default run."""
+    kw = {"nx": 12, "ny": 4, "flexibility": "weighted", "pressure_shape": "elliptic"}
+
+    def scalar(*args):
+        r = lt.linear_transient(*args, **kw)
+        q = lt.transfer_ratios(r, "load")
+        return (
+            jnp.sum(jnp.abs(q.wear)) + jnp.sum(jnp.angle(q.force)) + 1e-3 * jnp.sum(jnp.abs(r.creepage.power))
+        )
+
+    args = (6e-4, 2e-4, 0.3, N, A, B, MU, G, NU, jnp.asarray([0.5, 2.0]), 1.5)
+    which = (1, 2, 4, 5, 7, 8)
+    grad = jax.jit(jax.grad(scalar, argnums=tuple(range(len(args)))))(*args)
+    assert all(np.all(np.isfinite(np.asarray(g))) for g in grad)
+    f = jax.jit(scalar)
+    for i in which:
+        step = 1e-5 * args[i]
+        hi, lo = list(args), list(args)
+        hi[i] += step
+        lo[i] -= step
+        fd = (float(f(*hi)) - float(f(*lo))) / (2 * step)
+        assert float(grad[i]) == pytest.approx(fd, rel=1e-6), i
+
+
 @pytest.mark.parametrize("xi0", [0.0, 1e-12, 2e-2])
 def test_finite_at_tiny_creepage_and_full_slip(xi0):
     """Every harmonic and every gradient finite at zero and tiny creepage (all stick; the trial
     traction's norm is masked at zero) and at a creepage where every element slips."""
     if xi0 > 0.01:
         assert np.all(np.asarray(slip_map(xi0, N, MU)) == (np.asarray(slip_map(1.0, N, MU))))
-    out = responses(xi0, N, MU)
-    jac = jax.jit(jax.jacfwd(responses, argnums=(0, 1, 2)))(xi0, N, MU)
+    out = RESPONSES(xi0, *tuple(STATE.values())[1:])
+    jac = JACOBIAN(xi0, *tuple(STATE.values())[1:])
     assert np.all(np.isfinite(np.asarray(out)))
     assert all(np.all(np.isfinite(np.asarray(j))) for j in jac)
     if xi0 > 0:
