@@ -115,6 +115,15 @@ def contact_coefficients(system, speed, wavelength):
     return c, c0, False
 
 
+def check_wavelengths(system, wavelength) -> None:
+    """ValueError for concrete wavelengths (m) outside the range of the creep law ``model.creep`` (only
+    ``"transient_fastsim"``, tabulated in zeta, has a shortest wavelength)."""
+    if system.model.creep == "transient_fastsim":
+        from .creep import transient_law
+
+        transient_law.check_wavelengths(system, wavelength)
+
+
 def transfer(system, speed, wavelength):
     """The :class:`Transfer` coefficients at (speed V in m/s, wavelength lambda in m), broadcast."""
     g = contact.geometry(system)

@@ -30,6 +30,7 @@ import numpy as np
 
 from ._checks import check_positive
 from .bogie import check_spacings
+from .coupling import check_wavelengths
 from .params import ParameterError, pytree, replace
 from .presets import load_preset
 from .receptances import check_frequencies
@@ -84,6 +85,7 @@ def check_traffic(traffic, wavelengths):
         if not np.isfinite(n) or n < 0:
             raise ParameterError(f"{c.name}: passes_per_year = {n} must be finite and >= 0")
         check_frequencies(c.system.track, 2 * np.pi * v[:, None] / lam[None, :])
+        check_wavelengths(c.system, lam)
 
 
 def class_exponents(traffic, wavelengths, law=DEFAULT_LAW):

@@ -16,7 +16,7 @@ import numpy as np
 
 from ._checks import check_grid, check_positive, grid_frequencies
 from ._worst import grid, receptance_table, summarise, use_table_for_grid, worst_value
-from .coupling import response
+from .coupling import check_wavelengths, response
 from .receptances import check_frequencies, tabulated
 
 
@@ -30,6 +30,7 @@ def w1(system, speed, wavelength):
     check_positive("wavelength", wavelength, "m")
     if not isinstance(speed, jax.core.Tracer) and not isinstance(wavelength, jax.core.Tracer):
         check_frequencies(system.track, 2 * np.pi * np.asarray(speed, float) / np.asarray(wavelength, float))
+        check_wavelengths(system, wavelength)
     return response(system, jnp.asarray(speed), jnp.asarray(wavelength)).w1
 
 
@@ -76,6 +77,7 @@ def growth_map(system, speeds, wavelengths):
     check_grid(speeds, wavelengths)
     if _concrete(speeds, wavelengths):
         check_frequencies(system.track, grid_frequencies(speeds, wavelengths))
+        check_wavelengths(system, wavelengths)
     speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
@@ -103,4 +105,5 @@ def worst_re_w1(system, speeds, wavelengths):
     check_grid(speeds, wavelengths)
     if _concrete(speeds, wavelengths):
         check_frequencies(system.track, grid_frequencies(speeds, wavelengths))
+        check_wavelengths(system, wavelengths)
     return worst_value(system, jnp.asarray(speeds), None, jnp.asarray(wavelengths))

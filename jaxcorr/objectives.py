@@ -35,6 +35,7 @@ import numpy as np
 from ._checks import check_grid, grid_frequencies
 from ._worst import grid, worst_minimiser, worst_value, worst_value_and_grad
 from ._worst import locate as locate_point
+from .coupling import check_wavelengths
 from .params import DiscreteTrack
 from .receptances import check_frequencies
 
@@ -115,6 +116,7 @@ def systems_at_positions(system, conditions):
 
 def _check(system, conditions):
     check_frequencies(system.track, grid_frequencies(conditions.speeds, conditions.wavelengths))
+    check_wavelengths(system, conditions.wavelengths)
 
 
 def _arrays(conditions):

@@ -21,6 +21,7 @@ from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 from ._checks import check_grid, grid_frequencies
 from ._worst import grid, locate, receptance_table, summarise, use_table_for_grid
+from .coupling import check_wavelengths
 from .growth import GrowthMap
 from .params import get, replace, resolve_path, set_names
 from .progress import Progress
@@ -73,6 +74,7 @@ def map_chunked(
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
     check_frequencies(system.track, grid_frequencies(v, lam))
+    check_wavelengths(system, lam)
     devs = devices(n_devices)
     sharding = _sharding(devs)
     rows = _chunk_size(lam.size, v.size, len(devs), chunk_points)
@@ -185,6 +187,7 @@ def parameter_sweep(
         get(system, p)
         replace(system, {p: a})  # range check of every value, naming the path
     check_frequencies(system.track, grid_frequencies(v, lam))
+    check_wavelengths(system, lam)
     devs = devices(n_devices)
     sharding = _sharding(devs)
     size = _chunk_size(v.size * lam.size, n, len(devs), chunk_points)

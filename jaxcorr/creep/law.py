@@ -154,10 +154,10 @@ def wear_distribution(
     v = speed[..., None]
     per_watt = wear_coefficient / (mu * hardness * v * grid.dy)
     if creep == "transient_fastsim":
-        from .transient_law import response as transient_response
+        from .transient_law import tabulated_response
 
         g = contact.geometry(system)
-        t = transient_response(system, contact.dimensionless_frequency(g.a0, wavelength))
+        t = tabulated_response(system, contact.dimensionless_frequency(g.a0, wavelength))
         p0 = system.contact.normal_load
         inv_xi = jnp.where(t.xi0 > 0, 1 / jnp.where(t.xi0 > 0, t.xi0, 1.0), 0.0)
         # the default wear law of the linearisation, converted to the dissipation scale and back to

@@ -18,17 +18,32 @@ receives, in watts: the place where the dissipation lands is part of the mechani
 ``model.lag`` is not applied (nor the Carter/Barber functions: ``model.transient`` is not used). The
 wear is FASTSIM's element friction work, so the slip zone must be resolved by the grid
 (``model.creep_grid``; docs/contact.md, "Creep laws in the growth model").
+
+The responses depend on the wavelength through zeta = 4 pi a0 / lambda only. They are computed once per
+system on ``N_NODES`` equally spaced nodes 0 <= zeta <= ``ZETA_MAX`` (values and their zeta-derivatives by
+forward-mode AD) and interpolated by cubic Hermite polynomials (:func:`tabulated_response`): a map, the
+Newton refinement of its minima and every growth computation then cost one table, not one transient
+linearisation per point, and the interpolant is C1 in zeta (Newton needs its first two derivatives). The
+interpolation error is of fourth order in the node spacing (measured and tested against the direct
+linearisation). ``ZETA_MAX`` = 16 covers lambda >= 4 pi a0 / 16 = 0.785 a0 (about 5 mm for a0 = 6 mm);
+shorter wavelengths are rejected (:func:`check_wavelengths`).
 """
 
 from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .. import contact
 from .fastsim import HARDNESS, WEAR_COEFFICIENT
 from .law import contact_state, steady_creepage
-from .linear_transient import linear_transient
+from .linear_transient import Harmonics, LinearTransient, linear_transient
+
+ZETA_MAX = 16.0
+"""The largest zeta = 4 pi a0 / lambda of the interpolation table (-)."""
+N_NODES = 65
+"""Nodes of the table, 0 <= zeta <= ZETA_MAX (spacing 0.25)."""
 
 
 def check_system(system) -> None:
@@ -67,12 +82,64 @@ def response(system, zeta):
     )
 
 
+def check_wavelengths(system, wavelength) -> None:
+    """ValueError where a concrete ``wavelength`` (m) is shorter than the table covers, i.e. where
+    zeta = 4 pi a0 / lambda > ``ZETA_MAX`` (a0 of the system's contact)."""
+    if isinstance(wavelength, jax.core.Tracer):
+        return
+    a0 = contact.geometry(system).a0
+    if isinstance(a0, jax.core.Tracer):
+        return
+    shortest = 4 * np.pi * float(a0) / ZETA_MAX
+    lam = np.asarray(wavelength, dtype=float)
+    if lam.size and np.min(lam) < shortest:
+        raise ValueError(
+            f"wavelength = {np.min(lam):.6g} m is shorter than model.creep = 'transient_fastsim' covers: "
+            f"the valid range is wavelength >= 4 pi a0 / {ZETA_MAX:g} = {shortest:.6g} m"
+        )
+
+
+def table(system) -> tuple[LinearTransient, LinearTransient]:
+    """(the linearisation at the ``N_NODES`` nodes 0 <= zeta <= ``ZETA_MAX``, its derivative by zeta): the
+    interpolation table of :func:`tabulated_response`."""
+    nodes = jnp.linspace(0.0, ZETA_MAX, N_NODES)
+    return jax.jvp(lambda z: response(system, z), (nodes,), (jnp.ones_like(nodes),))
+
+
+def hermite(values, slopes, zeta):
+    """Cubic Hermite interpolation on the equally spaced table nodes: values, slopes (N_NODES, ...) at
+    the nodes, zeta any shape; returns zeta's shape + the trailing shape of ``values``."""
+    h = ZETA_MAX / (N_NODES - 1)
+    u = jnp.asarray(zeta) / h
+    i = jnp.clip(jnp.floor(u), 0, N_NODES - 2).astype(jnp.int32)
+    t = (u - i).reshape(u.shape + (1,) * (values.ndim - 1))
+    h00 = (1 + 2 * t) * (1 - t) ** 2
+    h10 = t * (1 - t) ** 2
+    h01 = t**2 * (3 - 2 * t)
+    h11 = t**2 * (t - 1)
+    return h00 * values[i] + h10 * h * slopes[i] + h01 * values[i + 1] + h11 * h * slopes[i + 1]
+
+
+def tabulated_response(system, zeta) -> LinearTransient:
+    """:func:`response` at zeta (any shape, 0 <= zeta <= ``ZETA_MAX``) interpolated from :func:`table`:
+    the drive responses interpolated, the steady and mean values exact."""
+    r, d = table(system)
+
+    def interpolate(h, dh):
+        return Harmonics(*(hermite(v, s, zeta) for v, s in zip(h, dh, strict=True)))
+
+    return r._replace(
+        load=interpolate(r.load, d.load), creepage=interpolate(r.creepage, d.creepage), zeta=zeta
+    )
+
+
 def coefficients(system, speed, wavelength):
     """(Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), broadcast; their zeta -> 0 limits at speed) as
     :class:`jaxcorr.contact.Coefficients`, complex and real. speed V (m/s), wavelength lambda (m)."""
     g = contact.geometry(system)
+    check_wavelengths(system, wavelength)
     zeta = contact.dimensionless_frequency(g.a0, jnp.asarray(wavelength))
-    r = response(system, zeta)
+    r = tabulated_response(system, zeta)
     p0, radius = system.contact.normal_load, system.wheel.radius
     xi0 = r.xi0
     inv_xi = jnp.where(xi0 > 0, 1 / jnp.where(xi0 > 0, xi0, 1.0), 0.0)
