@@ -305,6 +305,27 @@ def test_transient_fastsim_limits_and_options():
         jc.w1(jc.replace(s, {"contact.tractive_ratio": 0.0}), 30.0, 0.05)
 
 
+def test_transient_fastsim_table_interpolates_the_direct_linearisation():
+    """The zeta table of the transient law against the direct linearisation at random zeta: cubic
+    Hermite on a 0.5 spacing, whose error is h^4/384 times the fourth zeta-derivative (measured 4.8e-6
+    of the largest response on the Table 1 system at 32 x 32; asserted 1e-5), and wavelengths beyond
+    the table rejected."""
+    s = jc.replace(BASE, {"model.creep": "transient_fastsim", "model.creep_grid": 16,
+                          "contact.tractive_ratio": 0.5, "contact.spin": 0.1})  # fmt: skip
+    z = jnp.asarray(np.random.default_rng(0).uniform(0.0, transient_law.ZETA_MAX, 64))
+    direct, table = transient_law.response(s, z), transient_law.tabulated_response(s, z)
+    for drive in ("load", "creepage"):
+        for name in ("fx", "power", "wear", "wear_strips"):
+            e, i = getattr(getattr(direct, drive), name), getattr(getattr(table, drive), name)
+            assert float(jnp.max(jnp.abs(i - e)) / jnp.max(jnp.abs(e))) < 1e-5, (drive, name)
+    shortest = 4 * np.pi * float(contact.geometry(s).a0) / transient_law.ZETA_MAX
+    with pytest.raises(ValueError, match="wavelength = .* the valid range is wavelength >="):
+        jc.w1(s, 30.0, 0.9 * shortest)
+    with pytest.raises(ValueError, match="the valid range is wavelength >="):
+        jc.growth_map(s, np.array([20.0, 30.0]), np.linspace(0.9 * shortest, 0.05, 5))
+    assert np.isfinite(float(jc.re_w1(s, 30.0, 1.01 * shortest)))
+
+
 # ---------------------------------------------------------------- every growth computation
 
 

@@ -42,8 +42,8 @@ from .linear_transient import Harmonics, LinearTransient, linear_transient
 
 ZETA_MAX = 16.0
 """The largest zeta = 4 pi a0 / lambda of the interpolation table (-)."""
-N_NODES = 65
-"""Nodes of the table, 0 <= zeta <= ZETA_MAX (spacing 0.25)."""
+N_NODES = 33
+"""Nodes of the table, 0 <= zeta <= ZETA_MAX (spacing 0.5)."""
 
 
 def check_system(system) -> None:
