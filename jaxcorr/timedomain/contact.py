@@ -10,8 +10,9 @@ Ciavarella (2009) with eps_max(P) of eq 13 (:func:`jaxcorr.contact.max_creepage`
 import jax.numpy as jnp
 
 from .. import contact as fd_contact
+from . import patch
 
-CREEP_LAWS = ("carter", "johnson_vermeulen")
+CREEP_LAWS = ("carter", "johnson_vermeulen") + patch.FASTSIM_LAWS
 NEWTON_STEPS = 4
 
 
@@ -51,10 +52,18 @@ def creep_force(system, normal_load, creepage, law="carter", kalker_c11=None):
     investigation": its printed formula with the leading x restored): x = f33 |eps| / (mu P) with Kalker's
     f33 = G a b C11, Q = mu P sgn(eps) (x - x^2/3 + x^3/27) for x < 3 and mu P beyond; C11 defaults to
     the frequency-domain C00, for which it is the carter law exactly (f33 = 3 mu P / eps_max: tested).
+    ``fastsim``: steady FASTSIM (:func:`.patch.steady`) on the default grid of :func:`.patch.patch_spec`,
+    with the system's lateral creepage and spin. ``transient_fastsim`` has a state (the traction map):
+    it is not a function of (P, eps); :func:`.patch.march` steps it.
     Zero without contact (P = 0), with finite gradients.
     """
     if law not in CREEP_LAWS:
         raise ValueError(f"creep law {law!r} is not one of {', '.join(CREEP_LAWS)}")
+    if law == "transient_fastsim":
+        raise ValueError("creep law 'transient_fastsim' carries a traction map: step it with patch.march")
+    if law == "fastsim":
+        grid = patch.patch_spec(system, law, 0.0).grid()
+        return patch.steady(patch.patch_constants(system), grid, normal_load, creepage, 1.0).fx
     g = fd_contact.geometry(system)
     mu = system.contact.friction
     touching = normal_load > 0

@@ -39,7 +39,7 @@ from jax.flatten_util import ravel_pytree
 from .. import contact as fd_contact
 from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, validate
-from . import contact, wheels
+from . import contact, patch, wheels
 from . import track as trk
 
 STEPS_PER_PERIOD = 10
@@ -58,8 +58,9 @@ class Plan:
     Johnson–Vermeulen law (None: the frequency-domain C00); relaxation_length: l of the first-order creep
     transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz); n_supports:
     sleepers of a discrete track (None for a continuous one); wheel_offsets: s_j (m), the distance of
-    each wheel behind the leading one, (0.0,) for one wheel. ``x_start`` and :meth:`positions` are the
-    leading wheel's; wheel j is at x - s_j.
+    each wheel behind the leading one, (0.0,) for one wheel; patch: the FASTSIM grid of the laws
+    ``fastsim`` and ``transient_fastsim`` (:class:`.patch.PatchSpec`; None for the scalar laws).
+    ``x_start`` and :meth:`positions` are the leading wheel's; wheel j is at x - s_j.
     """
 
     speed: float
@@ -77,6 +78,7 @@ class Plan:
     f_max_hz: float = 5000.0
     n_supports: Any = None
     wheel_offsets: tuple = (0.0,)
+    patch: Any = None
 
     @property
     def n_wheels(self):
@@ -115,8 +117,9 @@ class Plan:
 class State(NamedTuple):
     """Integrator state: rail modal w, wd (N,); Timoshenko psi, psid (N,) or (0,); sleepers z, zd
     (n_pts,) or (0,); wheel zw, zwd; sprung mass zb, zbd ((0,) without suspension); wheel angular speed
-    om (rad/s); lagged creep force q (N). The wheel states are scalars ((1,) for zb, zbd) for one wheel,
-    (n_wheels,) for several."""
+    om (rad/s); lagged creep force q (N); traction: the traction map of ``transient_fastsim`` at the
+    previous step (:class:`.patch.Traction`, with a leading wheel axis for several wheels; None for the
+    other laws). The wheel states are scalars ((1,) for zb, zbd) for one wheel, (n_wheels,) for several."""
 
     w: Any
     wd: Any
@@ -130,13 +133,18 @@ class State(NamedTuple):
     zbd: Any
     om: Any
     q: Any
+    traction: Any = None
 
 
 class Record(NamedTuple):
     """Per-step time histories (n_steps,), SI: position x (m), normal_force P (N), tangential_force Q
     (N), creepage eps (-), angular_speed Omega (rad/s), dissipation W = V eps Q (W), wheel_displacement
-    (m, down), rail_displacement at the contact (m, down). With several wheels every field but x has
-    shape (n_steps, n_wheels); x stays the leading wheel's position."""
+    (m, down), rail_displacement at the contact (m, down). The FASTSIM laws record the frictional power
+    of the patch as the dissipation (-> V eps Q at zero lateral creepage and spin) and strip_work: the
+    frictional energy per unit rail area that one passage of the patch in the state of the step
+    dissipates on each strip (J/m^2, (n_steps, ny), strips at ``plan.patch.strip_positions()``;
+    None for the scalar laws). With several wheels every field but x has shape (n_steps, n_wheels)
+    (strip_work (n_steps, n_wheels, ny)); x stays the leading wheel's position."""
 
     x: Any
     normal_force: Any
@@ -146,6 +154,7 @@ class Record(NamedTuple):
     dissipation: Any
     wheel_displacement: Any
     rail_displacement: Any
+    strip_work: Any = None
 
 
 def check_system(system):
@@ -167,9 +176,10 @@ def check_system(system):
         raise ParameterError("wheel.suspension_stiffness must be > 0 (N/m) with a sprung mass")
 
 
-def _linear_rate(system, tm, length, x, speed, suspension):
+def _linear_rate(system, tm, length, x, speed, suspension, q_omega=None):
     """Largest |eigenvalue| bound of the model linearised about the static state (1/s), for the step
-    rule. x: the wheel position(s) (m), a float or a sequence (one per wheel)."""
+    rule. x: the wheel position(s) (m), a float or a sequence (one per wheel); q_omega: dQ/dOmega of the
+    creep law (N s/rad; default the Carter law's, eq 17)."""
     mass, stiff, damp = (np.asarray(a) for a in trk.dense_matrices(tm))
     n, d = tm.k.shape[0], mass.shape[0]
     wheel = system.wheel
@@ -198,7 +208,8 @@ def _linear_rate(system, tm, length, x, speed, suspension):
     damp_max = max(np.linalg.eigvalsh(s[:, None] * big_c * s[None, :]).max(), 0.0)
     rates = [omega_max, damp_max]
     if not math.isinf(float(wheel.inertia)):
-        q_omega = float(fd_contact.zeroth_order(system, speed).q_omega)
+        if q_omega is None:
+            q_omega = float(fd_contact.zeroth_order(system, speed).q_omega)
         rates.append(abs(q_omega) * float(wheel.radius) / float(wheel.inertia))
     return max(rates)
 
@@ -215,6 +226,8 @@ def make_plan(
     relaxation_length=None,
     chunk=None,
     wheel_offsets=(0.0,),
+    patch_elements=patch.DEFAULT_ELEMENTS,
+    patch_cover=patch.DEFAULT_COVER,
 ):
     """Plan a pass of the wheel(s) over ``travel`` metres at ``speed`` V (m/s), checking every input.
 
@@ -226,6 +239,11 @@ def make_plan(
     increasing); the rail then extends the margin behind the last wheel, which starts at x_start - s_max
     (on a discrete track, each wheel at position - s_j in its bay, as in :mod:`jaxcorr.bogie`). See the
     module docstring for the step rule.
+
+    FASTSIM laws (:mod:`.patch`): patch_elements (nx, ny) elements along and across the static patch
+    2 a0 x 2 b0, patch_cover the largest normal load covered by the grid (multiples of P0; beyond it the
+    patch is cut at the grid's edge). ``transient_fastsim`` moves the material one element per step,
+    dx = V dt: the step is shortened where needed so that 2 a0 / (V dt) is a whole number, at least nx.
     """
     check_system(system)
     try:
@@ -241,6 +259,9 @@ def make_plan(
         raise ParameterError(f"creep_law = {creep_law!r} is not one of {', '.join(contact.CREEP_LAWS)}")
     if relaxation_length is not None and not float(relaxation_length) > 0:
         raise ParameterError(f"relaxation_length = {relaxation_length} must be > 0 (m) or None")
+    fast = creep_law in patch.FASTSIM_LAWS
+    if fast:
+        _check_patch_options(creep_law, relaxation_length, patch_elements, patch_cover)
     track = system.track
     spacing = float(track.spacing)
     margin = max(5.0, 8 * spacing) if margin is None else float(margin)
@@ -257,10 +278,22 @@ def make_plan(
     n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
     tm = trk.modal_track(track, length, n_modes)
     suspension = float(system.wheel.sprung_mass) > 0
-    rate = _linear_rate(system, tm, length, x_start - np.asarray(wheel_offsets), speed, suspension)
+    q_omega = _fastsim_q_omega(system, speed, patch_elements, patch_cover) if fast else None
+    rate = _linear_rate(system, tm, length, x_start - np.asarray(wheel_offsets), speed, suspension, q_omega)
     if relaxation_length is not None:
         rate = max(rate, speed / float(relaxation_length))
     dt = min(1 / (STEPS_PER_PERIOD * f_max_hz), STABILITY / rate)
+    spec = None
+    if fast:
+        if creep_law == "transient_fastsim":
+            two_a = 2 * float(fd_contact.geometry(system).a0)
+            dt = two_a / (speed * max(math.ceil(two_a / (speed * dt) - 1e-9), patch_elements[0]))
+        spec = patch.patch_spec(system, creep_law, speed * dt, patch_elements, patch_cover)
+        if spec.nx * spec.ny > patch.MAX_ELEMENTS:
+            raise ParameterError(
+                f"the FASTSIM grid would have {spec.nx} x {spec.ny} elements (more than "
+                f"{patch.MAX_ELEMENTS}): reduce patch_elements or patch_cover, or raise the speed"
+            )
     n_steps = math.ceil(travel / (speed * dt))
     chunk = chunk or max(16, int(math.sqrt(n_steps)))
     n_steps = chunk * math.ceil(n_steps / chunk)
@@ -285,7 +318,28 @@ def make_plan(
         f_max_hz=float(f_max_hz),
         n_supports=n_supports,
         wheel_offsets=wheel_offsets,
+        patch=spec,
     )
+
+
+def _check_patch_options(creep_law, relaxation_length, elements, cover):
+    if relaxation_length is not None:
+        raise ParameterError(
+            f"relaxation_length = {relaxation_length}: the creep law {creep_law!r} has no first-order lag "
+            "(give None; transient_fastsim carries the contact's own memory)"
+        )
+    ok = isinstance(elements, tuple | list) and len(elements) == 2
+    if not ok or not all(isinstance(n, int | np.integer) and 2 <= n <= 200 for n in elements):
+        raise ParameterError(f"patch_elements = {elements!r} must be two integers (nx, ny) in [2, 200]")
+    if not (math.isfinite(float(cover)) and float(cover) >= 1):
+        raise ParameterError(f"patch_cover = {cover!r} must be >= 1 (the largest load covered, / P0)")
+
+
+def _fastsim_q_omega(system, speed, elements, cover):
+    """dQ/dOmega (N s/rad) of steady FASTSIM at the mean creepage, for the step rule (concrete)."""
+    spec = patch.patch_spec(system, "fastsim", 0.0, elements, cover)
+    _, slope = patch.rotation_slope(spec, speed, patch.patch_constants(system), wheels.mean_tangential_force(system))
+    return -float(slope) * float(system.wheel.radius) / speed
 
 
 def _split(tm, vec):
@@ -305,7 +359,9 @@ def _start_positions(plan):
 
 
 def initial_state(system, plan, profile):
-    """Static equilibrium under P0 at each wheel's start, the wheels rolling at the mean creepage eps0.
+    """Static equilibrium under P0 at each wheel's start, the wheels rolling at the mean creepage eps0
+    (of the plan's creep law: for the FASTSIM laws the xi0 of :func:`.patch.mean_creepage` on the plan's
+    grid, with ``transient_fastsim``'s traction map the steady one there).
     profile: as for :func:`simulate` (at ``plan.profile_positions()``)."""
     return _initial_state(system, plan, _wheel_profiles(plan, profile)[0])
 
@@ -327,6 +383,17 @@ def _initial_state(system, plan, r0):
         zb = jnp.zeros(0)
     ones = 1.0 if plan.n_wheels == 1 else jnp.ones(plan.n_wheels)
     om = fd_contact.steady_angular_speed(system, plan.speed) * ones
+    traction = None
+    if plan.patch is not None:
+        c, grid = patch.patch_constants(system), plan.patch.grid()
+        xi0 = patch.mean_creepage(c, grid, wheels.mean_tangential_force(system))
+        om = plan.speed * (1 - xi0) / system.wheel.radius * ones
+        if plan.creep_law == "transient_fastsim":
+            traction = patch.steady_map(c, grid, p0, xi0, plan.speed)[1]
+            if plan.n_wheels > 1:
+                traction = jax.tree_util.tree_map(
+                    lambda a: jnp.broadcast_to(a, (plan.n_wheels,) + jnp.shape(a)), traction
+                )
     return State(
         w=w,
         wd=jnp.zeros_like(w),
@@ -340,6 +407,7 @@ def _initial_state(system, plan, r0):
         zbd=jnp.zeros_like(zb),
         om=om,
         q=wheels.mean_tangential_force(system) * ones,
+        traction=traction,
     )
 
 
@@ -364,16 +432,20 @@ def _contact(system, plan, tm, c_hertz, state, x, r, phi):
     w_modal = jnp.sum(phi * state.w, axis=-1)
     p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
     eps = 1 - state.om * system.wheel.radius / plan.speed
-    q_steady = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11)
-    q = q_steady if plan.relaxation_length is None else state.q
-    return phi, p, q, q_steady, eps, w_modal + g * p
+    return p, eps, w_modal + g * p
 
 
-def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
+def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
     """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x), with the
     sleepers of a discrete track in sleeper-mode coordinates (:func:`.track.to_sleeper_modes`); also
-    returns (P, Q, eps, rail displacement at the contact) for the record."""
-    _, p, q, q_steady, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
+    returns (P, Q, eps, rail displacement at the contact, aux) for the record. creep: (P, eps) ->
+    (Q, aux), the creep law of the stage (default: the plan's scalar law, aux None)."""
+    p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
+    if creep is None:
+        q_steady, aux = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11), None
+    else:
+        q_steady, aux = creep(p, eps)
+    q = q_steady if plan.relaxation_length is None else state.q
     f_w, f_psi, f_z = trk.track_forces_in_sleeper_modes(
         tm, state.w, state.wd, state.psi, state.psid, state.z, state.zd
     )
@@ -399,7 +471,7 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
         zbd=a_zb,
         om=wheels.angular_acceleration(system, q),
         q=q_rate * jnp.ones_like(state.q),
-    ), (p, q, eps, w_rail)
+    ), (p, q, eps, w_rail, aux)
 
 
 def _pass(system, plan, profile, state0=None):
@@ -426,37 +498,90 @@ def _pass(system, plan, profile, state0=None):
     # inside the pass a discrete track's sleepers move in sleeper-mode coordinates, in which the pads
     # are diagonal (trk.track_forces_in_sleeper_modes); the State outside stays per sleeper
     state0 = _sleepers(state0, lambda z: trk.to_sleeper_modes(tm, z))
-    # the RK4 stages work on one flat vector (four fused vector operations per step, not one per leaf)
-    y0, unravel = ravel_pytree(state0)
+    # the RK4 stages work on one flat vector (four fused vector operations per step, not one per leaf);
+    # the traction map of transient_fastsim is carried beside it, updated once per step
+    y0, unravel = ravel_pytree(state0._replace(traction=None))
+    laws = _creep_stages(system, plan)
 
-    def deriv(y, xk, rk, phi):
-        d, aux = _derivative(system, plan, tm, c_hertz, unravel(y), xk, rk, phi)
+    def deriv(y, xk, rk, phi, creep):
+        d, aux = _derivative(system, plan, tm, c_hertz, unravel(y), xk, rk, phi, creep)
         return ravel_pytree(d)[0], aux
 
     def step(carry, inp):
-        y, sin0, cos0 = carry
+        y, traction, sin0, cos0 = carry
         (x0, xh), (r0, rh), x1, r1 = inp
         sinh, cosh = sin0 * c_half + cos0 * s_half, cos0 * c_half - sin0 * s_half
         sin1, cos1 = sinh * c_half + cosh * s_half, cosh * c_half - sinh * s_half
-        k1, (p, q, eps, w_rail) = deriv(y, x0, r0, sin0)
-        k2, _ = deriv(y + dt / 2 * k1, xh, rh, sinh)
-        k3, _ = deriv(y + dt / 2 * k2, xh, rh, sinh)
-        k4, _ = deriv(y + dt * k3, x1, r1, sin1)
+        k1, (p, q, eps, w_rail, aux) = deriv(y, x0, r0, sin0, laws(traction)[0])
+        forces = None
+        if aux is not None:
+            forces, marched = aux
+            traction = traction if marched is None else marched
+        _, half_stage, last = laws(traction)
+        k2, _ = deriv(y + dt / 2 * k1, xh, rh, sinh, half_stage)
+        k3, _ = deriv(y + dt / 2 * k2, xh, rh, sinh, half_stage)
+        k4, _ = deriv(y + dt * k3, x1, r1, sin1, last)
         state = unravel(y)
-        rec = (p, q, eps, state.om, plan.speed * eps * q, state.zw, w_rail)
-        return (y + (k1 + 2 * k2 + 2 * k3 + k4) * (dt / 6), sin1, cos1), rec
+        if forces is None:
+            rec = (p, q, eps, state.om, plan.speed * eps * q, state.zw, w_rail)
+        else:
+            rec = (p, q, eps, state.om, forces.power, state.zw, w_rail, forces.strip_work)
+        return (y + (k1 + 2 * k2 + 2 * k3 + k4) * (dt / 6), traction, sin1, cos1), rec
 
     @jax.checkpoint
-    def run_chunk(y, inp):
+    def run_chunk(carry, inp):
         x0 = inp[0][0, 0]
         kx = x0[..., None] * tm.k
-        (y, _, _), rec = lax.scan(step, (y, jnp.sin(kx), jnp.cos(kx)), inp)
-        return y, rec
+        (y, traction, _, _), rec = lax.scan(step, carry + (jnp.sin(kx), jnp.cos(kx)), inp)
+        return (y, traction), rec
 
-    final, recs = lax.scan(run_chunk, y0, inputs)
+    (final, traction), recs = lax.scan(run_chunk, (y0, state0.traction), inputs)
     recs = [a.reshape((plan.n_steps,) + a.shape[2:]) for a in recs]
     final = _sleepers(unravel(final), lambda zeta: trk.from_sleeper_modes(tm, zeta))
-    return final, Record(jnp.asarray(plan.positions()), *recs)
+    return final._replace(traction=traction), Record(jnp.asarray(plan.positions()), *recs)
+
+
+def _creep_stages(system, plan):
+    """The creep laws of the RK4 stages: laws(traction) -> (first, half, last), each None (the plan's
+    scalar law) or (P, eps) -> (Q, aux). ``fastsim``: steady FASTSIM at every stage, aux = (PatchForces,
+    None) at the first. ``transient_fastsim``, from the traction map S_{k-1} of the previous step: the
+    first stage marches it to S_k at the step's input (aux = (PatchForces, S_k)); laws(S_k) then gives the
+    half and last stages, the force of the material moved by half and by one element
+    (:func:`.patch.stage_force`). Several wheels: vmapped over the wheel axis."""
+    if plan.patch is None:
+        return lambda traction: (None, None, None)
+    c, grid, speed = patch.patch_constants(system), plan.patch.grid(), plan.speed
+
+    def per_wheel(fun):
+        return fun if plan.n_wheels == 1 else jax.vmap(fun)
+
+    if plan.creep_law == "fastsim":
+        steady = per_wheel(lambda p, e: patch.steady(c, grid, p, e, speed))
+
+        def first(p, e):
+            f = steady(p, e)
+            return f.fx, (f, None)
+
+        def later(p, e):
+            return steady(p, e).fx, None
+
+        return lambda traction: (first, later, later)
+
+    marched = per_wheel(lambda s, p, e: patch.march(c, grid, s, p, e, speed))
+
+    def stage(fraction):
+        return per_wheel(lambda s, p, e: patch.stage_force(c, grid, s, p, e, speed, fraction))
+
+    half, last = stage(0.5), stage(1.0)
+
+    def laws(traction):
+        def first(p, e):
+            f, new = marched(traction, p, e)
+            return f.fx, (f, new)
+
+        return first, lambda p, e: (half(traction, p, e), None), lambda p, e: (last(traction, p, e), None)
+
+    return laws
 
 
 def _sleepers(state, transform):

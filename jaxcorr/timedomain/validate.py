@@ -25,7 +25,9 @@ from ..coupling import response
 from ..params import ContinuousTrack, Model, ParameterError, Ripple
 from ..receptances import receptance
 from ..receptances.rail_continuous import foundation_stiffness
+from . import patch_linear
 from .integrate import make_plan, simulate
+from .patch import FASTSIM_LAWS
 
 QUANTITIES = (
     ("p1", "normal_force"),
@@ -35,12 +37,19 @@ QUANTITIES = (
 )
 
 
-def steady_linear(system, amplitude):
+def steady_linear(system, amplitude, creep_law="carter"):
     """``system`` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
-    that the instantaneous time-domain contact linearises to."""
-    return dataclasses.replace(
-        system, model=Model(lag="none", transient=False), ripple=Ripple(amplitude=amplitude)
-    )
+    that the instantaneous time-domain contact linearises to. creep_law ``fastsim`` or
+    ``transient_fastsim``: that ``model.creep`` (where the frequency-domain model has the option)."""
+    model = Model(lag="none", transient=False)
+    if creep_law in FASTSIM_LAWS:
+        model = dataclasses.replace(model, creep=creep_law)
+    return dataclasses.replace(system, model=model, ripple=Ripple(amplitude=amplitude))
+
+
+def has_fastsim_model():
+    """Whether the frequency-domain model has the ``model.creep`` option of the FASTSIM laws."""
+    return "creep" in {f.name for f in dataclasses.fields(Model)}
 
 
 def harmonic(x, y, wavelength, start):
@@ -66,7 +75,9 @@ class Validation(NamedTuple):
     -> complex (n,); magnitude_error = |sim|/|linear| - 1 and phase_error_deg = arg(sim/linear) (deg),
     same keys; doppler: |H_moving/H| - 1 and its phase (deg) on a continuous track, else None;
     plan: the Plan of the passes; moving: several wheels on a continuous track, sim / the moving-load
-    bogie reference (:func:`moving_bogie_response`), same keys, complex (n, n_wheels), else None."""
+    bogie reference (:func:`moving_bogie_response`), same keys, complex (n, n_wheels), else None;
+    reference: what ``linear`` is; patch: for the FASTSIM laws, sim / the law linearised on the plan's
+    own grid (:func:`.patch_linear.response`), same keys, complex (n,), else None."""
 
     frequency_hz: Any
     wavelength: Any
@@ -77,6 +88,8 @@ class Validation(NamedTuple):
     doppler: Any
     plan: Any
     moving: Any = None
+    reference: str = "coupling.response, steady law, no lag"
+    patch: Any = None
 
 
 def ripple_profiles(plan, wavelengths, amplitude):
@@ -103,7 +116,12 @@ def validation_table(
     wheel's harmonics in the leading wheel's time frame (x = V t), as the bogie model gives them.
     window_time: settled record used for the fit (s); margin (m) and settle_time (s): as in
     :func:`make_plan`, larger by default than for a plain pass, because lightly damped tracks ring for
-    long after the start and send waves back from the rail ends; plan_options: passed to make_plan."""
+    long after the start and send waves back from the rail ends; plan_options: passed to make_plan.
+
+    FASTSIM laws (``creep_law="fastsim"`` or ``"transient_fastsim"``, one wheel): the reference is
+    :func:`jaxcorr.coupling.response` with that ``model.creep`` where the frequency-domain model has it,
+    else the law linearised on the plan's grid (:func:`.patch_linear.response`); ``patch`` holds the
+    ratios to the latter in both cases."""
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if np.any(f <= 0):
         raise ParameterError("frequencies must be > 0 (Hz)")
@@ -120,8 +138,17 @@ def validation_table(
     wavelengths = speed / f
     profiles = ripple_profiles(plan, wavelengths, amplitude)
     recs = jax.vmap(lambda prof: simulate(system, plan, prof))(jnp.asarray(profiles))
-    if plan.n_wheels == 1:
-        lin = response(steady_linear(system, amplitude), speed, jnp.asarray(wavelengths))
+    reference, own = Validation._field_defaults["reference"], None
+    if plan.patch is not None:
+        if plan.n_wheels > 1:
+            raise ParameterError(f"creep_law = {plan.creep_law!r}: the validation is for one wheel")
+        own = patch_linear.response(system, plan, wavelengths, amplitude)
+    if own is not None and not has_fastsim_model():
+        lin, reference = own, f"{plan.creep_law} linearised on the plan's grid (patch_linear.response)"
+    elif plan.n_wheels == 1:
+        lin = response(steady_linear(system, amplitude, plan.creep_law), speed, jnp.asarray(wavelengths))
+        if own is not None:
+            reference = f"coupling.response, model.creep = {plan.creep_law}, steady, no lag"
     else:
         lin = bogie_response(
             steady_linear(system, amplitude), speed, jnp.asarray(wavelengths), plan.wheel_offsets
@@ -148,6 +175,7 @@ def validation_table(
     if isinstance(system.track, ContinuousTrack) and plan.n_wheels > 1:
         mv = moving_bogie_response(steady_linear(system, amplitude), speed, wavelengths, plan.wheel_offsets)
         moving = {key: sim[key] / mv[key] for key in sim}
+    own_ratio = None if own is None else {key: sim[key] / np.asarray(getattr(own, key)) for key in sim}
     return Validation(
         frequency_hz=f,
         wavelength=wavelengths,
@@ -158,6 +186,8 @@ def validation_table(
         doppler=doppler,
         plan=plan,
         moving=moving,
+        reference=reference,
+        patch=own_ratio,
     )
 
 
