@@ -105,7 +105,14 @@ def add_simulate_parser(sub) -> None:
     p.add_argument(
         "--iterations", type=int, default=1, help="wear iterations sharing the passages (default 1)"
     )
-    p.add_argument("--creep-law", default="carter", choices=("carter", "johnson_vermeulen"))
+    p.add_argument(
+        "--creep-law",
+        default="carter",
+        choices=("carter", "johnson_vermeulen", "fastsim", "transient_fastsim"),
+        help="creep law of the time domain (default carter; fastsim, transient_fastsim: Kalker's FASTSIM "
+        "on the patch, with the wear of each strip across the rail); --validate compares it with the "
+        "linear model of the same law",
+    )
     p.add_argument("--f-max-hz", type=float, default=5000.0, help="highest resolved frequency (default 5000)")
     p.add_argument(
         "--wheel-offsets",

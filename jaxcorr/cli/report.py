@@ -166,6 +166,9 @@ def validation_columns(v) -> dict[str, Any]:
             if t.moving:
                 cols[f"{k}_moving_magnitude_error{end}"] = np.abs(t.moving[k]) - 1
                 cols[f"{k}_moving_phase_error_deg{end}"] = np.degrees(np.angle(t.moving[k]))
+            if getattr(t, "patch", None):
+                cols[f"{k}_patch_magnitude_error{end}"] = np.abs(t.patch[k]) - 1
+                cols[f"{k}_patch_phase_error_deg{end}"] = np.degrees(np.angle(t.patch[k]))
     if v.doppler is not None:
         cols["doppler_magnitude_error"], cols["doppler_phase_deg"] = v.doppler
     return cols

@@ -81,12 +81,12 @@ def validate(args, system, freq, offsets) -> None:
         system, args.speed, freq, creep_law=args.creep_law, f_max_hz=args.f_max_hz, wheel_offsets=offsets
     )
     print(
-        f"time-domain vs linear model (steady law, no lag): |X1_sim|/|X1_lin| - 1 (%), "
+        f"time-domain ({args.creep_law}) vs linear model ({v.reference}): |X1_sim|/|X1_lin| - 1 (%), "
         f"arg(X1_sim/X1_lin) (deg); {time.perf_counter() - t0:.1f} s"
     )
     for label, table in wheel_tables(v):
         print("\n".join(([label] if label else []) + validation_rows(table)))
-    print("[2/2] departure from linearity ...", flush=True)
+    print("[2/2] departure from linearity (carter law) ...", flush=True)
     lam = args.speed / NONLINEARITY_HZ
     a_loss = va.contact_loss_amplitude(system, args.speed, lam)
     n = va.nonlinearity(

@@ -338,7 +338,9 @@ def _check_patch_options(creep_law, relaxation_length, elements, cover):
 def _fastsim_q_omega(system, speed, elements, cover):
     """dQ/dOmega (N s/rad) of steady FASTSIM at the mean creepage, for the step rule (concrete)."""
     spec = patch.patch_spec(system, "fastsim", 0.0, elements, cover)
-    _, slope = patch.rotation_slope(spec, speed, patch.patch_constants(system), wheels.mean_tangential_force(system))
+    _, slope = patch.rotation_slope(
+        spec, speed, patch.patch_constants(system), wheels.mean_tangential_force(system)
+    )
     return -float(slope) * float(system.wheel.radius) / speed
 
 

@@ -76,7 +76,11 @@ def coefficients(system, plan, omega) -> Linear:
             d_fx[k], d_w[k] = lag * (o_s @ resp) + o_u
     to_omega = -radius / v
     return Linear(
-        q_p=d_fx[:, 0], q_omega=d_fx[:, 1] * to_omega, w_p=d_w[:, 0], w_omega=d_w[:, 1] * to_omega, xi0=float(xi0)
+        q_p=d_fx[:, 0],
+        q_omega=d_fx[:, 1] * to_omega,
+        w_p=d_w[:, 0],
+        w_omega=d_w[:, 1] * to_omega,
+        xi0=float(xi0),
     )
 
 
@@ -90,7 +94,9 @@ def response(system, plan, wavelength, amplitude) -> Response:
     k_hertz = fd_contact.geometry(system).k_hertz
     rippled = dataclasses.replace(system, ripple=Ripple(amplitude=amplitude))
     p1 = np.asarray(normal_load_amplitude(rippled, jnp.asarray(omega), k_hertz))
-    g = np.asarray(inertia_factor(system, jnp.asarray(omega), jnp.asarray(lin.q_omega), -jnp.real(lin.q_omega)))
+    g = np.asarray(
+        inertia_factor(system, jnp.asarray(omega), jnp.asarray(lin.q_omega), -jnp.real(lin.q_omega))
+    )
     omega1 = lin.q_p * g * p1
     return Response(
         p1=p1,

@@ -51,13 +51,18 @@ def run(
     (:mod:`jaxcorr.wear`). plan_options: of
     :func:`~.integrate.make_plan`, e.g. wheel_offsets; with several wheels the record arrays and the
     P and creepage spectra have a last axis per wheel, the wear depth spectrum is that of all wheels
-    in rail coordinates (:func:`~.wear.rail_depth`), and x_m is the leading wheel's position."""
+    in rail coordinates (:func:`~.wear.rail_depth`), and x_m is the leading wheel's position. The FASTSIM
+    laws add the strips' lateral positions strip_y_m, the record's strip_work, the lateral wear per
+    passage of the last pass in rail coordinates (profile points x strips, :func:`~.wear.lateral_depth`)
+    and the rail's lateral profile after all passages (:func:`~.wear.lateral_change`)."""
     plan = make_plan(system, speed, travel, **plan_options)
     wear.common_end(plan)  # several wheels: the travel must leave a stretch that all of them wear
     profile = build_profile(plan, ripple, roughness)
+    lateral = None
     if passes > 0:
         it = wear.iterate(system, plan, profile, iterations, passes / iterations, progress=progress, law=law)
         record, final = it.record, np.asarray(it.profiles[-1])
+        lateral = None if it.lateral is None else np.asarray(it.lateral[-1])
     else:
         record, final = simulate(system, plan, profile), profile
     depth = np.asarray(wear.wear_depth(system, plan, record, law))
@@ -70,7 +75,15 @@ def run(
         "wear_depth_per_passage_m": depth,
     }
     for field in record._fields[1:]:
-        out[field] = np.asarray(getattr(record, field))
+        if getattr(record, field) is not None:
+            out[field] = np.asarray(getattr(record, field))
+    if plan.patch is not None:
+        strips = wear.strip_depth(system, plan, record, law)
+        out["strip_y_m"] = plan.patch.strip_positions()
+        out["lateral_wear_depth_per_passage_m"] = np.asarray(wear.lateral_depth(plan, strips))
+        out["lateral_profile_final_m"] = (
+            np.zeros_like(out["lateral_wear_depth_per_passage_m"]) if lateral is None else lateral
+        )
     rail = plan.n_wheels > 1
     if rail:
         out["rail_wear_depth_per_passage_m"] = np.asarray(wear.rail_depth(plan, depth))

@@ -17,6 +17,16 @@ Several wheels (``plan.wheel_offsets``): each wheel wears the rail at its own po
 depths are summed in rail coordinates (:func:`rail_depth`). Only the stretch that every wheel has
 crossed after settling, [x_start + settle, x_end - s_max], is worn (a taper at both ends), so the
 travel must exceed s_max + settle.
+
+The FASTSIM laws (:mod:`.patch`) also give the wear across the rail: each strip y_j of the patch grid
+(``plan.patch.strip_positions()``) dissipates the frictional energy ``record.strip_work`` per unit rail
+area in one passage of the patch in the state of the step, and wears k_E / rho times it
+(:func:`strip_depth`; for Archard's law Johansson & Nielsen 2007, eq 4, k_w p |s| dx / H summed over the
+strip's elements). Like the scalar depth, it is put at the rail point under the contact at that step,
+on the strip's line (:func:`lateral_depth`), and the strips' sum sum_j depth_j dy / (2b) is the scalar
+depth of :func:`wear_depth` (both from the patch's frictional power, which the FASTSIM laws record as
+the dissipation). The wheel rolls on the scalar profile; :func:`iterate` also keeps the rail's lateral
+profile, the worn depth of every strip along the rail, uniform part included.
 """
 
 from typing import Any, NamedTuple
@@ -37,6 +47,40 @@ def wear_depth(system, plan, record, law=DEFAULT_LAW):
     contact half-width."""
     b = geometry(system).b
     return energy_coefficient(system, law) * record.dissipation / (law.density * 2 * b * plan.speed)
+
+
+def strip_depth(system, plan, record, law=DEFAULT_LAW):
+    """Depth worn per passage on each strip (m): k_E strip_work / rho, (n_steps, ny) ((n_steps, n_wheels,
+    ny) for several wheels), strips at ``plan.patch.strip_positions()``. ValueError for a record of a
+    scalar creep law (no strips)."""
+    if record.strip_work is None:
+        raise ValueError(
+            f"creep_law = {plan.creep_law!r} has no strips: the lateral wear needs 'fastsim' or "
+            "'transient_fastsim'"
+        )
+    return energy_coefficient(system, law) / law.density * record.strip_work
+
+
+def lateral_depth(plan, depth):
+    """Depth worn per passage by all wheels, on each strip in rail coordinates (m, (2 n_steps + 1 +
+    lead, ny) at ``plan.profile_positions()``): :func:`rail_depth` of each strip's column of
+    :func:`strip_depth`."""
+    depth = jnp.asarray(depth)
+    return jnp.stack([rail_depth(plan, depth[..., j]) for j in range(depth.shape[-1])], axis=-1)
+
+
+def lateral_change(plan, depth, passages):
+    """Change of the rail's lateral profile (m, (profile points, ny)) after ``passages`` passages that
+    each wear ``depth`` (:func:`strip_depth`): minus the windowed :func:`lateral_depth` (the window of
+    :func:`profile_change`), the uniform part kept."""
+    xp = plan.profile_positions()
+    wgt = window_weights(plan, xp)
+    if plan.n_wheels > 1:
+        end = common_end(plan)
+        wgt = wgt * (
+            0.5 + 0.5 * jnp.cos(jnp.pi * jnp.clip((jnp.asarray(xp) - end + TAPER) / TAPER, 0.0, 1.0))
+        )
+    return -passages * lateral_depth(plan, depth) * wgt[:, None]
 
 
 def window_weights(plan, x):
@@ -94,11 +138,14 @@ def profile_change(plan, depth, passages):
 
 class Iteration(NamedTuple):
     """Result of :func:`iterate`: profiles (iterations + 1, 2 n + 1) at ``plan.profile_positions()``
-    (m), the wear depth per passage of each iteration (iterations, n_steps) (m), and the last Record."""
+    (m), the wear depth per passage of each iteration (iterations, n_steps) (m), and the last Record;
+    lateral: for the FASTSIM laws the rail's lateral profile, the height change of every strip
+    (iterations + 1, 2 n + 1, ny) (m, :func:`lateral_change` accumulated; None for the scalar laws)."""
 
     profiles: Any
     depths: Any
     record: Any
+    lateral: Any = None
 
 
 def iterate(system, plan, profile, iterations, passages_per_iteration, progress=None, law=DEFAULT_LAW):
@@ -107,16 +154,23 @@ def iterate(system, plan, profile, iterations, passages_per_iteration, progress=
     progress(i, iterations, rms_profile_m) after each iteration (e.g. to print). law: the wear law of
     :func:`wear_depth`."""
     profiles, depths = [jnp.asarray(profile)], []
+    lateral = None if plan.patch is None else [jnp.zeros((profiles[0].shape[0], plan.patch.ny))]
     record = None
     for i in range(iterations):
         record = simulate(system, plan, profiles[-1])
         depth = wear_depth(system, plan, record, law)
         profiles.append(profiles[-1] + profile_change(plan, depth, passages_per_iteration))
         depths.append(depth)
+        if lateral is not None:
+            strips = strip_depth(system, plan, record, law)
+            lateral.append(lateral[-1] + lateral_change(plan, strips, passages_per_iteration))
         if progress is not None:
             progress(i + 1, iterations, float(jnp.sqrt(jnp.mean(profiles[-1] ** 2))))
     return Iteration(
-        profiles=jnp.stack(profiles), depths=jnp.stack(depths) if depths else None, record=record
+        profiles=jnp.stack(profiles),
+        depths=jnp.stack(depths) if depths else None,
+        record=record,
+        lateral=None if lateral is None else jnp.stack(lateral),
     )
 
 
