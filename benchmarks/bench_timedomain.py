@@ -14,6 +14,9 @@ tau = 0.5) with a 50 mm, 10 um ripple:
   * with --ablation: the pass with each ingredient of the discrete-track step swapped out (per-sleeper
     coordinates; the fold as a scatter; the fold as dense products), the gradient with a custom_vjp
     fold, and XLA's flop count of one derivative evaluation (the flop floor of RESULTS.md).
+  * with --laws (instead of all the above): the same pass with each creep law (carter,
+    johnson_vermeulen, fastsim, transient_fastsim), median of repeats after compilation, as ratios to
+    the carter pass of the same run; --bays N sets the pass length (default 30, --quick 3).
 """
 
 import argparse
@@ -54,9 +57,18 @@ def main():
         action="store_true",
         help="also time the pass with each ingredient of the discrete-track step swapped out",
     )
+    ap.add_argument("--laws", action="store_true", help="only the pass with each creep law")
+    ap.add_argument("--bays", type=int, help="sleeper bays of the pass")
     a = ap.parse_args()
     bays, reps = (3, 2) if a.quick else (30, 5)
+    bays = a.bays or bays
     system = jc.load_preset("grassie_br_concrete")
+    if a.laws:
+        res = creep_laws(system, bays, reps)
+        if a.json:
+            with open(a.json, "w", encoding="utf-8") as fh:
+                json.dump(res, fh, indent=1)
+        return res
     plan = ig.make_plan(system, 30.0, bays * 0.7, f_max_hz=5000.0)
     x = plan.profile_positions()
     profile = jnp.asarray(10e-6 * np.cos(2 * np.pi * x / 0.05))
@@ -139,6 +151,29 @@ def main():
         with open(a.json, "w", encoding="utf-8") as fh:
             json.dump(res, fh, indent=1)
     return res
+
+
+def creep_laws(system, bays, reps):
+    """Seconds per pass (median of ``reps`` after compilation) and compilation time with each creep law
+    of :data:`jaxcorr.timedomain.CREEP_LAWS` on the same track, speed and ripple; ratios to carter."""
+    out = {"bays": bays}
+    for law in tc.CREEP_LAWS:
+        plan = ig.make_plan(system, 30.0, bays * 0.7, f_max_hz=5000.0, creep_law=law)
+        profile = jnp.asarray(10e-6 * np.cos(2 * np.pi * plan.profile_positions() / 0.05))
+        t0 = time.perf_counter()
+        ig.simulate(system, plan, profile).normal_force.block_until_ready()
+        first = time.perf_counter() - t0
+        sec = median_time(lambda: ig.simulate(system, plan, profile).normal_force.block_until_ready(), reps)
+        grid = "" if plan.patch is None else f", grid {plan.patch.nx} x {plan.patch.ny}"
+        out[law] = {"s": sec, "first_call_s": first, "steps": plan.n_steps, "dt_s": plan.dt}
+        ratio = sec / out["carter"]["s"]
+        out[law]["ratio"] = ratio
+        print(
+            f"{law}: {sec:.3f} s per pass of {plan.n_steps} steps of {plan.dt * 1e6:.3g} us{grid} "
+            f"({ratio:.2f} x carter; first call {first:.1f} s)",
+            flush=True,
+        )
+    return out
 
 
 def _fold_matrix(n_modes, n_sup):

@@ -140,3 +140,56 @@ def test_simulate_several_wheels(tmp_path, capsys):
         )
         assert code == 2 and needle in err and err.count("\n") == 1
         assert os.listdir(tmp_path / "bad") == []
+
+
+def test_simulate_fastsim_writes_the_lateral_profile(tmp_path, capsys):
+    """--creep-law fastsim: the strips across the rail, their wear per passage along the rail, and the
+    rail's lateral profile after the passages, whose width mean is the worn depth of the scalar path."""
+    npz = tmp_path / "sim.npz"
+    code, out, err = run(
+        capsys,
+        "simulate",
+        "--creep-law",
+        "fastsim",
+        "--travel-m",
+        "0.3",
+        "--ripple-mm",
+        "40:0.002",
+        "--passes",
+        "1e5",
+        "--out",
+        str(tmp_path / "s.png"),
+        "--data",
+        str(npz),
+    )
+    assert code == 0, err
+    d = np.load(npz)
+    ny = d["strip_y_m"].size
+    assert d["strip_work"].shape == (d["x_m"].size, ny)
+    assert d["lateral_wear_depth_per_passage_m"].shape == (d["profile_x_m"].size, ny)
+    lateral = d["lateral_profile_final_m"]
+    assert lateral.shape == (d["profile_x_m"].size, ny) and lateral.max() <= 0.0 and lateral.min() < 0.0
+    # symmetric across the rail without lateral creepage or spin
+    np.testing.assert_allclose(lateral, lateral[:, ::-1], rtol=1e-9, atol=1e-9 * abs(lateral.min()))
+
+
+@pytest.mark.slow
+def test_simulate_validate_fastsim(tmp_path, capsys):
+    csv = tmp_path / "v.csv"
+    code, out, err = run(
+        capsys,
+        "simulate",
+        "--validate",
+        "--creep-law",
+        "fastsim",
+        "--freq-hz",
+        "300:1500:3",
+        "--data",
+        str(csv),
+    )
+    assert code == 0, err
+    assert "fastsim" in out
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    for key in ("p1", "q1", "omega1", "w1"):
+        assert np.all(np.abs(d[f"{key}_patch_magnitude_error"]) < 0.03)
+        assert np.all(np.abs(d[f"{key}_patch_phase_error_deg"]) < 3.0)
