@@ -42,8 +42,8 @@ def steady_linear(system, amplitude, creep_law="carter"):
     that the instantaneous time-domain contact linearises to. creep_law ``fastsim`` or
     ``transient_fastsim``: that ``model.creep`` (where the frequency-domain model has the option)."""
     model = Model(lag="none", transient=False)
-    if creep_law in FASTSIM_LAWS:
-        model = dataclasses.replace(model, creep=creep_law)
+    if creep_law in FASTSIM_LAWS:  # the system's FASTSIM grid and pressure options are kept
+        model = dataclasses.replace(system.model, lag="none", transient=False, creep=creep_law)
     return dataclasses.replace(system, model=model, ripple=Ripple(amplitude=amplitude))
 
 
