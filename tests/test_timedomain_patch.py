@@ -69,11 +69,14 @@ def test_march_is_transient_fastsim_and_constant_input_gives_steady():
         xi, 0 * xi, 0 * xi, load, C.a0, C.b0, C.load0, C.friction, C.shear_modulus, C.poisson_ratio, grid, V
     ).history
     zero = jnp.zeros((grid.y.shape[0], grid.x.shape[0]))
-    trac = pt.Traction(zero, zero, C.a0 * (load[0] / 5e4) ** (1 / 3))
+    trac = pt.Traction(zero, zero, C.a0 * (load[0] / 5e4) ** (1 / 3), zero)
+    archard = fs.WEAR_COEFFICIENT / (float(C.friction) * fs.HARDNESS)
     for i in range(n):
         f, trac = MARCH(C, grid, trac, load[i], xi[i], V)
         assert float(f.fx) == pytest.approx(float(ref.fx[i]), rel=1e-12)
         assert float(f.power) == pytest.approx(float(ref.power[i]), rel=1e-12, abs=1e-9)
+        # the friction work carried with the rail material: its wear as it leaves the grid
+        np.testing.assert_allclose(f.strip_work * archard, ref.wear_exit[i], rtol=1e-12, atol=1e-24)
         # the held map at the input it was marched at is that map
         assert float(HELD(C, grid, trac, load[i], xi[i])) == pytest.approx(float(f.fx), rel=1e-12)
     # constant input: after the first material has left the grid the march is steady FASTSIM
@@ -84,6 +87,7 @@ def test_march_is_transient_fastsim_and_constant_input_gives_steady():
     np.testing.assert_allclose(
         f.strip_work, st.strip_work, rtol=1e-10, atol=1e-12 * float(st.strip_work.max())
     )
+    np.testing.assert_allclose(trac.wear, smap.wear, rtol=1e-10, atol=1e-12 * float(st.strip_work.max()))
     np.testing.assert_allclose(trac.px, smap.px, rtol=0, atol=1e-9 * float(jnp.abs(smap.px).max()))
 
 
@@ -192,9 +196,15 @@ def test_transient_record_is_the_march_of_the_recorded_input():
         f, new = pt.march(C, grid, trac, *inp, V)
         return new, (f.fx, f.power)
 
-    _, (fx, power) = jax.lax.scan(step, trac, (rec.normal_force, rec.creepage))
+    final, (fx, power) = jax.lax.scan(step, trac, (rec.normal_force, rec.creepage))
     np.testing.assert_allclose(rec.tangential_force, fx, rtol=1e-11)
     np.testing.assert_allclose(rec.dissipation, power, rtol=1e-10)
+    # the friction work that lands on the rail is the work done, less what the patch still holds at
+    # the end, plus what it held at the start (the steady map) less its last column
+    landed = float(jnp.sum(rec.strip_work[:-1]))
+    done = float(jnp.sum(rec.dissipation)) / V / plan.patch.dy
+    held = float(jnp.sum(trac.wear) - jnp.sum(trac.wear[:, -1]) - jnp.sum(final.wear[:, :-1]))
+    assert landed == pytest.approx(done + held, rel=1e-10)
 
 
 @pytest.mark.parametrize("law", pt.FASTSIM_LAWS)
@@ -202,29 +212,42 @@ def test_strip_wear_sums_to_the_wear_and_lands_under_the_contact(law):
     plan, _, rec = _pass(law)
     b = float(fd.geometry(SYSTEM).b)
     archard = ArchardWear()
+    settled = plan.positions() >= plan.x_start + plan.settle
     for wl in (archard, EnergyWear()):
         strips = wear.strip_depth(SYSTEM, plan, rec, wl)
         total = jnp.sum(strips, axis=-1) * plan.patch.dy / (2 * b)
-        np.testing.assert_allclose(total, wear.wear_depth(SYSTEM, plan, rec, wl), rtol=1e-12)
+        scalar = wear.wear_depth(SYSTEM, plan, rec, wl)
+        if law == "fastsim":
+            np.testing.assert_allclose(total, scalar, rtol=1e-12)
+        else:  # carried through the patch: the same on average over the settled pass
+            ratio = float(jnp.mean(total[settled])) / float(jnp.mean(scalar[settled]))
+            assert ratio == pytest.approx(1.0, abs=1e-3)
     strips = wear.strip_depth(SYSTEM, plan, rec, archard)
-    # each strip's wear lands on its own line of the rail, at the rail point under the contact
+    # each strip's wear lands on its own line of the rail, at the rail point x_k + strip_offset, which
+    # is the profile point 2k + shift (a whole number of half steps behind the contact)
     lateral = wear.lateral_depth(plan, strips)
-    xp, x = plan.profile_positions(), plan.positions()
+    xp = plan.profile_positions()
     assert lateral.shape == (xp.size, plan.patch.ny)
-    np.testing.assert_allclose(lateral[:-1:2], strips, rtol=1e-12)  # profile points 2k are the steps
-    assert float(jnp.abs(lateral[-1]).max()) == 0.0  # beyond the last step
-    np.testing.assert_allclose(lateral[1:-2:2], 0.5 * (strips[:-1] + strips[1:]), rtol=1e-12)
+    shift = round(2 * plan.strip_offset / plan.step_length)
+    assert shift * plan.step_length / 2 == pytest.approx(plan.strip_offset, abs=1e-12)
+    assert (shift == 0) == (law == "fastsim")
+    k = np.arange(plan.n_steps)
+    k = k[2 * k + shift >= 0]
+    np.testing.assert_allclose(lateral[2 * k + shift], strips[k], rtol=1e-12)
+    np.testing.assert_allclose(
+        lateral[2 * k[:-1] + shift + 1], 0.5 * (strips[k[:-1]] + strips[k[:-1] + 1]), rtol=1e-12
+    )
+    assert float(jnp.abs(lateral[2 * k[-1] + shift + 1 :]).max()) == 0.0  # beyond the last landing
     # no lateral creepage or spin: symmetric across the rail, nothing beyond the patch
     y = plan.patch.strip_positions()
     np.testing.assert_allclose(strips, strips[:, ::-1], rtol=1e-9, atol=1e-9 * float(strips.max()))
     b_max = b * (float(rec.normal_force.max()) / 5e4) ** (1 / 3)
     assert float(jnp.abs(strips[:, np.abs(y) - plan.patch.dy / 2 >= b_max]).max()) == 0.0
-    assert float(strips[:, np.abs(y) < b / 2].min()) > 0
+    assert float(strips[settled][:, np.abs(y) < b / 2].min()) > 0
     # the lateral profile of the wear loop: the window, the uniform part kept, width mean = scalar depth
     change = wear.lateral_change(plan, strips, 1e5)
     wgt = wear.window_weights(plan, xp)
     np.testing.assert_allclose(change, -1e5 * lateral * wgt[:, None], rtol=1e-12)
-    assert x[0] == xp[0]
 
 
 @pytest.mark.parametrize("law", pt.FASTSIM_LAWS)

@@ -91,6 +91,15 @@ class Plan:
         return math.ceil(2 * self.wheel_offsets[-1] / self.step_length - 1e-9)
 
     @property
+    def strip_offset(self):
+        """Where the record's strip_work lands, behind the contact point (m): 0 for ``fastsim`` (the
+        passage of the patch in the step's state, put at the contact point as the scalar wear), the
+        grid's last column grid.x[-1] < 0 for ``transient_fastsim`` (the rail point leaving the grid)."""
+        if self.creep_law != "transient_fastsim":
+            return 0.0
+        return float(self.patch.grid().x[-1])
+
+    @property
     def step_length(self):
         """Distance travelled per step, V dt (m)."""
         return self.speed * self.dt
@@ -141,9 +150,10 @@ class Record(NamedTuple):
     (N), creepage eps (-), angular_speed Omega (rad/s), dissipation W = V eps Q (W), wheel_displacement
     (m, down), rail_displacement at the contact (m, down). The FASTSIM laws record the frictional power
     of the patch as the dissipation (-> V eps Q at zero lateral creepage and spin) and strip_work: the
-    frictional energy per unit rail area that one passage of the patch in the state of the step
-    dissipates on each strip (J/m^2, (n_steps, ny), strips at ``plan.patch.strip_positions()``;
-    None for the scalar laws). With several wheels every field but x has shape (n_steps, n_wheels)
+    frictional energy per unit rail area on each strip (J/m^2, (n_steps, ny), strips at
+    ``plan.patch.strip_positions()``; None for the scalar laws), at the rail point x + plan.strip_offset:
+    for ``fastsim`` one passage of the patch in the state of the step, for ``transient_fastsim`` what the
+    rail point leaving the grid received in its passage. With several wheels every field but x has shape (n_steps, n_wheels)
     (strip_work (n_steps, n_wheels, ny)); x stays the leading wheel's position."""
 
     x: Any

@@ -127,18 +127,22 @@ def patch_constants(system) -> Patch:
 
 
 class Traction(NamedTuple):
-    """Traction map carried by ``transient_fastsim``: px, py (Pa, (ny, nx), jaxcorr sign) and the
-    semi-axis a (m) of the patch it was computed on."""
+    """Traction map carried by ``transient_fastsim``: px, py (Pa, (ny, nx), jaxcorr sign), the
+    semi-axis a (m) of the patch it was computed on, and wear: the frictional energy per unit area that
+    the rail material now at each element has received since it entered the grid (J/m^2, (ny, nx))."""
 
     px: Any
     py: Any
     semi_axis: Any
+    wear: Any
 
 
 class PatchForces(NamedTuple):
     """fx: longitudinal creep force (N, the sign of the creepage, as the Carter law's Q); power:
-    frictional power (W); strip_work: frictional energy per unit rail area that one passage of the patch
-    in this state dissipates on each strip (J/m^2, (ny,)): sum_j strip_work_j dy = power / V."""
+    frictional power (W); strip_work: frictional energy per unit rail area on each strip (J/m^2, (ny,)):
+    steady (:func:`steady`), what one passage of the patch in this state dissipates, so that
+    sum_j strip_work_j dy = power / V; marched (:func:`march`), what the rail point leaving the grid at
+    this step (x = grid.x[-1], behind the patch) received during its whole passage."""
 
     fx: Any
     power: Any
@@ -171,11 +175,13 @@ def _input(c: Patch, grid: Grid, load, xi) -> _Input:
     return _Input(touching, a, flex, half, inc, pe.fraction, contact, c.friction * pe.mean)
 
 
-def _reduce(grid: Grid, px, work, fraction, speed) -> PatchForces:
+def _reduce(grid: Grid, px, work, fraction, speed, exit_work=None) -> PatchForces:
     length = fraction * grid.dx
     strip_work = jnp.sum(work * length, axis=-1)
     return PatchForces(
-        fx=jnp.sum(px * length) * grid.dy, power=jnp.sum(strip_work) * grid.dy * speed, strip_work=strip_work
+        fx=jnp.sum(px * length) * grid.dy,
+        power=jnp.sum(strip_work) * grid.dy * speed,
+        strip_work=strip_work if exit_work is None else exit_work,
     )
 
 
@@ -199,7 +205,8 @@ def steady_map(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1):
     cols = (grid.x, s.contact.T, s.bound.T)
     _, (px, py, work) = jax.lax.scan(column, (zero, zero), cols, unroll=unroll)
     px, py, work = (f.T for f in (px, py, work))
-    return _reduce(grid, px, work, s.fraction, speed), Traction(px, py, s.a)
+    received = jnp.cumsum(work * s.fraction * grid.dx, axis=-1)
+    return _reduce(grid, px, work, s.fraction, speed), Traction(px, py, s.a, received)
 
 
 def steady(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1) -> PatchForces:
@@ -216,7 +223,8 @@ def march(c: Patch, grid: Grid, traction: Traction, load, xi, speed):
     """One step of the transient FASTSIM (dt = grid.dx / V): the traction of the previous step moved one
     element downstream and scaled by a_prev / a (the displacement u = L p is carried and L scales with
     a), plus the stick increment, saturated at mu p (:func:`jaxcorr.creep.fastsim.element_update`);
-    the same update as :func:`jaxcorr.creep.transient.transient_fastsim`. Returns (PatchForces, Traction)."""
+    the same update as :func:`jaxcorr.creep.transient.transient_fastsim`; the rail material's received
+    friction work moves with it (its ``wear_exit``). Returns (PatchForces, Traction)."""
     return _march(grid, _input(c, grid, load, xi), traction, speed)
 
 
@@ -238,7 +246,9 @@ def _march(grid: Grid, s: _Input, traction: Traction, speed):
         l1,
         l2,
     )
-    return _reduce(grid, st.px, st.work, s.fraction, speed), Traction(st.px, st.py, s.a)
+    received = _shift(traction.wear) + st.work * s.fraction * grid.dx
+    forces = _reduce(grid, st.px, st.work, s.fraction, speed, received[..., -1])
+    return forces, Traction(st.px, st.py, s.a, received)
 
 
 def held_force(c: Patch, grid: Grid, traction: Traction, load, xi):

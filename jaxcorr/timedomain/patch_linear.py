@@ -7,7 +7,10 @@ of its time integration.
 (P0, xi0), W_P and W_Omega the same of its frictional power, all real. ``transient_fastsim``: the march
 (:func:`.patch.march`) S_k = F(S_{k-1}, u_k) with u = (P, xi) linearised, dS_k = A dS_{k-1} + B du_k;
 with du_k = U exp(i omega t_k) the periodic response is S = (I - exp(-i omega dt) A)^-1 B U, and
-Fx_k = Fx(S_k), W_k = W(S_{k-1}, u_k) give complex coefficients of omega. Both enter the wheel-inertia
+Fx_k = Fx(S_{k-1}, u_k) gives complex coefficients of omega; W is there the friction work that a rail
+point has received when it leaves the grid (times V per unit length: V sum_j strip_work_j dy), referred
+to the ripple's phase at that point, exp(i k X) with X = x + grid.x[-1], as ``model.creep =
+"transient_fastsim"`` defines it. Both enter the wheel-inertia
 coupling of Afferrante & Ciavarella (2009), eqs 25–28, as :func:`jaxcorr.coupling.transfer` does.
 """
 
@@ -63,7 +66,7 @@ def coefficients(system, plan, omega) -> Linear:
 
         def step(s_flat, u):
             f, new = patch.march(c, grid, unravel(s_flat), u[0], u[1], v)
-            return ravel_pytree(new)[0], jnp.stack([f.fx, f.power])
+            return ravel_pytree(new)[0], jnp.stack([f.fx, jnp.sum(f.strip_work) * grid.dy * v])
 
         a_mat, b_mat = (np.asarray(m) for m in jax.jacfwd(lambda s, u: step(s, u)[0], argnums=(0, 1))(s0, u0))
         o_s, o_u = (np.asarray(m) for m in jax.jacfwd(lambda s, u: step(s, u)[1], argnums=(0, 1))(s0, u0))
@@ -74,6 +77,7 @@ def coefficients(system, plan, omega) -> Linear:
             resp = np.linalg.solve(np.eye(s0.size) - lag * a_mat, b_mat)  # dS_k per du_k, (n_s, 2)
             # the outputs of step k depend on S_{k-1} = lag S_k and on u_k
             d_fx[k], d_w[k] = lag * (o_s @ resp) + o_u
+            d_w[k] *= np.exp(-1j * w / v * plan.strip_offset)  # landed at X = x + strip_offset
     to_omega = -radius / v
     return Linear(
         q_p=d_fx[:, 0],

@@ -121,7 +121,10 @@ def validation_table(
     FASTSIM laws (``creep_law="fastsim"`` or ``"transient_fastsim"``, one wheel): the reference is
     :func:`jaxcorr.coupling.response` with that ``model.creep`` where the frequency-domain model has it,
     else the law linearised on the plan's grid (:func:`.patch_linear.response`); ``patch`` holds the
-    ratios to the latter in both cases."""
+    ratios to the latter in both cases. ``transient_fastsim``: W1 is the harmonic of the friction work
+    that each rail point received in its passage of the patch, V sum_j strip_work_j dy, at the rail
+    point where it landed (``plan.strip_offset`` behind the contact), which is what that
+    ``model.creep`` calls W1 (the wear deposited at a fixed rail point, in watts)."""
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if np.any(f <= 0):
         raise ParameterError("frequencies must be > 0 (Hz)")
@@ -156,10 +159,13 @@ def validation_table(
     start = plan.x_start + plan.settle
     sim, ref, mag, phase = {}, {}, {}, {}
     for key, field in QUANTITIES:
-        y = np.asarray(getattr(recs, field))
+        y, x = np.asarray(getattr(recs, field)), plan.positions()
+        if key == "w1" and plan.creep_law == "transient_fastsim":
+            # the friction work each rail point received in its passage, where it landed
+            y, x = np.asarray(recs.strip_work).sum(-1) * plan.patch.dy * speed, x + plan.strip_offset
         sim[key] = np.array(
             [
-                [harmonic(plan.positions(), col, wavelengths[i], start) for col in np.atleast_2d(y[i].T)]
+                [harmonic(x, col, wavelengths[i], start) for col in np.atleast_2d(y[i].T)]
                 for i in range(len(f))
             ]
         ).reshape(y.shape[:1] + y.shape[2:])

@@ -22,11 +22,15 @@ The FASTSIM laws (:mod:`.patch`) also give the wear across the rail: each strip 
 (``plan.patch.strip_positions()``) dissipates the frictional energy ``record.strip_work`` per unit rail
 area in one passage of the patch in the state of the step, and wears k_E / rho times it
 (:func:`strip_depth`; for Archard's law Johansson & Nielsen 2007, eq 4, k_w p |s| dx / H summed over the
-strip's elements). Like the scalar depth, it is put at the rail point under the contact at that step,
-on the strip's line (:func:`lateral_depth`), and the strips' sum sum_j depth_j dy / (2b) is the scalar
-depth of :func:`wear_depth` (both from the patch's frictional power, which the FASTSIM laws record as
-the dissipation). The wheel rolls on the scalar profile; :func:`iterate` also keeps the rail's lateral
-profile, the worn depth of every strip along the rail, uniform part included.
+strip's elements). ``fastsim``: like the scalar depth, it is put at the rail point under the contact at
+that step, on the strip's line (:func:`lateral_depth`), and the strips' sum sum_j depth_j dy / (2b) is
+the scalar depth of :func:`wear_depth` (both from the patch's frictional power, which the FASTSIM laws
+record as the dissipation). ``transient_fastsim``: the friction work is carried with the rail material
+through the patch, and what each rail point received is put at that point as it leaves the grid
+(``plan.strip_offset`` behind the contact); over a pass it sums to the scalar wear, less what the patch
+holds at the end and plus what it held at the start. The wheel rolls on the scalar profile;
+:func:`iterate` also keeps the rail's lateral profile, the worn depth of every strip along the rail,
+uniform part included.
 """
 
 from typing import Any, NamedTuple
@@ -63,10 +67,20 @@ def strip_depth(system, plan, record, law=DEFAULT_LAW):
 
 def lateral_depth(plan, depth):
     """Depth worn per passage by all wheels, on each strip in rail coordinates (m, (2 n_steps + 1 +
-    lead, ny) at ``plan.profile_positions()``): :func:`rail_depth` of each strip's column of
-    :func:`strip_depth`."""
-    depth = jnp.asarray(depth)
-    return jnp.stack([rail_depth(plan, depth[..., j]) for j in range(depth.shape[-1])], axis=-1)
+    lead, ny) at ``plan.profile_positions()``): as :func:`rail_depth`, each strip's column of
+    :func:`strip_depth` put at the rail points x - s_j + ``plan.strip_offset`` where it landed."""
+    xp = jnp.asarray(plan.profile_positions())
+    depth = jnp.reshape(jnp.asarray(depth), (plan.n_steps, -1, jnp.shape(depth)[-1]))
+    xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1)) + plan.strip_offset
+    cols = []
+    for j in range(depth.shape[-1]):
+        cols.append(
+            sum(
+                jnp.interp(xp, jnp.asarray(xw[:, w]), depth[:, w, j], left=0.0, right=0.0)
+                for w in range(depth.shape[1])
+            )
+        )
+    return jnp.stack(cols, axis=-1)
 
 
 def lateral_change(plan, depth, passages):
