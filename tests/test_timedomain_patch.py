@@ -199,11 +199,11 @@ def test_transient_record_is_the_march_of_the_recorded_input():
     final, (fx, power) = jax.lax.scan(step, trac, (rec.normal_force, rec.creepage))
     np.testing.assert_allclose(rec.tangential_force, fx, rtol=1e-11)
     np.testing.assert_allclose(rec.dissipation, power, rtol=1e-10)
-    # the friction work that lands on the rail is the work done, less what the patch still holds at
-    # the end, plus what it held at the start (the steady map) less its last column
+    # the friction work landed on the rail before the last step is the work done, less what the grid
+    # holds after it, plus what it held at the start (the steady map) less its last column
     landed = float(jnp.sum(rec.strip_work[:-1]))
     done = float(jnp.sum(rec.dissipation)) / V / plan.patch.dy
-    held = float(jnp.sum(trac.wear) - jnp.sum(trac.wear[:, -1]) - jnp.sum(final.wear[:, :-1]))
+    held = float(jnp.sum(trac.wear) - jnp.sum(trac.wear[:, -1]) - jnp.sum(final.wear))
     assert landed == pytest.approx(done + held, rel=1e-10)
 
 
