@@ -1,11 +1,13 @@
 """Time-domain vertical–longitudinal simulation: a finite modal rail on the supports of the receptance
 library (:mod:`.track`), a wheel with vertical and rotational degrees of freedom (:mod:`.wheels`; one or
-several at fixed offsets), nonlinear Hertz contact with loss of contact and saturating creep (:mod:`.contact`),
+several at fixed offsets), nonlinear Hertz contact with loss of contact and saturating creep (:mod:`.contact`;
+Kalker's FASTSIM on the patch, steady or transient, with the wear of each strip across the rail: :mod:`.patch`),
 RK4 in a checkpointed ``lax.scan`` (:mod:`.integrate`), wear and the wear iteration loop (:mod:`.wear`),
 and the validation of the linear model (:mod:`.validate`)."""
 
 from .contact import CREEP_LAWS, creep_force, hertz_constant, normal_force
 from .integrate import Plan, Record, State, initial_state, make_plan, mechanical_energy, run_from, simulate
+from .patch import FASTSIM_LAWS
 from .track import ModalTrack, frf, modal_track, residual_compliance
 from .validate import (
     Nonlinearity,
@@ -23,6 +25,7 @@ from .wear import Iteration, iterate, multisine, rail_depth, spectrum, wear_dept
 
 __all__ = [
     "CREEP_LAWS",
+    "FASTSIM_LAWS",
     "creep_force",
     "hertz_constant",
     "normal_force",

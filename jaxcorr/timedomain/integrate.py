@@ -22,6 +22,11 @@ of the left-out modes between two contacts is neglected, which keeps each contac
 compliance 1/k_H at 0.3, 1.0 and 2.9 m). With one wheel, (0.0,), the one-wheel code path runs unchanged
 (scalar wheel states and records).
 
+The FASTSIM creep laws (:mod:`.patch`) evaluate the contact patch at every RK4 stage; the traction map
+of ``transient_fastsim`` is carried beside the RK4 state and marched once per step, one element per step
+(dx = V dt), its later stages interpolating the material's motion through the element
+(:func:`.patch.stage_force`).
+
 The scan runs in chunks, each under ``jax.checkpoint``: reverse-mode gradients through a pass store one
 state per chunk and recompute inside a chunk, so memory grows as sqrt(steps), not steps.
 """
