@@ -315,7 +315,7 @@ def test_gradient_of_the_strip_wear_matches_finite_differences():
 def test_harmonics_agree_with_the_law_linearised_on_its_grid(law):
     """Small ripple at 800 Hz: P1, Q1, Omega1, W1 of the pass within 3 % and 3 deg of the law's
     linearisation by AD on the same grid (measured at 300, 800, 1500 Hz: steady law <= 0.30 % and
-    0.11 deg, transient law <= 2.5 % and 1.3 deg)."""
+    0.11 deg, transient law <= 1.2 % and 1.6 deg)."""
     v = va.validation_table(SYSTEM, V, [800.0], margin=5.0, settle_time=0.03, window_time=0.02, creep_law=law)
     for key in v.sim:
         assert abs(v.patch[key][0]) == pytest.approx(1.0, abs=0.03), key
