@@ -52,8 +52,10 @@ def test_carter_law_is_the_frequency_domain_creep_force_in_partial_slip():
 def test_saturation_and_symmetry():
     mu, p = float(SYSTEM.contact.friction), 5e4
     eps_max = float(fd.geometry(SYSTEM).eps_max)
-    for law in tc.CREEP_LAWS:
-        assert float(tc.creep_force(SYSTEM, p, 3 * eps_max, law)) == pytest.approx(mu * p, rel=1e-12)
+    for law in ("carter", "johnson_vermeulen", "fastsim"):
+        # FASTSIM in full slip: mu P up to the midpoint rule across the strips (0.08 % on 10 strips)
+        rel = 1e-3 if law == "fastsim" else 1e-12
+        assert float(tc.creep_force(SYSTEM, p, 3 * eps_max, law)) == pytest.approx(mu * p, rel=rel)
         assert float(tc.creep_force(SYSTEM, p, -0.4 * eps_max, law)) == pytest.approx(
             -float(tc.creep_force(SYSTEM, p, 0.4 * eps_max, law)), rel=1e-12
         )
