@@ -19,7 +19,9 @@ __version__ = "0.1.0"
 _LAZY = {
     "bogie": "bogie",
     "evolution": "evolution",
+    "friction": "friction",
     "roughness": "roughness",
+    "stability": "stability",
     "timedomain": "timedomain",
     "wear": "wear",
     "j0": "bessel",
@@ -67,6 +69,8 @@ _LAZY = {
     "band_levels": "roughness",
     "iso3095_limit": "roughness",
     "synthetic_profile": "roughness",
+    "StabilityMap": "stability",
+    "stability_map": "stability",
     "Sensitivity": "sensitivities",
     "sensitivity": "sensitivities",
     "optimise": "optimisation",

@@ -10,7 +10,7 @@ from typing import Any, NamedTuple
 
 import jax.numpy as jnp
 
-from . import contact
+from . import contact, friction
 from ._numerics import reciprocal
 from .params import LAG_OPTIONS
 from .receptances import receptance, wheel_receptance
@@ -94,6 +94,7 @@ def transfer(system, speed, wavelength):
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
     c0 = contact.zeroth_order(system, speed)
     c = contact.coefficients(system, speed, wavelength, c0)
+    c = friction.adjust(system, speed, c)  # the falling friction factor (model.friction_law)
     gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
     omega1 = c.q_p * gi  # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi)  # eq 26

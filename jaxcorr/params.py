@@ -31,6 +31,7 @@ Values: TypeAlias = tuple[float, ...] | np.ndarray | jax.Array
 """A dynamic leaf holding one value per item (wheel modes, measured frequencies)."""
 
 LAG_OPTIONS = ("paper", "none", "trailing_edge")
+FRICTION_LAWS = ("constant", "polach")
 
 _META_KEY = "jaxcorr"
 
@@ -340,6 +341,23 @@ class Wheel:
     modal_masses: Values = param(
         (), unit="kg", range="(0, inf)", doc="modal mass of each wheel mode at the contact point"
     )
+    axle_torsional_stiffness: Scalar = param(
+        float("inf"),
+        unit="N m/rad",
+        range="(0, inf]",
+        symbol="k_t",
+        doc="torsional stiffness of the axle between the wheel and the drive (inf = no torsion model)",
+    )
+    axle_torsional_damping: Scalar = param(
+        0.0, unit="N m s/rad", range="[0, inf)", symbol="c_t", doc="torsional damping of that axle"
+    )
+    drive_inertia: Scalar = param(
+        float("inf"),
+        unit="kg m^2",
+        range="(0, inf]",
+        symbol="I_d",
+        doc="drive (gear and motor) inertia of the wheelset on its axle (inf = speed-controlled drive)",
+    )
 
 
 @pytree_dataclass
@@ -356,6 +374,20 @@ class Contact:
     )
     d_over_a: Scalar = param(
         unit="-", range="(0, inf)", symbol="n = d/a0", doc="contact shape: d = 2b, the lateral width over a0"
+    )
+    friction_limit_ratio: Scalar = param(
+        0.4,
+        unit="-",
+        range="(0, 1]",
+        symbol="A",
+        doc="falling friction (model.friction_law = polach): μ(w → inf)/μ, Polach (2005)",
+    )
+    friction_decay: Scalar = param(
+        0.6,
+        unit="s/m",
+        range="[0, inf)",
+        symbol="B",
+        doc="falling friction (model.friction_law = polach): decay of μ with the slip velocity w",
     )
 
 
@@ -381,6 +413,11 @@ class Model:
         True,
         choices=(True, False),
         doc="Carter/Barber transient contact functions, or the steady model (false)",
+    )
+    friction_law: str = option(
+        "constant",
+        choices=FRICTION_LAWS,
+        doc="friction coefficient: constant μ, or falling with the slip velocity (Polach 2005)",
     )
 
 

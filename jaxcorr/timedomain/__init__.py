@@ -2,10 +2,19 @@
 library (:mod:`.track`), a wheel with vertical and rotational degrees of freedom (:mod:`.wheels`; one or
 several at fixed offsets), nonlinear Hertz contact with loss of contact and saturating creep (:mod:`.contact`),
 RK4 in a checkpointed ``lax.scan`` (:mod:`.integrate`), wear and the wear iteration loop (:mod:`.wear`),
-and the validation of the linear model (:mod:`.validate`)."""
+the validation of the linear model (:mod:`.validate`), and the self-excited oscillation of the
+wheel's rotation (:mod:`.selfexcited`)."""
 
 from .contact import CREEP_LAWS, creep_force, hertz_constant, normal_force
 from .integrate import Plan, Record, State, initial_state, make_plan, mechanical_energy, run_from, simulate
+from .selfexcited import (
+    KickedPass,
+    OnsetComparison,
+    Oscillation,
+    fit_oscillation,
+    kicked_pass,
+    onset_comparison,
+)
 from .track import ModalTrack, frf, modal_track, residual_compliance
 from .validate import (
     Nonlinearity,
@@ -54,4 +63,10 @@ __all__ = [
     "wear_depth",
     "moving_bogie_response",
     "rail_depth",
+    "KickedPass",
+    "OnsetComparison",
+    "Oscillation",
+    "fit_oscillation",
+    "kicked_pass",
+    "onset_comparison",
 ]

@@ -37,6 +37,7 @@ from jax import lax
 from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
+from .. import friction
 from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, validate
 from . import contact, wheels
@@ -59,7 +60,8 @@ class Plan:
     transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz); n_supports:
     sleepers of a discrete track (None for a continuous one); wheel_offsets: s_j (m), the distance of
     each wheel behind the leading one, (0.0,) for one wheel. ``x_start`` and :meth:`positions` are the
-    leading wheel's; wheel j is at x - s_j.
+    leading wheel's; wheel j is at x - s_j. torsion: whether the wheel turns on an elastic axle (finite
+    ``wheel.axle_torsional_stiffness``); drive: whether that axle's drive has a finite inertia.
     """
 
     speed: float
@@ -77,6 +79,8 @@ class Plan:
     f_max_hz: float = 5000.0
     n_supports: Any = None
     wheel_offsets: tuple = (0.0,)
+    torsion: bool = False
+    drive: bool = False
 
     @property
     def n_wheels(self):
@@ -115,8 +119,9 @@ class Plan:
 class State(NamedTuple):
     """Integrator state: rail modal w, wd (N,); Timoshenko psi, psid (N,) or (0,); sleepers z, zd
     (n_pts,) or (0,); wheel zw, zwd; sprung mass zb, zbd ((0,) without suspension); wheel angular speed
-    om (rad/s); lagged creep force q (N). The wheel states are scalars ((1,) for zb, zbd) for one wheel,
-    (n_wheels,) for several."""
+    om (rad/s); lagged creep force q (N); with the axle torsion model, the twist between the wheel and the
+    drive (rad) and the drive's angular speed om_drive (rad/s), else (0,). The wheel states are scalars
+    ((1,) for zb, zbd) for one wheel, (n_wheels,) for several."""
 
     w: Any
     wd: Any
@@ -130,6 +135,8 @@ class State(NamedTuple):
     zbd: Any
     om: Any
     q: Any
+    twist: Any = None
+    om_drive: Any = None
 
 
 class Record(NamedTuple):
@@ -198,8 +205,11 @@ def _linear_rate(system, tm, length, x, speed, suspension):
     damp_max = max(np.linalg.eigvalsh(s[:, None] * big_c * s[None, :]).max(), 0.0)
     rates = [omega_max, damp_max]
     if not math.isinf(float(wheel.inertia)):
-        q_omega = float(fd_contact.zeroth_order(system, speed).q_omega)
+        q_omega = float(friction.steady_coefficients(system, speed).q_omega)
         rates.append(abs(q_omega) * float(wheel.radius) / float(wheel.inertia))
+        k_t, c_t = float(wheel.axle_torsional_stiffness), float(wheel.axle_torsional_damping)
+        if not math.isinf(k_t):
+            rates += [math.sqrt(k_t / float(wheel.inertia)), c_t / float(wheel.inertia)]
     return max(rates)
 
 
@@ -285,6 +295,8 @@ def make_plan(
         f_max_hz=float(f_max_hz),
         n_supports=n_supports,
         wheel_offsets=wheel_offsets,
+        torsion=not math.isinf(float(system.wheel.axle_torsional_stiffness)),
+        drive=not math.isinf(float(system.wheel.drive_inertia)),
     )
 
 
@@ -327,6 +339,11 @@ def _initial_state(system, plan, r0):
         zb = jnp.zeros(0)
     ones = 1.0 if plan.n_wheels == 1 else jnp.ones(plan.n_wheels)
     om = fd_contact.steady_angular_speed(system, plan.speed) * ones
+    q0 = wheels.mean_tangential_force(system, plan.speed) * ones
+    if plan.torsion:
+        twist, om_drive = q0 * system.wheel.radius / system.wheel.axle_torsional_stiffness, om
+    else:
+        twist = om_drive = jnp.zeros(0)
     return State(
         w=w,
         wd=jnp.zeros_like(w),
@@ -339,7 +356,9 @@ def _initial_state(system, plan, r0):
         zb=zb,
         zbd=jnp.zeros_like(zb),
         om=om,
-        q=wheels.mean_tangential_force(system) * ones,
+        q=q0,
+        twist=twist,
+        om_drive=om_drive,
     )
 
 
@@ -365,6 +384,7 @@ def _contact(system, plan, tm, c_hertz, state, x, r, phi):
     p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
     eps = 1 - state.om * system.wheel.radius / plan.speed
     q_steady = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11)
+    q_steady = friction.factor(system, plan.speed * eps) * q_steady  # model.friction_law
     q = q_steady if plan.relaxation_length is None else state.q
     return phi, p, q, q_steady, eps, w_modal + g * p
 
@@ -386,6 +406,13 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
     q_rate = (
         0.0 if plan.relaxation_length is None else plan.speed / plan.relaxation_length * (q_steady - state.q)
     )
+    if plan.torsion:
+        om_rate, twist_rate, drive_rate = wheels.torsion_accelerations(
+            system, plan.drive, q, plan.speed, state.om, state.twist, state.om_drive
+        )
+    else:
+        om_rate = wheels.angular_acceleration(system, q, plan.speed)
+        twist_rate, drive_rate = state.twist, state.om_drive
     return State(
         w=state.wd,
         wd=a_w,
@@ -397,8 +424,10 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi):
         zwd=a_zw,
         zb=state.zbd,
         zbd=a_zb,
-        om=wheels.angular_acceleration(system, q),
+        om=om_rate,
         q=q_rate * jnp.ones_like(state.q),
+        twist=twist_rate,
+        om_drive=drive_rate,
     ), (p, q, eps, w_rail)
 
 
