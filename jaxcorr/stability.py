@@ -28,10 +28,11 @@ speed-controlled drive. The equations of motion (speeds Omega_j, twists phi_j = 
 Both wheels run on identical rails at the same operating point. The roots are the eigenvalues of this
 first-order system: the first torsional mode, f ~ sqrt(k_t / I_w) / 2 pi for a speed-controlled drive,
 loses its damping where d > c_t (the contact's negative damping beats the axle's); with a finite I_d
-the rigid rotation (root 2 d / (2 I_w + I_d)) diverges as soon as d > 0.
+the rigid rotation (a real root, near 2 d / (2 I_w + I_d) on stiff shafts) diverges as soon as
+d > 0.
 
 The transient (Carter) contact makes Q_Omega depend on frequency; the roots then use Q_Omega at the
-root's own frequency (three fixed-point iterations from the steady value): exact for the steady
+root's own frequency (eight fixed-point iterations from the steady value): exact for the steady
 model (``model.transient = false``, the model of the time-domain simulator), a frozen-frequency
 approximation otherwise. :func:`nyquist_count` counts the unstable roots independently, by the argument
 principle (the Nyquist criterion) on F evaluated along the imaginary axis.
@@ -49,7 +50,7 @@ import numpy as np
 from . import contact, friction
 from .contact import Coefficients
 
-ITERATIONS = 3
+ITERATIONS = 8
 
 
 def _check_inertia(system) -> None:
@@ -137,10 +138,12 @@ def roots(system, speed) -> Roots:
     d = contact_damping(system, speed)
     s = jnp.linalg.eigvals(state_matrix(system, jnp.real(d)))
     if system.model.transient:
-        for _ in range(ITERATIONS):
-            star = _least_stable(s)
-            d = contact_damping(system, speed, jnp.abs(jnp.imag(star)))
-            s = jnp.linalg.eigvals(state_matrix(system, d))
+
+        def iterate(_, s):
+            d = contact_damping(system, speed, jnp.abs(jnp.imag(_least_stable(s))))
+            return jnp.linalg.eigvals(state_matrix(system, d))
+
+        s = jax.lax.fori_loop(0, ITERATIONS, iterate, s)
     star = _least_stable(s)
     return Roots(roots=s, growth_rate=jnp.real(star), frequency_hz=jnp.abs(jnp.imag(star)) / (2 * jnp.pi))
 
