@@ -4,7 +4,8 @@ parameters within bounds, with constraints, several starts, a convergence histor
 Bounded parameters are reparametrised smoothly, p = lo + (hi - lo) sigmoid(u) (or the same in log p when
 the bounds span a decade or more, lo > 0), so every u is feasible and Adam works on an unconstrained u.
 The loss is -g / |g0| (g0: g of the starting system) plus quadratic penalties for violated constraints
-c(system) >= 0; g is :func:`jaxcorr.objectives.worst_growth` (exact minimum, envelope-theorem gradient)
+c(system) >= 0 (parameter values, the rail deflection, the stability margin of the wheel's rotational
+loop); g is :func:`jaxcorr.objectives.worst_growth` (exact minimum, envelope-theorem gradient)
 or, with a temperature, :func:`jaxcorr.objectives.soft_worst_growth`.
 Stopping rule: a start ends when its best loss has not improved by more than ``tol`` for ``patience``
 iterations (converged) or after ``max_iter`` iterations.
@@ -19,6 +20,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
+from . import stability
 from ._worst import locate, weighted_re_w1
 from .objectives import soft_worst_growth, systems_at_positions, worst_growth
 from .params import ParameterError, check_value, get, replace
@@ -98,6 +100,24 @@ def rail_deflection(system):
 def maximum_deflection(limit):
     """Constraint rail_deflection(system) <= limit (m)."""
     return lambda s: (limit - rail_deflection(s)) / limit
+
+
+def minimum_stability_margin(speeds, minimum=0.0, scale=1.0):
+    """Constraint: the stability margin of the wheel's rotational loop (:func:`jaxcorr.stability.margin`,
+    1/s, the decay rate of its least-stable root) is at least ``minimum`` at every speed of ``speeds``
+    (m/s), as c(system) = (min_V margin - minimum) / scale, scale in 1/s. An optimisation of pad
+    stiffness, inertia or traction with it cannot drift into a self-excited design."""
+    speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
+    if speeds.ndim != 1 or not bool(jnp.all(speeds > 0)):
+        raise ParameterError(f"speeds = {np.asarray(speeds)} must be values > 0 (m/s)")
+    if not scale > 0:
+        raise ParameterError(f"scale = {scale} must be > 0 (1/s)")
+
+    def c(system):
+        margins = jnp.stack([stability.margin(system, v) for v in speeds])
+        return (jnp.min(margins) - minimum) / scale
+
+    return c
 
 
 @dataclasses.dataclass(frozen=True)

@@ -18,6 +18,13 @@ CASES = [
     (["receptance", "--out", FIG, "--freq-hz", "3000:20:10"], "LO < HI"),
     (["receptance", "--out", FIG, "--data", "OUT/h.npz"], ".csv"),
     (["receptance", "--out", "OUT/h.jpg"], ".png"),
+    # stability
+    (["stability", "--out", FIG, "--tractive-ratios", "0.9:1.2:4"], "below 1"),
+    (["stability", "--out", FIG, "--speeds", "60:10:4"], "LO < HI"),
+    (["stability", "--out", FIG, "--data", "OUT/s.npz"], ".csv"),
+    (["stability", "--out", FIG, "--set", "model.friction_law=stribeck"], "model.friction_law"),
+    (["stability", "--out", FIG, "--set", "wheel.inertia=inf"], "wheel.inertia"),
+    (["stability", "--out", "OUT/s.txt"], ".png"),
     # forecast
     (["forecast", "--years", "x", "--out", FIG], "--years"),
     (["forecast", "--years", "2", "--roughness", "OUT/none.csv", "--out", FIG], "does not exist"),

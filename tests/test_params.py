@@ -341,7 +341,13 @@ def test_option_errors_name_path_value_and_choices():
 def test_static_paths_are_the_options():
     s = jc.load_preset("grassie_br_concrete")
     every, dynamic = jc.parameter_paths(s), jc.parameter_paths(s, include_static=False)
-    assert set(every) - set(dynamic) == {"track.beam", "track.layers", "model.lag", "model.transient"}
+    assert set(every) - set(dynamic) == {
+        "track.beam",
+        "track.layers",
+        "model.lag",
+        "model.transient",
+        "model.friction_law",
+    }
     leaves = {
         ".".join(k.name for k in keys).replace("track.rail.", "rail.")
         for keys, _ in jax.tree_util.tree_flatten_with_path(s)[0]

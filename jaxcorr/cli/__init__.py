@@ -1,5 +1,5 @@
-"""The ``jaxcorr`` command. Sub-commands: ``map`` and ``receptance`` (:mod:`.maps`), ``forecast``
-(:mod:`.forecast`), ``reproduce`` (:mod:`.reproduce`, the Afferrante & Ciavarella 2009 figures),
+"""The ``jaxcorr`` command. Sub-commands: ``map`` and ``receptance`` (:mod:`.maps`), ``stability``
+(:mod:`.stability`), ``forecast`` (:mod:`.forecast`), ``reproduce`` (:mod:`.reproduce`, the Afferrante & Ciavarella 2009 figures),
 ``simulate`` (:mod:`.simulate`, the time-domain model) and ``sensitivity``, ``optimise``, ``sweep``
 (:mod:`.design`). The parser is :mod:`.parser`; shared argument handling is :mod:`.args`; the text and
 CSV layouts of the results are :mod:`.report`.
@@ -19,6 +19,7 @@ from .parser import build_parser
 COMMANDS = {
     "map": ("maps", "cmd_map"),
     "receptance": ("maps", "cmd_receptance"),
+    "stability": ("stability", "cmd_stability"),
     "forecast": ("forecast", "cmd_forecast"),
     "reproduce": ("reproduce", "cmd_reproduce"),
     "simulate": ("simulate", "cmd_simulate"),

@@ -7,13 +7,21 @@ import time
 import numpy as np
 
 from ..objectives import Conditions
-from ..optimisation import maximum_deflection, maximum_value, minimum_value, optimise, rail_deflection
+from ..optimisation import (
+    maximum_deflection,
+    maximum_value,
+    minimum_stability_margin,
+    minimum_value,
+    optimise,
+    rail_deflection,
+)
 from ..outputs import save_figure, write_csv, write_text
 from ..params import ParameterError, get
 from ..plots import history_figure, sweep_figure, tornado_figure
 from ..presets import preset_toml
 from ..progress import Progress
 from ..sensitivities import sensitivity
+from ..stability import margin as stability_margin
 from ..sweep import product_sweep
 from .args import (
     FIGURE_EXTENSIONS,
@@ -147,6 +155,12 @@ def cmd_optimise(args) -> None:
     constraints = parse_constraints(args.constraint, bounds, system)
     if args.max_deflection_mm is not None:
         constraints.append(maximum_deflection(args.max_deflection_mm * 1e-3))
+    if args.min_stability_margin is not None:
+        if not np.isfinite(args.min_stability_margin):
+            raise UsageError(f"--min-stability-margin must be finite (1/s), got {args.min_stability_margin}")
+        with usage_errors("--min-stability-margin: "):
+            stability_margin(system, float(cond.speeds[0]))
+        constraints.append(minimum_stability_margin(cond.speeds, args.min_stability_margin))
 
     t0 = time.perf_counter()
     with usage_errors():

@@ -45,6 +45,26 @@ def add_map_parsers(sub) -> None:
     p.add_argument("--data", help="numbers behind the figure (.csv)")
 
 
+def add_stability_parser(sub) -> None:
+    p = sub.add_parser(
+        "stability",
+        help="stability map of the wheel's rotational loop (self-excited oscillation) over speed x "
+        "tractive ratio, beside the wear-driven growth",
+    )
+    add_system_args(p)
+    p.add_argument("--speeds", default="5:60:23", help="LO:HI:N in m/s (default 5:60:23)")
+    p.add_argument(
+        "--tractive-ratios", default="0.9:0.999:12", help="LO:HI:N, below 1 (default 0.9:0.999:12)"
+    )
+    p.add_argument(
+        "--wavelengths-mm",
+        default=DEFAULT_WAVELENGTHS,
+        help=f"band searched for the growth panel, LO:HI:N in mm (default {DEFAULT_WAVELENGTHS})",
+    )
+    p.add_argument("--out", required=True, help=FIGURE)
+    p.add_argument("--data", help="one row per operating point (.csv)")
+
+
 def add_forecast_parser(sub) -> None:
     p = sub.add_parser(
         "forecast",
@@ -153,6 +173,13 @@ def add_design_parsers(sub) -> None:
         "--max-deflection-mm", type=float, help="limit on the quasi-static rail deflection under P0"
     )
     p.add_argument(
+        "--min-stability-margin",
+        type=float,
+        metavar="RATE",
+        help="least decay rate (1/s) of the wheel's rotational loop at every --speeds value (0: stable; "
+        "see jaxcorr stability)",
+    )
+    p.add_argument(
         "--also-preset",
         action="append",
         metavar="NAME",
@@ -196,6 +223,7 @@ def build_parser() -> ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=ArgumentParser)
     add_map_parsers(sub)
+    add_stability_parser(sub)
     add_forecast_parser(sub)
     add_reproduce_parser(sub)
     add_simulate_parser(sub)
