@@ -71,6 +71,7 @@ nav:
   - Design studies: design.md
   - Long-term growth: longterm.md
   - Time domain: timedomain.md
+  - Self-excited oscillation: stability.md
   - Performance:
       - performance.md
       - performance_cache.md
@@ -92,6 +93,8 @@ nav:
       - jaxcorr.creep.transfer: api/creep/transfer.md
       - jaxcorr.receptances: api/receptances.md
       - jaxcorr.coupling: api/coupling.md
+      - jaxcorr.friction: api/friction.md
+      - jaxcorr.stability: api/stability.md
       - jaxcorr.bogie: api/bogie.md
       - jaxcorr.growth: api/growth.md
       - jaxcorr.objectives: api/objectives.md
