@@ -190,6 +190,20 @@ def loop_factor(system, speed, s) -> Any:
     return jnp.linalg.det(eye - d[..., None, None] * y)
 
 
+def open_loop(system, speed, omega) -> Any:
+    """The open-loop transfer function L(i omega) = -d(omega) Y(i omega) of one wheel (complex, omega's
+    shape; omega in rad/s, any sign), whose Nyquist plot is read against -1: the rigid wheel, or the
+    wheel on its axle to a speed-controlled drive (for a finite drive inertia the two wheels are coupled:
+    use :func:`loop_factor`, the determinant)."""
+    w = system.wheel
+    if torsion(system) and not _is_inf(w.drive_inertia):
+        raise ValueError(
+            f"open_loop: wheel.drive_inertia = {float(np.asarray(w.drive_inertia)):g} couples the two wheels; "
+            "use loop_factor (det(I - d Y)) instead"
+        )
+    return loop_factor(system, speed, 1j * jnp.asarray(omega, dtype=float)) - 1
+
+
 def open_loop_poles(system) -> Any:
     """Poles of the mobility Y (1/s, complex): the roots of the loop without contact (d = 0), plus
     s = 0 for the free rotation of the rigid wheel or the wheelset with a finite drive inertia."""

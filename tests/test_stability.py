@@ -210,3 +210,38 @@ def test_stability_map_matches_the_points():
 def test_infinite_inertia_is_refused():
     with pytest.raises(ValueError, match="wheel.inertia"):
         stability.roots(jc.replace(_system(), {"wheel.inertia": float("inf")}), 20.0)
+
+
+@pytest.mark.parametrize("tau", [0.0, 0.9999])
+def test_margin_and_gradient_are_finite_at_the_edges(tau):
+    """tau = 0 (no slip: w0 = 0, where |w| has its kink) and tau -> 1 (the creep law's slope -> 0)."""
+    for law in ("constant", "polach"):
+        s = _system(tau, True, **{"model.friction_law": law, "wheel.drive_inertia": 60.0})
+
+        def f(b, t=tau, s=s):
+            return stability.margin(
+                jc.replace(s, {"contact.friction_decay": b, "contact.tractive_ratio": t}), 20.0
+            )
+
+        value, grad = jax.value_and_grad(f)(3.0)
+        assert np.isfinite(float(value)) and np.isfinite(float(grad)), (law, tau)
+        g_tau = jax.grad(lambda t, s=s: stability.margin(jc.replace(s, {"contact.tractive_ratio": t}), 20.0))(
+            tau
+        )
+        assert np.isfinite(float(g_tau)), (law, tau)
+
+
+def test_open_loop_of_the_speed_controlled_wheel():
+    """L(i omega) = -d i omega / (k_t - I_w omega^2 + i omega c_t): at the torsional resonance it is
+    -d / c_t, real, which reaches -1 exactly at the onset d = c_t."""
+    s = _system()
+    c = float(s.wheel.axle_torsional_damping)
+    w0 = np.sqrt(K_T / I_W)
+    for speed in (10.0, 20.0):
+        d = float(s.wheel.radius) * _q_omega_autodiff(s, speed)
+        np.testing.assert_allclose(complex(stability.open_loop(s, speed, w0)), -d / c, rtol=1e-9)
+        om = np.array([0.3, 2.0]) * w0
+        expected = -d * 1j * om / (K_T - I_W * om**2 + 1j * om * c)
+        np.testing.assert_allclose(np.asarray(stability.open_loop(s, speed, om)), expected, rtol=1e-12)
+    with pytest.raises(ValueError, match="drive_inertia"):
+        stability.open_loop(jc.replace(s, {"wheel.drive_inertia": 50.0}), 20.0, w0)
