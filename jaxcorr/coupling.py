@@ -10,7 +10,7 @@ from typing import Any, NamedTuple
 
 import jax.numpy as jnp
 
-from . import contact, friction
+from . import contact, friction, stability
 from ._numerics import reciprocal
 from .params import LAG_OPTIONS
 from .receptances import receptance, wheel_receptance
@@ -95,7 +95,10 @@ def transfer(system, speed, wavelength):
     c0 = contact.zeroth_order(system, speed)
     c = contact.coefficients(system, speed, wavelength, c0)
     c = friction.adjust(system, speed, c)  # the falling friction factor (model.friction_law)
-    gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
+    if stability.torsion(system):  # model.wheel_rotation: the wheel on an elastic axle to its drive
+        gi = stability.rotation_factor(system, omega, c.q_omega)
+    else:
+        gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
     omega1 = c.q_p * gi  # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi)  # eq 26
     w1 = c.w_p + c.w_omega * c.q_p * gi  # eq 28

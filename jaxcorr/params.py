@@ -32,6 +32,7 @@ Values: TypeAlias = tuple[float, ...] | np.ndarray | jax.Array
 
 LAG_OPTIONS = ("paper", "none", "trailing_edge")
 FRICTION_LAWS = ("constant", "polach")
+WHEEL_ROTATIONS = ("rigid", "torsion")
 
 _META_KEY = "jaxcorr"
 
@@ -346,7 +347,8 @@ class Wheel:
         unit="N m/rad",
         range="(0, inf]",
         symbol="k_t",
-        doc="torsional stiffness of the axle between the wheel and the drive (inf = no torsion model)",
+        doc="torsional stiffness of the axle between the wheel and the drive (model.wheel_rotation = torsion; "
+        "finite there)",
     )
     axle_torsional_damping: Scalar = param(
         0.0, unit="N m s/rad", range="[0, inf)", symbol="c_t", doc="torsional damping of that axle"
@@ -418,6 +420,12 @@ class Model:
         "constant",
         choices=FRICTION_LAWS,
         doc="friction coefficient: constant μ, or falling with the slip velocity (Polach 2005)",
+    )
+    wheel_rotation: str = option(
+        "rigid",
+        choices=WHEEL_ROTATIONS,
+        doc="wheel rotation: rigid, inertia I_w; or torsion, on an elastic axle to a drive (wheel.axle_*, "
+        "wheel.drive_inertia)",
     )
 
 

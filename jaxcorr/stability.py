@@ -16,9 +16,9 @@ can only come from the rotational factor, and only where R Q_Omega > 0: where th
 the wheel speeds up, i.e. beyond the peak of the creep curve, which a falling friction law
 (:mod:`jaxcorr.friction`) makes possible (with the constant-friction law Q_Omega < 0 always).
 
-The rotation (``wheel.axle_torsional_stiffness``): by default the rigid wheel of inertia I_w,
+The rotation (``model.wheel_rotation``): by default the rigid wheel of inertia I_w,
 Y = 1 / (I_w s), a single real root s = R Q_Omega / I_w (a divergence: the wheel runs away, the adhesion
-limit). With a finite torsional stiffness k_t, a wheelset of two identical wheels (each I_w) on shafts
+limit). With ``"torsion"`` (and a finite torsional stiffness k_t), a wheelset of two identical wheels (each I_w) on shafts
 of stiffness k_t and damping c_t to a drive inertia I_d that carries the mean torque; I_d = inf is a
 speed-controlled drive. The equations of motion (speeds Omega_j, twists phi_j = theta_j - theta_d):
 
@@ -48,7 +48,9 @@ import jax.numpy as jnp
 import numpy as np
 
 from . import contact, friction
+from ._numerics import reciprocal
 from .contact import Coefficients
+from .params import WHEEL_ROTATIONS
 
 ITERATIONS = 8
 
@@ -69,8 +71,42 @@ def _is_inf(value) -> bool:
 
 
 def torsion(system) -> bool:
-    """Whether the wheelset torsion model is on (finite ``wheel.axle_torsional_stiffness``)."""
-    return not _is_inf(system.wheel.axle_torsional_stiffness)
+    """Whether the wheelset torsion model is on (``model.wheel_rotation = "torsion"``, a static option);
+    ValueError if it is and a concrete ``wheel.axle_torsional_stiffness`` is not finite."""
+    rotation = system.model.wheel_rotation
+    if rotation not in WHEEL_ROTATIONS:
+        raise ValueError(f"model.wheel_rotation = {rotation!r} is not one of {', '.join(WHEEL_ROTATIONS)}")
+    if rotation == "rigid":
+        return False
+    if _is_inf(system.wheel.axle_torsional_stiffness):
+        raise ValueError(
+            "wheel.axle_torsional_stiffness = inf: model.wheel_rotation = torsion needs a finite "
+            "stiffness (N m/rad, > 0)"
+        )
+    return True
+
+
+def rotation_factor(system, omega, q_omega) -> Any:
+    """g = 1 / (1 / (R Y(i omega)) - Q_Omega) of the torsion model, in place of
+    :func:`jaxcorr.coupling.inertia_factor` (Omega1 = Q_P g P1, from iOmega1 = Y R Q1), for one wheel on
+    one rail: the wheel on its shaft to a speed-controlled drive, or to the drive's share J = I_d / 2
+    (the wheelset's symmetric motion, as in the time domain):
+    1/(R Y) = s [I_w J s^2 + (I_w + J)(c_t s + k_t)] / (R (J s^2 + c_t s + k_t)), s = i omega, which is
+    (I_w s^2 + c_t s + k_t) / (R s) for J = inf. Safe for traced values (an infinite I_d is selected with
+    masked inputs); omega > 0 (rad/s), q_omega (N s/rad) broadcast together."""
+    w = system.wheel
+    s = 1j * jnp.asarray(omega)
+    i_w, r = w.inertia, w.radius
+    k, c = w.axle_torsional_stiffness, w.axle_torsional_damping
+    share = 0.5 * jnp.asarray(w.drive_inertia)
+    fixed = jnp.isinf(share)
+    j = jnp.where(fixed, jnp.ones_like(share), share)
+    shaft = c * s + k
+    z_fixed = (i_w * s**2 + shaft) / (r * s)
+    z_free = s * (i_w * j * s**2 + (i_w + j) * shaft) / (r * (j * s**2 + shaft))
+    z = jnp.where(fixed, z_fixed, z_free)
+    scale = k / (r * jnp.abs(s))  # the shaft's impedance: an O(1) denominator for the reciprocal
+    return reciprocal((z - q_omega) / scale) / scale
 
 
 def contact_damping(system, speed, omega=0.0) -> Any:

@@ -8,6 +8,7 @@ from jaxcorr import cli, stability
 SETS = [
     "model.friction_law=polach",
     "contact.friction_decay=3",
+    "model.wheel_rotation=torsion",
     "wheel.axle_torsional_stiffness=4e6",
     "wheel.axle_torsional_damping=421.6",
 ]
@@ -38,6 +39,7 @@ def test_stability_writes_png_and_csv(tmp_path, capsys):
         {
             "model.friction_law": "polach",
             "contact.friction_decay": 3.0,
+            "model.wheel_rotation": "torsion",
             "wheel.axle_torsional_stiffness": 4e6,
             "wheel.axle_torsional_damping": 421.6,
         },

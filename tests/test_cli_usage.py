@@ -24,6 +24,7 @@ CASES = [
     (["stability", "--out", FIG, "--data", "OUT/s.npz"], ".csv"),
     (["stability", "--out", FIG, "--set", "model.friction_law=stribeck"], "model.friction_law"),
     (["stability", "--out", FIG, "--set", "wheel.inertia=inf"], "wheel.inertia"),
+    (["stability", "--out", FIG, "--set", "model.wheel_rotation=torsion"], "axle_torsional_stiffness"),
     (["stability", "--out", "OUT/s.txt"], ".png"),
     # forecast
     (["forecast", "--years", "x", "--out", FIG], "--years"),

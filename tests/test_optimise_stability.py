@@ -20,6 +20,7 @@ def system():
         {
             "model.friction_law": "polach",
             "contact.friction_decay": 1.0,
+            "model.wheel_rotation": "torsion",
             "wheel.axle_torsional_stiffness": 4e6,
             "wheel.axle_torsional_damping": 421.6,
             "contact.tractive_ratio": 0.97,

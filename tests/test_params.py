@@ -347,6 +347,7 @@ def test_static_paths_are_the_options():
         "model.lag",
         "model.transient",
         "model.friction_law",
+        "model.wheel_rotation",
     }
     leaves = {
         ".".join(k.name for k in keys).replace("track.rail.", "rail.")

@@ -27,6 +27,7 @@ def _system(name, **extra):
         "contact.friction_decay": 3.0,
         "model.transient": False,  # the contact law of the simulator
         "contact.tractive_ratio": 0.99,
+        "model.wheel_rotation": "torsion",
         "wheel.axle_torsional_stiffness": K_T,
         "wheel.axle_torsional_damping": 2 * 0.02 * np.sqrt(K_T * inertia),
     }

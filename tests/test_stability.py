@@ -23,6 +23,7 @@ def _system(tau=0.99, transient=False, **extra):
         "contact.friction_decay": 3.0,
         "model.transient": transient,
         "contact.tractive_ratio": tau,
+        "model.wheel_rotation": "torsion",
         "wheel.axle_torsional_stiffness": K_T,
         "wheel.axle_torsional_damping": 2 * 0.02 * np.sqrt(K_T * I_W),
     }
@@ -44,7 +45,7 @@ def _q_omega_autodiff(system, speed):
 
 @pytest.mark.parametrize("tau, speed", [(0.5, 20.0), (0.99, 30.0), (0.999, 10.0)])
 def test_rigid_wheel_root_is_r_q_omega_over_inertia(tau, speed):
-    s = _system(tau, **{"wheel.axle_torsional_stiffness": float("inf")})
+    s = _system(tau, **{"model.wheel_rotation": "rigid"})
     r = stability.roots(s, speed)
     expected = float(s.wheel.radius) * _q_omega_autodiff(s, speed) / I_W
     np.testing.assert_allclose(float(r.growth_rate), expected, rtol=1e-12)
@@ -91,10 +92,20 @@ def test_constant_friction_is_always_stable():
     preset, rigid or on an elastic axle with a drive inertia, up to tau -> 1."""
     speeds, taus = np.array([5.0, 30.0, 80.0]), np.array([0.0, 0.5, 0.999])
     cases = [
-        (name, {"wheel.axle_torsional_stiffness": K_T, "wheel.drive_inertia": 50.0})
+        (
+            name,
+            {
+                "model.wheel_rotation": "torsion",
+                "wheel.axle_torsional_stiffness": K_T,
+                "wheel.drive_inertia": 50.0,
+            },
+        )
         for name in jc.list_presets()
     ]
-    cases += [("afferrante2009", {}), ("afferrante2009", {"wheel.axle_torsional_stiffness": K_T})]
+    cases += [
+        ("afferrante2009", {}),
+        ("afferrante2009", {"model.wheel_rotation": "torsion", "wheel.axle_torsional_stiffness": K_T}),
+    ]
     for name, extra in cases:
         m = stability.stability_map(jc.replace(jc.load_preset(name), extra), speeds, taus)
         assert np.all(np.asarray(m.margin) > 0), (name, extra)
@@ -245,3 +256,36 @@ def test_open_loop_of_the_speed_controlled_wheel():
         np.testing.assert_allclose(np.asarray(stability.open_loop(s, speed, om)), expected, rtol=1e-12)
     with pytest.raises(ValueError, match="drive_inertia"):
         stability.open_loop(jc.replace(s, {"wheel.drive_inertia": 50.0}), 20.0, w0)
+
+
+def test_rotation_factor_limits_and_the_growth_chain():
+    """The torsion model's g in the W1 chain (coupling.transfer): the closed form for a speed-controlled
+    drive; a very stiff axle with a drive share J = I_d/2 is the rigid wheel of inertia I_w + J; and
+    Omega1/P1 = Q_P g."""
+    s = _system(0.3, False, **{"model.friction_law": "constant"})
+    speed, lam = 30.0, np.array([0.05, 0.5, 1.0])
+    omega = 2 * np.pi * speed / lam
+    c0 = contact.zeroth_order(s, speed)
+    q_om = float(c0.q_omega)
+    r, c = float(s.wheel.radius), float(s.wheel.axle_torsional_damping)
+    z = (I_W * (1j * omega) ** 2 + c * 1j * omega + K_T) / (r * 1j * omega)
+    np.testing.assert_allclose(
+        np.asarray(stability.rotation_factor(s, omega, q_om)), 1 / (z - q_om), rtol=1e-12
+    )
+    t = jc.coupling.transfer(s, speed, lam)
+    np.testing.assert_allclose(np.asarray(t.omega1), float(c0.q_p) / (z - q_om), rtol=1e-12)
+    stiff = jc.replace(s, {"wheel.axle_torsional_stiffness": 1e15, "wheel.drive_inertia": 40.0})
+    rigid = jc.replace(s, {"model.wheel_rotation": "rigid", "wheel.inertia": I_W + 20.0})
+    np.testing.assert_allclose(
+        np.asarray(jc.coupling.transfer(stiff, speed, lam).w1),
+        np.asarray(jc.coupling.transfer(rigid, speed, lam).w1),
+        rtol=1e-7,
+    )
+
+
+def test_torsion_without_a_finite_stiffness_is_refused():
+    s = jc.replace(jc.load_preset("afferrante2009"), {"model.wheel_rotation": "torsion"})
+    with pytest.raises(ValueError, match="axle_torsional_stiffness"):
+        stability.roots(s, 20.0)
+    with pytest.raises(ValueError, match="axle_torsional_stiffness"):
+        jc.w1(s, 20.0, 0.05)

@@ -37,7 +37,7 @@ from jax import lax
 from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
-from .. import friction
+from .. import friction, stability
 from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, validate
 from . import contact, wheels
@@ -60,8 +60,8 @@ class Plan:
     transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz); n_supports:
     sleepers of a discrete track (None for a continuous one); wheel_offsets: s_j (m), the distance of
     each wheel behind the leading one, (0.0,) for one wheel. ``x_start`` and :meth:`positions` are the
-    leading wheel's; wheel j is at x - s_j. torsion: whether the wheel turns on an elastic axle (finite
-    ``wheel.axle_torsional_stiffness``); drive: whether that axle's drive has a finite inertia.
+    leading wheel's; wheel j is at x - s_j. torsion: whether the wheel turns on an elastic axle
+    (``model.wheel_rotation = "torsion"``); drive: whether that axle's drive has a finite inertia.
     """
 
     speed: float
@@ -208,7 +208,7 @@ def _linear_rate(system, tm, length, x, speed, suspension):
         q_omega = float(friction.steady_coefficients(system, speed).q_omega)
         rates.append(abs(q_omega) * float(wheel.radius) / float(wheel.inertia))
         k_t, c_t = float(wheel.axle_torsional_stiffness), float(wheel.axle_torsional_damping)
-        if not math.isinf(k_t):
+        if system.model.wheel_rotation == "torsion":
             rates += [math.sqrt(k_t / float(wheel.inertia)), c_t / float(wheel.inertia)]
     return max(rates)
 
@@ -267,6 +267,10 @@ def make_plan(
     n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
     tm = trk.modal_track(track, length, n_modes)
     suspension = float(system.wheel.sprung_mass) > 0
+    try:
+        torsion = stability.torsion(system)
+    except ValueError as err:
+        raise ParameterError(str(err)) from None
     rate = _linear_rate(system, tm, length, x_start - np.asarray(wheel_offsets), speed, suspension)
     if relaxation_length is not None:
         rate = max(rate, speed / float(relaxation_length))
@@ -295,7 +299,7 @@ def make_plan(
         f_max_hz=float(f_max_hz),
         n_supports=n_supports,
         wheel_offsets=wheel_offsets,
-        torsion=not math.isinf(float(system.wheel.axle_torsional_stiffness)),
+        torsion=torsion,
         drive=not math.isinf(float(system.wheel.drive_inertia)),
     )
 
