@@ -74,3 +74,23 @@ def test_speed_onset(name, lo, hi):
     kp = selfexcited.kicked_pass(s, v, 0.3, kick=1e-7, settle_time=0.02)
     assert float(r.growth_rate) > 0 and kp.oscillation.growth_rate > 0
     np.testing.assert_allclose(kp.oscillation.frequency_hz, float(r.frequency_hz), rtol=0.05)
+
+
+def test_steady_linear_keeps_the_other_model_options():
+    s = _system("grassie_br_concrete", **{"model.transient": True})
+    ref = validate.steady_linear(s, 1e-7)
+    assert (ref.model.lag, ref.model.transient) == ("none", False)
+    assert (ref.model.friction_law, ref.model.wheel_rotation) == ("polach", "torsion")
+
+
+@pytest.mark.slow
+def test_forced_response_on_an_elastic_axle_matches_the_linear_chain():
+    """A ripple at 40, 100 and 300 Hz with the wheel on its 60 Hz axle (constant friction, tau = 0.5): the
+    simulated P1, Omega1 and W1 against coupling.response with the torsion model's rotational mobility
+    (measured: within 0.61 % and 0.62 deg). Q1 is left out: near the torsional frequency it is a small
+    difference of two large terms."""
+    s = _system("grassie_br_concrete", **{"model.friction_law": "constant", "contact.tractive_ratio": 0.5})
+    v = validate.validation_table(s, 30.0, [40.0, 100.0, 300.0], f_max_hz=2000.0)
+    for key in ("p1", "omega1", "w1"):
+        assert np.all(np.abs(v.magnitude_error[key]) < 0.01), (key, v.magnitude_error[key])
+        assert np.all(np.abs(v.phase_error_deg[key]) < 1.0), (key, v.phase_error_deg[key])

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..bogie import bogie_response
 from ..coupling import response
-from ..params import ContinuousTrack, Model, ParameterError, Ripple
+from ..params import ContinuousTrack, ParameterError, Ripple
 from ..receptances import receptance
 from ..receptances.rail_continuous import foundation_stiffness
 from .integrate import make_plan, simulate
@@ -38,9 +38,8 @@ QUANTITIES = (
 def steady_linear(system, amplitude):
     """``system`` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
     that the instantaneous time-domain contact linearises to."""
-    return dataclasses.replace(
-        system, model=Model(lag="none", transient=False), ripple=Ripple(amplitude=amplitude)
-    )
+    model = dataclasses.replace(system.model, lag="none", transient=False)  # other options kept
+    return dataclasses.replace(system, model=model, ripple=Ripple(amplitude=amplitude))
 
 
 def harmonic(x, y, wavelength, start):
