@@ -72,6 +72,7 @@ nav:
   - Design studies: design.md
   - Long-term growth: longterm.md
   - Time domain: timedomain.md
+  - Self-excited oscillation: stability.md
   - Performance:
       - performance.md
       - performance_cache.md
@@ -97,6 +98,8 @@ nav:
       - jaxcorr.creep.transient_law: api/creep/transient_law.md
       - jaxcorr.receptances: api/receptances.md
       - jaxcorr.coupling: api/coupling.md
+      - jaxcorr.friction: api/friction.md
+      - jaxcorr.stability: api/stability.md
       - jaxcorr.bogie: api/bogie.md
       - jaxcorr.curving: api/curving.md
       - jaxcorr.curving_cases: api/curving_cases.md

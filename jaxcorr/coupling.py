@@ -10,7 +10,7 @@ from typing import Any, NamedTuple
 
 import jax.numpy as jnp
 
-from . import contact
+from . import contact, friction, stability
 from ._numerics import reciprocal
 from .params import CREEP_OPTIONS, LAG_OPTIONS
 from .receptances import receptance, wheel_receptance
@@ -101,6 +101,12 @@ def contact_coefficients(system, speed, wavelength):
     creep = system.model.creep
     if creep not in CREEP_OPTIONS:
         raise ValueError(f"model.creep = {creep!r} is not one of {', '.join(CREEP_OPTIONS)}")
+    if creep != "carter" and system.model.friction_law != "constant":
+        # the falling-friction linearisation (jaxcorr.friction.adjust) uses the Carter law's eps0 and Q0
+        raise ValueError(
+            f"model.friction_law = {system.model.friction_law!r} needs model.creep = 'carter' "
+            f"(model.creep = {creep!r}); the valid friction law with the FASTSIM creep laws is 'constant'"
+        )
     if creep == "carter":
         c0 = contact.zeroth_order(system, speed)
         return contact.coefficients(system, speed, wavelength, c0), c0, True
@@ -130,7 +136,11 @@ def transfer(system, speed, wavelength):
     omega = 2 * jnp.pi * speed / wavelength
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
     c, c0, lagged = contact_coefficients(system, speed, wavelength)
-    gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
+    c = friction.adjust(system, speed, c)  # the falling friction factor (model.friction_law)
+    if stability.torsion(system):  # model.wheel_rotation: the wheel on an elastic axle to its drive
+        gi = stability.rotation_factor(system, omega, c.q_omega)
+    else:
+        gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
     omega1 = c.q_p * gi  # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi)  # eq 26
     w1 = c.w_p + c.w_omega * c.q_p * gi  # eq 28

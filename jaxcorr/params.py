@@ -34,6 +34,8 @@ LAG_OPTIONS = ("paper", "none", "trailing_edge")
 CREEP_OPTIONS = ("carter", "fastsim", "transient_fastsim")
 CREEP_GRID_OPTIONS = (8, 16, 24, 32, 48, 64)
 CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
+FRICTION_LAWS = ("constant", "polach")
+WHEEL_ROTATIONS = ("rigid", "torsion")
 
 _META_KEY = "jaxcorr"
 
@@ -343,6 +345,24 @@ class Wheel:
     modal_masses: Values = param(
         (), unit="kg", range="(0, inf)", doc="modal mass of each wheel mode at the contact point"
     )
+    axle_torsional_stiffness: Scalar = param(
+        float("inf"),
+        unit="N m/rad",
+        range="(0, inf]",
+        symbol="k_t",
+        doc="torsional stiffness of the axle between the wheel and the drive (model.wheel_rotation = torsion; "
+        "finite there)",
+    )
+    axle_torsional_damping: Scalar = param(
+        0.0, unit="N m s/rad", range="[0, inf)", symbol="c_t", doc="torsional damping of that axle"
+    )
+    drive_inertia: Scalar = param(
+        float("inf"),
+        unit="kg m^2",
+        range="(0, inf]",
+        symbol="I_d",
+        doc="drive (gear and motor) inertia of the wheelset on its axle (inf = speed-controlled drive)",
+    )
 
 
 @pytree_dataclass
@@ -373,6 +393,20 @@ class Contact:
         range="(-inf, inf)",
         symbol="φ",
         doc="spin creepage, about sin(γ)/R at contact angle γ; used by the FASTSIM creep laws",
+    )
+    friction_limit_ratio: Scalar = param(
+        0.4,
+        unit="-",
+        range="(0, 1]",
+        symbol="A",
+        doc="falling friction (model.friction_law = polach): μ(w → inf)/μ, Polach (2005)",
+    )
+    friction_decay: Scalar = param(
+        0.6,
+        unit="s/m",
+        range="[0, inf)",
+        symbol="B",
+        doc="falling friction (model.friction_law = polach): decay of μ with the slip velocity w",
     )
 
 
@@ -415,6 +449,17 @@ class Model:
         "elliptic",
         choices=CREEP_PRESSURE_OPTIONS,
         doc="FASTSIM normal pressure: elliptic (Hertz) or parabolic (Kalker's FASTSIM choice)",
+    )
+    friction_law: str = option(
+        "constant",
+        choices=FRICTION_LAWS,
+        doc="friction coefficient: constant μ, or falling with the slip velocity (Polach 2005)",
+    )
+    wheel_rotation: str = option(
+        "rigid",
+        choices=WHEEL_ROTATIONS,
+        doc="wheel rotation: rigid, inertia I_w; or torsion, on an elastic axle to a drive (wheel.axle_*, "
+        "wheel.drive_inertia)",
     )
 
 

@@ -349,6 +349,8 @@ def test_static_paths_are_the_options():
         "model.creep",
         "model.creep_grid",
         "model.creep_pressure",
+        "model.friction_law",
+        "model.wheel_rotation",
     }
     leaves = {
         ".".join(k.name for k in keys).replace("track.rail.", "rail.")

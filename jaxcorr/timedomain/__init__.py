@@ -3,11 +3,20 @@ library (:mod:`.track`), a wheel with vertical and rotational degrees of freedom
 several at fixed offsets), nonlinear Hertz contact with loss of contact and saturating creep (:mod:`.contact`;
 Kalker's FASTSIM on the patch, steady or transient, with the wear of each strip across the rail: :mod:`.patch`),
 RK4 in a checkpointed ``lax.scan`` (:mod:`.integrate`), wear and the wear iteration loop (:mod:`.wear`),
-and the validation of the linear model (:mod:`.validate`)."""
+the validation of the linear model (:mod:`.validate`), and the self-excited oscillation of the
+wheel's rotation (:mod:`.selfexcited`)."""
 
 from .contact import CREEP_LAWS, creep_force, hertz_constant, normal_force
 from .integrate import Plan, Record, State, initial_state, make_plan, mechanical_energy, run_from, simulate
 from .patch import FASTSIM_LAWS
+from .selfexcited import (
+    KickedPass,
+    OnsetComparison,
+    Oscillation,
+    fit_oscillation,
+    kicked_pass,
+    onset_comparison,
+)
 from .track import ModalTrack, frf, modal_track, residual_compliance
 from .validate import (
     Nonlinearity,
@@ -57,4 +66,10 @@ __all__ = [
     "wear_depth",
     "moving_bogie_response",
     "rail_depth",
+    "KickedPass",
+    "OnsetComparison",
+    "Oscillation",
+    "fit_oscillation",
+    "kicked_pass",
+    "onset_comparison",
 ]

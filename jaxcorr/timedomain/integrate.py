@@ -42,6 +42,7 @@ from jax import lax
 from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
+from .. import friction, stability
 from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, validate
 from . import contact, patch, wheels
@@ -65,7 +66,9 @@ class Plan:
     sleepers of a discrete track (None for a continuous one); wheel_offsets: s_j (m), the distance of
     each wheel behind the leading one, (0.0,) for one wheel; patch: the FASTSIM grid of the laws
     ``fastsim`` and ``transient_fastsim`` (:class:`.patch.PatchSpec`; None for the scalar laws).
-    ``x_start`` and :meth:`positions` are the leading wheel's; wheel j is at x - s_j.
+    ``x_start`` and :meth:`positions` are the leading wheel's; wheel j is at x - s_j. torsion: whether the
+    wheel turns on an elastic axle (``model.wheel_rotation = "torsion"``); drive: whether that axle's
+    drive has a finite inertia.
     """
 
     speed: float
@@ -84,6 +87,8 @@ class Plan:
     n_supports: Any = None
     wheel_offsets: tuple = (0.0,)
     patch: Any = None
+    torsion: bool = False
+    drive: bool = False
 
     @property
     def n_wheels(self):
@@ -133,7 +138,9 @@ class State(NamedTuple):
     (n_pts,) or (0,); wheel zw, zwd; sprung mass zb, zbd ((0,) without suspension); wheel angular speed
     om (rad/s); lagged creep force q (N); traction: the traction map of ``transient_fastsim`` at the
     previous step (:class:`.patch.Traction`, with a leading wheel axis for several wheels; None for the
-    other laws). The wheel states are scalars ((1,) for zb, zbd) for one wheel, (n_wheels,) for several."""
+    other laws); with the axle torsion model, the twist between the wheel and the drive (rad) and the
+    drive's angular speed om_drive (rad/s), else (0,). The wheel states are scalars ((1,) for zb, zbd) for
+    one wheel, (n_wheels,) for several."""
 
     w: Any
     wd: Any
@@ -148,6 +155,8 @@ class State(NamedTuple):
     om: Any
     q: Any
     traction: Any = None
+    twist: Any = None
+    om_drive: Any = None
 
 
 class Record(NamedTuple):
@@ -224,8 +233,11 @@ def _linear_rate(system, tm, length, x, speed, suspension, q_omega=None):
     rates = [omega_max, damp_max]
     if not math.isinf(float(wheel.inertia)):
         if q_omega is None:
-            q_omega = float(fd_contact.zeroth_order(system, speed).q_omega)
+            q_omega = float(friction.steady_coefficients(system, speed).q_omega)
         rates.append(abs(q_omega) * float(wheel.radius) / float(wheel.inertia))
+        k_t, c_t = float(wheel.axle_torsional_stiffness), float(wheel.axle_torsional_damping)
+        if system.model.wheel_rotation == "torsion":
+            rates += [math.sqrt(k_t / float(wheel.inertia)), c_t / float(wheel.inertia)]
     return max(rates)
 
 
@@ -277,6 +289,11 @@ def make_plan(
     fast = creep_law in patch.FASTSIM_LAWS
     if fast:
         _check_patch_options(creep_law, relaxation_length, patch_elements, patch_cover)
+        if system.model.friction_law != "constant":
+            raise ParameterError(
+                f"model.friction_law = {system.model.friction_law!r} needs a scalar creep law "
+                f"(creep_law = {creep_law!r}); the valid friction law with the FASTSIM laws is 'constant'"
+            )
     track = system.track
     spacing = float(track.spacing)
     margin = max(5.0, 8 * spacing) if margin is None else float(margin)
@@ -293,6 +310,10 @@ def make_plan(
     n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
     tm = trk.modal_track(track, length, n_modes)
     suspension = float(system.wheel.sprung_mass) > 0
+    try:
+        torsion = stability.torsion(system)
+    except ValueError as err:
+        raise ParameterError(str(err)) from None
     q_omega = _fastsim_q_omega(system, speed, patch_elements, patch_cover) if fast else None
     rate = _linear_rate(system, tm, length, x_start - np.asarray(wheel_offsets), speed, suspension, q_omega)
     if relaxation_length is not None:
@@ -334,6 +355,8 @@ def make_plan(
         n_supports=n_supports,
         wheel_offsets=wheel_offsets,
         patch=spec,
+        torsion=torsion,
+        drive=not math.isinf(float(system.wheel.drive_inertia)),
     )
 
 
@@ -411,6 +434,11 @@ def _initial_state(system, plan, r0):
                 traction = jax.tree_util.tree_map(
                     lambda a: jnp.broadcast_to(a, (plan.n_wheels,) + jnp.shape(a)), traction
                 )
+    q0 = wheels.mean_tangential_force(system, plan.speed) * ones
+    if plan.torsion:
+        twist, om_drive = q0 * system.wheel.radius / system.wheel.axle_torsional_stiffness, om
+    else:
+        twist = om_drive = jnp.zeros(0)
     return State(
         w=w,
         wd=jnp.zeros_like(w),
@@ -423,8 +451,10 @@ def _initial_state(system, plan, r0):
         zb=zb,
         zbd=jnp.zeros_like(zb),
         om=om,
-        q=wheels.mean_tangential_force(system) * ones,
+        q=q0,
         traction=traction,
+        twist=twist,
+        om_drive=om_drive,
     )
 
 
@@ -460,6 +490,7 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
     p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
     if creep is None:
         q_steady, aux = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11), None
+        q_steady = friction.factor(system, plan.speed * eps) * q_steady  # model.friction_law
     else:
         q_steady, aux = creep(p, eps)
     q = q_steady if plan.relaxation_length is None else state.q
@@ -475,6 +506,13 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
     q_rate = (
         0.0 if plan.relaxation_length is None else plan.speed / plan.relaxation_length * (q_steady - state.q)
     )
+    if plan.torsion:
+        om_rate, twist_rate, drive_rate = wheels.torsion_accelerations(
+            system, plan.drive, q, plan.speed, state.om, state.twist, state.om_drive
+        )
+    else:
+        om_rate = wheels.angular_acceleration(system, q, plan.speed)
+        twist_rate, drive_rate = state.twist, state.om_drive
     return State(
         w=state.wd,
         wd=a_w,
@@ -486,8 +524,10 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
         zwd=a_zw,
         zb=state.zbd,
         zbd=a_zb,
-        om=wheels.angular_acceleration(system, q),
+        om=om_rate,
         q=q_rate * jnp.ones_like(state.q),
+        twist=twist_rate,
+        om_drive=drive_rate,
     ), (p, q, eps, w_rail, aux)
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..bogie import bogie_response
 from ..coupling import response
-from ..params import ContinuousTrack, Model, ParameterError, Ripple
+from ..params import ContinuousTrack, ParameterError, Ripple
 from ..receptances import receptance
 from ..receptances.rail_continuous import foundation_stiffness
 from . import patch_linear
@@ -39,11 +39,14 @@ QUANTITIES = (
 
 def steady_linear(system, amplitude, creep_law="carter"):
     """``system`` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
-    that the instantaneous time-domain contact linearises to. creep_law ``fastsim`` or
+    that the instantaneous time-domain contact linearises to; the model options it does not set (the
+    friction law, the wheel rotation, the FASTSIM grid and pressure) are kept. creep_law ``fastsim`` or
     ``transient_fastsim``: that ``model.creep`` (where the frequency-domain model has the option)."""
-    model = Model(lag="none", transient=False)
-    if creep_law in FASTSIM_LAWS:  # the system's FASTSIM grid and pressure options are kept
-        model = dataclasses.replace(system.model, lag="none", transient=False, creep=creep_law)
+    model = dataclasses.replace(system.model, lag="none", transient=False)
+    if creep_law in FASTSIM_LAWS:
+        model = dataclasses.replace(model, creep=creep_law)
+    elif creep_law is not None and has_fastsim_model():
+        model = dataclasses.replace(model, creep="carter")
     return dataclasses.replace(system, model=model, ripple=Ripple(amplitude=amplitude))
 
 
