@@ -33,6 +33,7 @@ from typing import Any, NamedTuple
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 
 from .kalker import creepage_flexibilities
 
@@ -409,53 +410,161 @@ def fastsim_forces(
 ) -> Forces:
     """The reduced :class:`Forces` of :func:`fastsim` for one contact state, without forming the maps.
 
-    The same march, with the sums accumulated column by column in the scan carry (the maps of
-    :func:`fastsim` would dominate the memory traffic of a large batch).
+    The same march on the same grid (equal to :func:`fastsim` to round-off), with the element geometry of
+    :func:`patch_tables` (the same for every contact state) and the sums accumulated along the march.
     """
     _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)
-    l1, l2, l3 = flexibilities(xi, eta, phi, a, b, shear_modulus, poisson_ratio, flexibility)
-    grid = patch_grid(a, b, nx, ny)
-    y = grid.y
-    half = strip_half_length(a, b, y)
-    inc_x, inc_y, spin_y = rigid_increments(xi, eta, phi, y, l1, l2, l3)
-    area = grid.dx * grid.dy
+    flex = flexibilities(xi, eta, phi, a, b, shear_modulus, poisson_ratio, flexibility)
+    tables = patch_tables(nx, ny, pressure_shape)
+    return _patch_forces(xi, eta, phi, normal_load, a, b, friction, flex, speed, tables, pressure_shape)
 
-    pos = half > 0
-    h = jnp.where(pos, half, 1.0)
 
-    def column(carry, x):
-        px_up, py_up, g_hi, sums = carry
-        if pressure_shape == "elliptic":
-            # the element's upper edge is the previous element's lower edge: one antiderivative per edge
-            lo = jnp.clip(x - grid.dx / 2, -h, h)
-            hi = jnp.clip(x + grid.dx / 2, -h, h)
-            g_lo = _sqrt_antiderivative(lo, h)
-            fraction = jnp.where(pos, (hi - lo) / grid.dx, 0.0)
-            inside = fraction > 0
-            mean = jnp.where(inside, (g_hi - g_lo) / jnp.where(inside, fraction * grid.dx, 1.0), 0.0)
-            pe = ElementPressure(mean=3 * normal_load / (2 * math.pi * a * a * b) * mean, fraction=fraction)
-        else:
-            pe, g_lo = element_pressure(normal_load, a, b, x, y, grid.dx, pressure_shape), g_hi
-        s = element_update(
-            px_up, py_up, pe.fraction > 0, x, half, friction * pe.mean, inc_x, inc_y, spin_y, grid.dx, l1, l2
+class PatchTables(NamedTuple):
+    """The element geometry of :func:`patch_grid` in units of the patch, the same for every contact state
+    (every length along x over a, along y over b, the pressure over the peak pressure p0 of
+    :func:`pressure`); numpy arrays, strips along the rows.
+
+    x: (nx,) element centres x_i / a; y: (ny,) strip centres y_j / b; step: (ny, nx) loading length
+    clip(a(y_j) - x_i, 0, dx) / a; mid: (ny, nx) midpoint of the loading step / a; inv_step: a / step
+    (zero where step = 0); pressure: (ny, nx) element pressure / p0; area: (ny, nx) element area in the
+    patch / (a b); contact: (ny, nx) the element is in the patch.
+    """
+
+    x: Any
+    y: Any
+    step: Any
+    mid: Any
+    inv_step: Any
+    pressure: Any
+    area: Any
+    contact: Any
+
+
+def patch_tables(nx: int, ny: int, shape: str = "elliptic") -> PatchTables:
+    """:class:`PatchTables` of an nx x ny grid fitted to the patch, for pressure shape "elliptic" or
+    "parabolic".
+
+    On the grid fitted to the patch, x_i / a, y_j / b, a(y_j) / a and the element overlaps with the
+    strips do not depend on a and b, and the element pressure of :func:`element_pressure` is p0 = p(0, 0)
+    times the exact element average of the unit patch's pressure; so the march of a batch needs the
+    element geometry (and the elliptic pressure's antiderivatives) once, not once per state.
+    """
+    _check_count("nx", nx)
+    _check_count("ny", ny)
+    _check_option("pressure_shape", shape, PRESSURE_OPTIONS)
+    with jax.ensure_compile_time_eval():
+        unit = patch_grid(1.0, 1.0, nx, ny)
+        x = unit.x[None, :]
+        y = unit.y[:, None]
+        half = strip_half_length(1.0, 1.0, y)
+        pe = element_pressure(1.0, 1.0, 1.0, x, y, unit.dx, shape)
+        step = jnp.clip(half - x, 0.0, unit.dx)
+        positive = step > 0
+        tables = PatchTables(
+            x=unit.x,
+            y=unit.y,
+            step=step,
+            mid=x + step / 2,
+            inv_step=jnp.where(positive, 1.0 / jnp.where(positive, step, 1.0), 0.0),
+            pressure=pe.mean / pressure(1.0, 1.0, 1.0, 0.0, 0.0, shape),
+            area=pe.fraction * (unit.dx * unit.dy),
+            contact=pe.fraction > 0,
         )
-        w = pe.fraction * area
-        add = jnp.stack(
-            [
-                jnp.sum(s.px * w),
-                jnp.sum(s.py * w),
-                jnp.sum((x * s.py - y * s.px) * w),
-                jnp.sum(s.work * w) * speed,
-                jnp.sum(jnp.where(s.slip, w, 0.0)),
-            ]
-        )
-        return (s.px, s.py, g_lo, sums + add), None
+    return PatchTables(*(np.asarray(v) for v in tables))
 
-    zero = jnp.zeros(jnp.shape(y), dtype=jnp.result_type(y, xi, normal_load))
-    g_top = _sqrt_antiderivative(jnp.clip(grid.x[0] + grid.dx / 2, -h, h), h) + zero
-    init = (zero, zero, g_top, jnp.zeros(5, dtype=zero.dtype))
-    (_, _, _, sums), _ = jax.lax.scan(column, init, grid.x)
-    return Forces(fx=sums[0], fy=sums[1], mz=sums[2], power=sums[3], slip_area=sums[4])
+
+def _patch_forces(
+    xi, eta, phi, normal_load, a, b, friction, flex, speed, tables: PatchTables, shape: str
+) -> Forces:
+    """The reduced march of :func:`fastsim_forces` on the grid fitted to the patch, for contact states of
+    any common shape S (every argument broadcasts to S; returns fields of shape S).
+
+    The working arrays are (strips, *S), the states inner; the loop over the columns is unrolled and the
+    per-strip sums go to one reduction over the strips, which XLA compiles into a single fused loop (no
+    (strips x states) temporaries in memory). The strips are marched in two halves written as separate
+    operations: their dependency chains (sqrt and divide in every element step) then interleave, which
+    measured 1.7x faster than one chain per strip on the benchmark's CPU.
+    """
+    l1, l2, l3 = flex
+    states = (xi, eta, phi, normal_load, a, b, friction, l1, l2, l3, speed)
+    dtype = jnp.result_type(*states, float)
+    s = jnp.broadcast_shapes(*(jnp.shape(v) for v in states))
+    xi, eta, phi, normal_load, a, b, friction, l1, l2, l3, speed = (
+        jnp.broadcast_to(jnp.asarray(v, dtype), s) for v in states
+    )
+    ny, nx = tables.step.shape
+    cx, cy, cs = rigid_increments(xi, eta, phi, 0.0, l1, l2, l3)
+    spin_a = cs * a
+    bound0 = friction * pressure(normal_load, a, b, 0.0, 0.0, shape)
+    sx_scale, sy_scale = l1 / a, l2 / a
+
+    def march(rows: slice):
+        """The five per-strip sums of the strips in rows, (strips, *S)."""
+        lead = (rows.stop - rows.start,) + (1,) * len(s)
+
+        def table(v, i):
+            return jnp.asarray(v[rows, i].reshape(lead), dtype)
+
+        yhat = table(tables.y[:, None], 0)
+        inc_x = cx - (phi / l3 * b) * yhat  # xi/L1 - phi y_j/L3
+        px = py = jnp.zeros(lead[:1] + s, dtype)
+        sum_x = sum_y = sum_m = sum_w = sum_s = px
+        for i in range(nx):
+            contact = tables.contact[rows, i].reshape(lead)
+            step = a * table(tables.step, i)
+            hx = px + inc_x * step
+            hy = py + (cy + spin_a * table(tables.mid, i)) * step
+            bound = bound0 * table(tables.pressure, i)
+            n2 = hx * hx + hy * hy
+            pos = n2 > 0
+            norm = jnp.where(pos, jnp.sqrt(jnp.where(pos, n2, 1.0)), 0.0)
+            slip = contact & (norm > bound)
+            f = jnp.where(slip, bound / jnp.where(slip, norm, 1.0), 1.0)
+            px = jnp.where(contact, hx * f, 0.0)
+            py = jnp.where(contact, hy * f, 0.0)
+            # slip implies step > 0 (see element_update); inv_step is a / step there
+            inv = table(tables.inv_step, i)
+            sx = jnp.where(slip, sx_scale * inv * (hx - px), 0.0)
+            sy = jnp.where(slip, sy_scale * inv * (hy - py), 0.0)
+            area = table(tables.area, i)
+            ax, ay = px * area, py * area
+            sum_x = sum_x + ax
+            sum_y = sum_y + ay
+            sum_m = sum_m + tables.x[i] * ay
+            sum_w = sum_w + ((hx + px) * sx + (hy + py) * sy) * area
+            sum_s = sum_s + jnp.where(slip, area, 0.0)
+        return sum_x, sum_y, sum_m - (b / a) * yhat * sum_x, sum_w, sum_s
+
+    half = (ny + 1) // 2
+    parts = [march(slice(0, half))]
+    if half < ny:
+        upper = march(slice(half, ny))
+        if ny - half < half:  # pad the second half with an empty strip so that the two line up
+            upper = tuple(jnp.concatenate([v, jnp.zeros((1,) + s, dtype)]) for v in upper)
+        parts.append(upper)
+    terms = parts[0] if len(parts) == 1 else tuple(u + v for u, v in zip(*parts, strict=True))
+    sum_x, sum_y, sum_m, sum_w, sum_s = _strip_sums(*terms)
+    ab = a * b
+    return Forces(
+        fx=ab * sum_x,
+        fy=ab * sum_y,
+        mz=a * ab * sum_m,
+        power=ab * speed / 2 * sum_w,
+        slip_area=ab * sum_s,
+    )
+
+
+@jax.custom_jvp
+def _strip_sums(*terms):
+    """The sums over the leading axis of each term, as one variadic reduction (one fused loop on CPU)."""
+    zeros = tuple(jnp.zeros((), v.dtype) for v in terms)
+    return jax.lax.reduce(terms, zeros, lambda u, v: tuple(p + q for p, q in zip(u, v, strict=True)), (0,))
+
+
+@_strip_sums.defjvp
+def _strip_sums_jvp(primals, tangents):
+    # linear: the tangents take the plain sums (transposable, so reverse mode works)
+    return _strip_sums(*primals), tuple(jnp.sum(t, axis=0) for t in tangents)
 
 
 def fastsim_batch(
@@ -475,7 +584,7 @@ def fastsim_batch(
     flexibility: str = "three",
     pressure_shape: str = "elliptic",
 ) -> Forces:
-    """:func:`fastsim_forces` for a batch of contact states, jitted and vmapped over the leading axis.
+    """:func:`fastsim_forces` for a batch of contact states, jitted, the states along the leading axis.
 
     Every argument is an array of shape (n,) or a scalar shared by the batch; returns :class:`Forces`
     with fields of shape (n,). 10^5 states of 20 x 20 elements take about 3 s (elliptic pressure) or 1 s
@@ -496,14 +605,18 @@ _BATCH_CACHE: dict = {}
 def _batch(nx: int, ny: int, flexibility: str, pressure_shape: str):
     key = (nx, ny, flexibility, pressure_shape)
     if key not in _BATCH_CACHE:
+        tables = patch_tables(nx, ny, pressure_shape)
 
-        def one(*args):
-            return fastsim_forces(*args, nx=nx, ny=ny, flexibility=flexibility, pressure_shape=pressure_shape)
-
-        def run(*args):
+        def run(xi, eta, phi, normal_load, a, b, friction, shear_modulus, poisson_ratio, speed):
+            args = (xi, eta, phi, normal_load, a, b, friction, shear_modulus, poisson_ratio, speed)
             n = max(jnp.shape(v)[0] for v in args if jnp.ndim(v) > 0)
-            full = [jnp.broadcast_to(jnp.asarray(v), (n,)) for v in args]
-            return jax.vmap(one)(*full)
+            xi, eta, phi, normal_load, a, b, friction, shear_modulus, poisson_ratio, speed = (
+                jnp.broadcast_to(jnp.asarray(v), (n,)) for v in args
+            )
+            flex = flexibilities(xi, eta, phi, a, b, shear_modulus, poisson_ratio, flexibility)
+            return _patch_forces(
+                xi, eta, phi, normal_load, a, b, friction, flex, speed, tables, pressure_shape
+            )
 
         _BATCH_CACHE[key] = jax.jit(run)
     return _BATCH_CACHE[key]
