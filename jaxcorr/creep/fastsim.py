@@ -427,7 +427,7 @@ class PatchTables(NamedTuple):
     x: (nx,) element centres x_i / a; y: (ny,) strip centres y_j / b; step: (ny, nx) loading length
     clip(a(y_j) - x_i, 0, dx) / a; mid: (ny, nx) midpoint of the loading step / a; inv_step: a / step
     (zero where step = 0); pressure: (ny, nx) element pressure / p0; area: (ny, nx) element area in the
-    patch / (a b); contact: (ny, nx) the element is in the patch.
+    patch / (a b). Both are zero for an element outside the patch.
     """
 
     x: Any
@@ -437,7 +437,6 @@ class PatchTables(NamedTuple):
     inv_step: Any
     pressure: Any
     area: Any
-    contact: Any
 
 
 def patch_tables(nx: int, ny: int, shape: str = "elliptic") -> PatchTables:
@@ -468,7 +467,6 @@ def patch_tables(nx: int, ny: int, shape: str = "elliptic") -> PatchTables:
             inv_step=jnp.where(positive, 1.0 / jnp.where(positive, step, 1.0), 0.0),
             pressure=pe.mean / pressure(1.0, 1.0, 1.0, 0.0, 0.0, shape),
             area=pe.fraction * (unit.dx * unit.dy),
-            contact=pe.fraction > 0,
         )
     return PatchTables(*(np.asarray(v) for v in tables))
 
@@ -510,18 +508,18 @@ def _patch_forces(
         px = py = jnp.zeros(lead[:1] + s, dtype)
         sum_x = sum_y = sum_m = sum_w = sum_s = px
         for i in range(nx):
-            contact = tables.contact[rows, i].reshape(lead)
             step = a * table(tables.step, i)
             hx = px + inc_x * step
             hy = py + (cy + spin_a * table(tables.mid, i)) * step
+            # zero outside the patch: the traction saturates to zero there (and the area is zero)
             bound = bound0 * table(tables.pressure, i)
             n2 = hx * hx + hy * hy
             pos = n2 > 0
             norm = jnp.where(pos, jnp.sqrt(jnp.where(pos, n2, 1.0)), 0.0)
-            slip = contact & (norm > bound)
+            slip = norm > bound
             f = jnp.where(slip, bound / jnp.where(slip, norm, 1.0), 1.0)
-            px = jnp.where(contact, hx * f, 0.0)
-            py = jnp.where(contact, hy * f, 0.0)
+            px = hx * f
+            py = hy * f
             # slip implies step > 0 (see element_update); inv_step is a / step there
             inv = table(tables.inv_step, i)
             sx = jnp.where(slip, sx_scale * inv * (hx - px), 0.0)
