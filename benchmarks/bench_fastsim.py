@@ -24,66 +24,72 @@ from jaxcorr.creep import fastsim as fs
 A, B, MU, G, NU = 6e-3, 4e-3, 0.3, 8e10, 0.28
 
 
+def numpy_tables(nx, ny, shape):
+    """The element geometry of the grid fitted to the unit patch (a = b = 1), the same for every state
+    (jaxcorr.creep.fastsim.patch_tables): step and midpoint of the loading length, a/step, pressure over
+    the peak pressure (the exact element average), element area, contact mask; (ny, nx) each."""
+    dx, dy = 2 / nx, 2 / ny
+    x = 1 - (np.arange(nx) + 0.5) * dx
+    y = -1 + (np.arange(ny) + 0.5) * dy
+    half = np.sqrt(1 - y * y)[:, None]
+    hi = np.clip(x + dx / 2, -half, half)
+    lo = np.clip(x - dx / 2, -half, half)
+    frac = (hi - lo) / dx
+    if shape == "parabolic":
+        integral = half * half * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3
+    else:
+
+        def prim(u):
+            return (u * np.sqrt(np.maximum(half * half - u * u, 0.0)) + half * half * np.arcsin(u / half)) / 2
+
+        integral = prim(hi) - prim(lo)
+    contact = frac > 0
+    pbar = np.where(contact, integral / np.where(contact, frac * dx, 1.0), 0.0)
+    step = np.clip(half - x, 0.0, dx)
+    inv = np.where(step > 0, 1 / np.where(step > 0, step, 1.0), 0.0)
+    return x, y, step, x + step / 2, inv, pbar, frac * dx * dy, contact
+
+
 def numpy_fastsim(xi, eta, phi, load, a, b, l1, l2, l3, nx, ny, shape="elliptic"):
     """Vectorised NumPy FASTSIM (element-averaged pressure; docs/contact.md) for states (n,): returns
-    fx, fy, mz, power at unit speed."""
+    fx, fy, mz, power at unit speed. The same algorithm as jaxcorr's batch: the unit patch's element
+    tables once, then the march over the columns on (states, strips) arrays, the column sums as
+    matrix-vector products."""
+    x, y, step_t, mid_t, inv_t, p_t, area_t, contact_t = numpy_tables(nx, ny, shape)
     n = xi.shape[0]
-    dx = (2 * a / nx)[:, None]
-    dy = 2 * b / ny
-    y = -b[:, None] + (np.arange(ny) + 0.5) * dy[:, None]  # (n, ny)
-    half = a[:, None] * np.sqrt(np.maximum(1 - (y / b[:, None]) ** 2, 0.0))
-    inc_x = xi[:, None] / l1[:, None] - phi[:, None] * y / l3[:, None]
-    inc_y = eta[:, None] / l2[:, None]
-    spin = phi[:, None] / l3[:, None]
-    if shape == "parabolic":
-        scale = (2 * load / (math.pi * a**3 * b))[:, None]
-    else:
-        scale = (3 * load / (2 * math.pi * a * a * b))[:, None]
+    p0 = (2 / math.pi if shape == "parabolic" else 3 / (2 * math.pi)) * load / (a * b)
+    bound0 = (MU * p0)[:, None]
+    a_, b_ = a[:, None], b[:, None]
+    inc_x = (xi / l1)[:, None] - (phi / l3)[:, None] * (b_ * y)  # (n, ny)
+    inc_y = (eta / l2)[:, None]
+    spin_a = (phi / l3 * a)[:, None]
+    sx_scale, sy_scale = (l1 / a)[:, None], (l2 / a)[:, None]
     px = np.zeros((n, ny))
     py = np.zeros((n, ny))
-    fx = np.zeros(n)
-    fy = np.zeros(n)
-    mz = np.zeros(n)
-    power = np.zeros(n)
-    h = np.where(half > 0, half, 1.0)
-
-    def prim(u):
-        r = np.clip(u / h, -1.0, 1.0)
-        c = np.sqrt(np.maximum(1 - r * r, 0.0))
-        return h * h * (r * c + np.arctan2(r, c)) / 2
-
-    g_hi = prim(np.clip(a[:, None] - 0.5 * dx + dx / 2, -h, h))
+    sum_x, sum_y, sum_mx, sum_my, sum_w = (np.zeros(n) for _ in range(5))
     for i in range(nx):
-        x = a[:, None] - (i + 0.5) * dx  # (n, 1)
-        hi = np.clip(x + dx / 2, -h, h)
-        lo = np.clip(x - dx / 2, -h, h)
-        frac = np.where(half > 0, (hi - lo) / dx, 0.0)
-        inside = frac > 0
-        if shape == "parabolic":
-            integral = h * h * (hi - lo) - (hi**3 - lo**3) / 3
-        else:
-            g_lo = prim(lo)  # one antiderivative per element edge, as in jaxcorr
-            integral = g_hi - g_lo
-            g_hi = g_lo
-        pbar = np.where(inside, scale * integral / np.where(inside, frac * dx, 1.0), 0.0)
-        step = np.clip(half - x, 0.0, dx)
+        inside = contact_t[:, i]
+        step = a_ * step_t[:, i]
         hx = px + inc_x * step
-        hy = py + (inc_y + spin * (x + step / 2)) * step
+        hy = py + (inc_y + spin_a * mid_t[:, i]) * step
+        bound = bound0 * p_t[:, i]
         norm = np.sqrt(hx * hx + hy * hy)
-        bound = MU * pbar
         slip = inside & (norm > bound)
         f = np.where(slip, bound / np.where(slip, norm, 1.0), 1.0)
         px = np.where(inside, hx * f, 0.0)
         py = np.where(inside, hy * f, 0.0)
-        st = np.where(slip & (step > 0), step, 1.0)
-        sx = np.where(slip, l1[:, None] * (hx - px) / st, 0.0)
-        sy = np.where(slip, l2[:, None] * (hy - py) / st, 0.0)
-        area = frac * dx * dy[:, None]
-        fx += np.sum(px * area, axis=1)
-        fy += np.sum(py * area, axis=1)
-        mz += np.sum((x * py - y * px) * area, axis=1)
-        power += np.sum(((hx + px) * sx + (hy + py) * sy) / 2 * area, axis=1)
-    return fx, fy, mz, power
+        sx = np.where(slip, sx_scale * inv_t[:, i] * (hx - px), 0.0)
+        sy = np.where(slip, sy_scale * inv_t[:, i] * (hy - py), 0.0)
+        area = area_t[:, i]
+        ax = px @ area
+        ay = py @ area
+        sum_x += ax
+        sum_y += ay
+        sum_mx += x[i] * ay
+        sum_my += px @ (y * area)
+        sum_w += ((hx + px) * sx + (hy + py) * sy) @ area
+    ab = a * b
+    return ab * sum_x, ab * sum_y, ab * (a * sum_mx - b * sum_my), ab * sum_w / 2
 
 
 def main():
