@@ -1,5 +1,6 @@
-"""Steady FASTSIM on 10^5 contact states: the vmapped JAX entry point against a vectorised NumPy FASTSIM
-(the same algorithm and grid, vectorised over states and strips, marching the columns in a Python loop).
+"""Steady FASTSIM on 10^5 contact states: the JAX batch entry point against a vectorised NumPy FASTSIM
+(the same algorithm and grid: the unit patch's element tables once, then the march over the columns in a
+Python loop on (states, strips) arrays).
 
     PYTHONPATH=$PWD python benchmarks/bench_fastsim.py [--states 100000] [--nx 20] [--ny 20]
 
@@ -119,7 +120,10 @@ def main():
     def run_numpy():
         return numpy_fastsim(xi, eta, phi, load, a, b, l1, l2, l3, args.nx, args.ny, args.pressure)
 
+    flex = jax.jit(lambda a, b: fs.flexibilities(0.0, 0.0, 0.0, a, b, G, NU))
+
     t_jax = median_time(run_jax, args.repeats)
+    t_flex = median_time(lambda: jax.block_until_ready(flex(a, b)), args.repeats)
     t_np = median_time(run_numpy, args.repeats)
     rj, rn = run_jax(), run_numpy()
     diff = max(
@@ -127,7 +131,7 @@ def main():
         for k, v in zip(("fx", "fy", "mz", "power"), rn, strict=True)
     )
     elements = n * args.nx * args.ny
-    flops = 90 * elements  # about 90 flops per element update: pressure average, march, saturation, sums
+    flops = 50 * elements  # about 50 operations per element step: march, saturation (a sqrt, a divide), sums
     print(
         f"{n} states x {args.nx} x {args.ny} elements, {args.pressure} pressure, float64, "
         f"{os.cpu_count()} CPUs, "
@@ -135,6 +139,7 @@ def main():
     )
     print(f"NumPy vectorised FASTSIM  {t_np * 1e3:9.1f} ms")
     print(f"JAX fastsim_batch         {t_jax * 1e3:9.1f} ms   ratio {t_np / t_jax:.1f}x")
+    print(f"  of which the flexibilities L1, L2, L3 (given to the NumPy baseline) {t_flex * 1e3:.1f} ms")
     print(
         f"max relative difference {diff:.1e}; ~{flops / 1e9:.2f} GFLOP per batch, "
         f"JAX {flops / t_jax / 1e9:.2f} GFLOP/s, NumPy {flops / t_np / 1e9:.2f} GFLOP/s"
