@@ -22,7 +22,7 @@ import numpy as np
 
 from ..bogie import bogie_response
 from ..coupling import response
-from ..params import ContinuousTrack, ParameterError, Ripple
+from ..params import ContinuousTrack, Model, ParameterError, Ripple
 from ..receptances import receptance
 from ..receptances.rail_continuous import foundation_stiffness
 from . import patch_linear
