@@ -4,7 +4,10 @@
 where the notebooks run: mkdocs-jupyter executes every cell in order in a fresh kernel (with
 ``allow_errors: false``, so an exception in a cell fails the build), and the rendered pages must carry the
 figures. Strict mode with the ``validation`` settings of mkdocs.yml also fails the build on a broken link or
-anchor between pages and on a page missing from the nav.
+anchor between pages and on a page missing from the nav. The notebooks turn the compilation cache on; the
+kernels inherit the session's cache directory (tests/conftest.py), so they share their programs with each
+other and with the tests, and tests/conftest.py hands this module out first so that the build is not the
+tail of a parallel run.
 
 Besides the build: the Python example of the README runs and gives the paper's regime, it is the same as the
 one on the home page, the README stays a landing page, and no page cites internal design notes or source
