@@ -5,6 +5,7 @@ import pytest
 
 import jaxcorr as jc
 from jaxcorr import cli
+from jaxcorr import reproduce as rp
 
 
 def run(capsys, *argv):
@@ -117,7 +118,13 @@ def test_usage_errors_exit_2_one_line_nothing_written(tmp_path, capsys, argv, ne
     assert os.listdir(tmp_path) == []
 
 
-def test_reproduce_writes_every_figure(tmp_path, capsys):
+# the paper's 51 x 361 grid is the slow case; the default run maps every figure on an 11 x 91 grid with
+# the same axes (every speed of Fig 5 on it), which checks the same files and the same Fig 4 band
+@pytest.mark.parametrize("full_grid", [False, pytest.param(True, marks=pytest.mark.slow)])
+def test_reproduce_writes_every_figure(tmp_path, capsys, monkeypatch, full_grid):
+    if not full_grid:
+        monkeypatch.setattr(rp, "SPEEDS", np.linspace(rp.SPEEDS[0], rp.SPEEDS[-1], 11))
+        monkeypatch.setattr(rp, "WAVELENGTHS", np.linspace(rp.WAVELENGTHS[0], rp.WAVELENGTHS[-1], 91))
     code, out, _ = run(capsys, "reproduce", "--out", str(tmp_path / "figs"))
     assert code == 0 and "Figs 8-10 need a discretely supported track" in out
     names = sorted(os.listdir(tmp_path / "figs"))

@@ -164,7 +164,9 @@ def test_dominant_wavelength_implicit_gradient(system):
     np.testing.assert_allclose(jc.get(jac, "contact.tractive_ratio"), fd, rtol=1e-5)
 
 
-def test_w1_gradients_three_ways(system):
+# order 1 in the default run; order 2 (derivatives of the derivatives) compiles four more programs
+@pytest.mark.parametrize("order", [1, pytest.param(2, marks=pytest.mark.slow)])
+def test_w1_gradients_three_ways(system, order):
     def f(x):
         tau, p0, iw = x
         s = jc.replace(
@@ -178,7 +180,7 @@ def test_w1_gradients_three_ways(system):
     np.testing.assert_allclose(jax.jacfwd(f)(x0), jax.jacrev(f)(x0), rtol=1e-10, atol=1e-14)
     scale = jnp.array([0.1, 1e4, 10.0])
     check_grads(
-        lambda y: f(x0 + y * scale), (jnp.zeros(3),), order=2, modes=("fwd", "rev"), atol=1e-5, rtol=1e-5
+        lambda y: f(x0 + y * scale), (jnp.zeros(3),), order=order, modes=("fwd", "rev"), atol=1e-5, rtol=1e-5
     )
 
 

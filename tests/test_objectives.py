@@ -68,32 +68,37 @@ def test_traffic_weighted_objective_is_the_worst_rail_wavelength(paper):
     assert g == pytest.approx(brute.min(), rel=1e-7)
     assert brute.min() >= g - 1e-9 * abs(g)
     assert locate(paper, cond).speed_index == -1
-    # one speed with a weight is that speed's own worst growth
-    one = Conditions(SPEEDS[:1], BAND, weights=[7.0])
-    assert float(worst_growth(paper, one)) == pytest.approx(
-        float(worst_growth(paper, Conditions(SPEEDS[:1], BAND))), rel=1e-12
-    )
     grad = jc.get(jax.grad(lambda s: worst_growth(s, cond))(paper), "contact.tractive_ratio")
     assert float(grad) == pytest.approx(
         central(lambda s: worst_growth(s, cond), paper, "contact.tractive_ratio"), rel=1e-6
     )
 
 
-def test_wavelength_gradient_is_the_implicit_function_derivative(paper):
-    for cond in (Conditions(SPEEDS, BAND), Conditions(SPEEDS, BAND, weights=[1, 2, 3, 4])):
-        for path in ("contact.tractive_ratio", "wheel.mass"):
-            grad = float(jc.get(jax.grad(lambda s: worst_wavelength(s, cond))(paper), path))
-            fd = central(lambda s: locate(s, cond).wavelength, paper, path, rel=1e-4)
-            assert grad == pytest.approx(fd, rel=1e-4)
-            assert grad != 0.0
-        assert float(worst_wavelength(paper, cond)) == pytest.approx(
-            locate(paper, cond).wavelength, rel=1e-12
-        )
+@pytest.mark.slow  # two more programs for one speed; the weighted objective is checked above
+def test_one_weighted_speed_is_that_speeds_worst_growth(paper):
+    one = Conditions(SPEEDS[:1], BAND, weights=[7.0])
+    assert float(worst_growth(paper, one)) == pytest.approx(
+        float(worst_growth(paper, Conditions(SPEEDS[:1], BAND))), rel=1e-12
+    )
+
+
+# the weighted case compiles the implicit derivative once more; the plain case is in the default run
+@pytest.mark.parametrize("weights", [None, pytest.param([1, 2, 3, 4], marks=pytest.mark.slow)])
+def test_wavelength_gradient_is_the_implicit_function_derivative(paper, weights):
+    cond = Conditions(SPEEDS, BAND, weights=weights)
+    for path in ("contact.tractive_ratio", "wheel.mass"):
+        grad = float(jc.get(jax.grad(lambda s: worst_wavelength(s, cond))(paper), path))
+        fd = central(lambda s: locate(s, cond).wavelength, paper, path, rel=1e-4)
+        assert grad == pytest.approx(fd, rel=1e-4)
+        assert grad != 0.0
+    assert float(worst_wavelength(paper, cond)) == pytest.approx(locate(paper, cond).wavelength, rel=1e-12)
 
 
 def test_positions_take_the_worst_and_its_gradient():
     s = jc.load_preset("grassie_br_concrete")
-    speeds, band = np.array([25.0, 35.0]), np.linspace(0.06, 0.2, 29)
+    # the conditions of notebooks 02 and 03: in a full run the docs build, which starts first, has compiled
+    # this discrete track's objective, its location and its gradient for these shapes already
+    speeds, band = np.linspace(15.0, 40.0, 6), np.linspace(0.03, 0.30, 91)
     cond = Conditions(speeds, band, positions=[0.0, 0.35])
     each = [
         float(worst_growth(jc.replace(s, {"track.position": p}), Conditions(speeds, band)))
