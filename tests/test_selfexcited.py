@@ -59,7 +59,6 @@ def test_tractive_ratio_onset_short():
     assert abs((1 - oc.simulated_onset) / (1 - oc.linear_onset) - 1) < 0.02
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name, lo, hi", [("grassie_br_concrete", 5.0, 40.0), ("x2_uic60", 5.0, 40.0)])
 def test_speed_onset(name, lo, hi):
     """The onset speed at tau = 0.99, linear against simulated, within 2 %; frequencies within 5 %, and
@@ -83,7 +82,6 @@ def test_steady_linear_keeps_the_other_model_options():
     assert (ref.model.friction_law, ref.model.wheel_rotation) == ("polach", "torsion")
 
 
-@pytest.mark.slow
 def test_forced_response_on_an_elastic_axle_matches_the_linear_chain():
     """A ripple at 40, 100 and 300 Hz with the wheel on its 60 Hz axle (constant friction, tau = 0.5): the
     simulated P1, Omega1 and W1 against coupling.response with the torsion model's rotational mobility
