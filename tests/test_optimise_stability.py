@@ -56,7 +56,6 @@ def test_the_wear_objective_alone_drifts_into_self_excitation(system):
     assert min(float(stability.margin(top, v)) for v in SPEEDS) < 0
 
 
-@pytest.mark.slow
 def test_optimiser_with_the_constraint_stays_stable(system):
     cond = Conditions(speeds=SPEEDS, wavelengths=np.linspace(0.02, 0.2, 40))
     res = optimisation.optimise(
