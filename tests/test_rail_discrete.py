@@ -86,9 +86,9 @@ def test_continuous_approximation_at_long_wavelength():
 
 
 def test_x2_track_resonances_of_johansson_nielsen():
-    """Seed 003: vertical resonances near 110 Hz and 300 Hz and the pinned-pinned resonance at 940 Hz
-    (mid-span). Measured: 111 Hz, 286 Hz and 943 Hz at mid-span; above a sleeper the pinned-pinned
-    frequency is an anti-resonance (960 Hz)."""
+    """Johansson & Nielsen (2007, Wear 262): vertical resonances near 110 Hz and 300 Hz and the
+    pinned-pinned resonance at 940 Hz (mid-span). Measured: 111 Hz, 286 Hz and 943 Hz at mid-span; above
+    a sleeper the pinned-pinned frequency is an anti-resonance (960 Hz)."""
     s = jc.load_preset("x2_uic60")
     f = np.linspace(20, 2500, 12401)
     mid = jc.replace(s, {"track.position": s.track.spacing / 2})

@@ -62,7 +62,8 @@ def test_saturation_and_symmetry():
 
 
 def test_johnson_vermeulen_is_the_seed_formula_and_equals_carter_with_c00():
-    """Seed 004: F = mu N (x - x^2/3 + x^3/27), x = f33 eps / (mu N), f33 = G a b C11 (its printed
+    """Australian Rail CRC report #82, "Vehicle-track modelling for rail corrugation initiation
+    investigation": F = mu N (x - x^2/3 + x^3/27), x = f33 eps / (mu N), f33 = G a b C11 (its printed
     formula lacks the leading x; with it, F'(0) = f33, Kalker's linear law). With C11 = C00 it is the
     Carter law exactly, because 3 mu P / eps_max of eq 13 equals G a b C00."""
     g = fd.geometry(SYSTEM)
