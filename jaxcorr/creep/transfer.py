@@ -12,7 +12,7 @@ zeta -> 0. The centroid harmonic is linearised, (c_M - x_c c_P) / P with M the f
 dissipation about the patch centre and P the power.
 
 Mean creepage: the steady FASTSIM force is inverted for xi0 such that Fx(xi0) = tau mu N0 with the
-system's tractive ratio tau (lateral creepage and spin from ``system.contact`` where it has them, else 0),
+system's tractive ratio tau (lateral creepage and spin from ``system.contact``),
 so the FASTSIM system carries the same mean tangential force as the project's Carter law.
 """
 
@@ -75,8 +75,8 @@ def setup(system) -> Setup:
         friction=float(c.friction),
         shear_modulus=float(g.shear_modulus),
         poisson_ratio=float(system.rail.poisson_ratio),
-        eta=float(getattr(c, "lateral_creepage", 0.0)),
-        phi=float(getattr(c, "spin", 0.0)),
+        eta=float(c.lateral_creepage),
+        phi=float(c.spin),
         tractive_ratio=float(c.tractive_ratio),
     )
 

@@ -121,8 +121,8 @@ def patch_constants(system) -> Patch:
         friction=c.friction,
         shear_modulus=g.shear_modulus,
         poisson_ratio=system.rail.poisson_ratio,
-        eta=getattr(c, "lateral_creepage", 0.0),
-        phi=getattr(c, "spin", 0.0),
+        eta=c.lateral_creepage,
+        phi=c.spin,
     )
 
 

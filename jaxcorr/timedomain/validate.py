@@ -22,7 +22,7 @@ import numpy as np
 
 from ..bogie import bogie_response
 from ..coupling import response
-from ..params import ContinuousTrack, Model, ParameterError, Ripple
+from ..params import ContinuousTrack, ParameterError, Ripple
 from ..receptances import receptance
 from ..receptances.rail_continuous import foundation_stiffness
 from . import patch_linear
@@ -41,18 +41,10 @@ def steady_linear(system, amplitude, creep_law="carter"):
     """``system`` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
     that the instantaneous time-domain contact linearises to; the model options it does not set (the
     friction law, the wheel rotation, the FASTSIM grid and pressure) are kept. creep_law ``fastsim`` or
-    ``transient_fastsim``: that ``model.creep`` (where the frequency-domain model has the option)."""
-    model = dataclasses.replace(system.model, lag="none", transient=False)
-    if creep_law in FASTSIM_LAWS:
-        model = dataclasses.replace(model, creep=creep_law)
-    elif creep_law is not None and has_fastsim_model():
-        model = dataclasses.replace(model, creep="carter")
+    ``transient_fastsim``: that ``model.creep``; any other law: the Carter law."""
+    creep = creep_law if creep_law in FASTSIM_LAWS else "carter"
+    model = dataclasses.replace(system.model, lag="none", transient=False, creep=creep)
     return dataclasses.replace(system, model=model, ripple=Ripple(amplitude=amplitude))
-
-
-def has_fastsim_model():
-    """Whether the frequency-domain model has the ``model.creep`` option of the FASTSIM laws."""
-    return "creep" in {f.name for f in dataclasses.fields(Model)}
 
 
 def harmonic(x, y, wavelength, start):
@@ -149,9 +141,7 @@ def validation_table(
         if plan.n_wheels > 1:
             raise ParameterError(f"creep_law = {plan.creep_law!r}: the validation is for one wheel")
         own = patch_linear.response(system, plan, wavelengths, amplitude)
-    if own is not None and not has_fastsim_model():
-        lin, reference = own, f"{plan.creep_law} linearised on the plan's grid (patch_linear.response)"
-    elif plan.n_wheels == 1:
+    if plan.n_wheels == 1:
         lin = response(steady_linear(system, amplitude, plan.creep_law), speed, jnp.asarray(wavelengths))
         if own is not None:
             reference = f"coupling.response, model.creep = {plan.creep_law}, steady, no lag"
