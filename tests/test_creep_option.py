@@ -307,9 +307,8 @@ def test_transient_fastsim_limits_and_options():
 
 def test_transient_fastsim_table_interpolates_the_direct_linearisation():
     """The zeta table of the transient law against the direct linearisation at random zeta: cubic
-    Hermite on a 0.5 spacing, whose error is h^4/384 times the fourth zeta-derivative (measured 4.8e-6
-    of the largest response on the Table 1 system at 32 x 32; asserted 1e-5), and wavelengths beyond
-    the table rejected."""
+    Hermite on a 0.5 spacing, whose error is h^4/384 times the fourth zeta-derivative (asserted below
+    1e-5 of the largest response), and wavelengths beyond the table rejected."""
     s = jc.replace(BASE, {"model.creep": "transient_fastsim", "model.creep_grid": 16,
                           "contact.tractive_ratio": 0.5, "contact.spin": 0.1})  # fmt: skip
     z = jnp.asarray(np.random.default_rng(0).uniform(0.0, transient_law.ZETA_MAX, 64))
