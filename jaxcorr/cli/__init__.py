@@ -1,8 +1,9 @@
 """The ``jaxcorr`` command. Sub-commands: ``map`` and ``receptance`` (:mod:`.maps`), ``stability``
-(:mod:`.stability`), ``forecast`` (:mod:`.forecast`), ``reproduce`` (:mod:`.reproduce`, the Afferrante & Ciavarella 2009 figures),
-``simulate`` (:mod:`.simulate`, the time-domain model) and ``sensitivity``, ``optimise``, ``sweep``
-(:mod:`.design`). The parser is :mod:`.parser`; shared argument handling is :mod:`.args`; the text and
-CSV layouts of the results are :mod:`.report`.
+(:mod:`.stability`), ``forecast`` (:mod:`.forecast`), ``reproduce`` (:mod:`.reproduce`, the Afferrante &
+Ciavarella 2009 figures), ``simulate`` (:mod:`.simulate`, the time-domain model), ``sensitivity``,
+``optimise``, ``sweep`` (:mod:`.design`) and ``validate`` (:mod:`.validate`, the field studies). The parser
+is :mod:`.parser`; shared argument handling is :mod:`.args`; the text and CSV layouts of the results are
+:mod:`.report`.
 
 Every input is checked before anything is computed or written; a usage error prints one line on stderr
 and exits with code 2. A command's module is imported only when that command runs, so that
@@ -26,6 +27,7 @@ COMMANDS = {
     "sensitivity": ("design", "cmd_sensitivity"),
     "optimise": ("design", "cmd_optimise"),
     "sweep": ("design", "cmd_sweep"),
+    "validate": ("validate", "cmd_validate"),
 }
 
 

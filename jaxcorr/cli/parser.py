@@ -220,6 +220,16 @@ def add_design_parsers(sub) -> None:
     p.add_argument("--data", required=True, help="every combination and its worst growth (.csv)")
 
 
+def add_validate_parser(sub) -> None:
+    p = sub.add_parser(
+        "validate",
+        help="field validation: the X2 line and the Cologne Egg curve against the papers' statements",
+    )
+    p.add_argument("study", choices=("x2", "cologne", "all"), help="the study to run (all: every one)")
+    p.add_argument("--out", required=True, help="output folder (created if missing)")
+    p.add_argument("--quick", action="store_true", help="a short version (fewer seeds and iterations)")
+
+
 def build_parser() -> ArgumentParser:
     """The ``jaxcorr`` parser, its sub-commands in the order of ``jaxcorr --help``."""
     parser = ArgumentParser(prog="jaxcorr", description="Differentiable rail-corrugation growth model.")
@@ -235,4 +245,5 @@ def build_parser() -> ArgumentParser:
     add_reproduce_parser(sub)
     add_simulate_parser(sub)
     add_design_parsers(sub)
+    add_validate_parser(sub)
     return parser
