@@ -269,11 +269,15 @@ def test_x2_case_on_tangent_track():
 def test_metro_preset_p2_resonance_is_the_papers_35_hz():
     """Cologne Egg paper Sec 5.3: the basic frequency of the rail wear, 35.1 Hz, is the P2 resonance (the
     unsprung mass and the track on the resilient foundation). The contact force per unit roughness of one
-    wheel of the corrected preset peaks within 1 Hz of it."""
+    rigid wheel of the corrected preset (its added wheelset modes of Fig 16 removed: P2 is the resonance of
+    the unsprung mass as a whole) peaks within 1 Hz of it."""
     import jaxcorr as jc
     from jaxcorr import bogie
 
-    s = jc.load_preset("metro_cologne_egg")
+    s = jc.load_preset(
+        "metro_cologne_egg",
+        {"wheel.modal_frequencies_hz": (), "wheel.modal_damping": (), "wheel.modal_masses": ()},
+    )
     f = np.arange(20.0, 60.01, 0.25)
     m = np.abs(np.asarray(bogie.contact_force_matrix(s, 2 * np.pi * f, (0.0,)))[:, 0, 0])
     assert 0 < np.argmax(m) < f.size - 1
