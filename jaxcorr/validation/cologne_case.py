@@ -47,6 +47,11 @@ SPEED = METRO_SPEED  # m/s, 40 km/h (Sec 2, 5.1)
 INNER_RAIL_RADIUS = 0.300  # m, CN60 head crown radius (TB/T 2344); inner contact mid-head (Sec 5.2)
 OUTER_RAIL_RADIUS = 0.080  # m, CN60 shoulder arc (TB/T 2344); outer contact on the shoulder (Sec 5.2), ours
 RAILS = ("inner", "outer")
+# FASTSIM pressure of the study: Kalker's parabolic one. With the Hertz (elliptic) pressure the slip zone
+# grows like tau^2 and the element friction work, which the transient FASTSIM deposits as wear, is not
+# converged on any affordable grid (docs/contact.md); with the parabolic one the growth of the key bands
+# changes by less than 30 % between grids 32, 48 and 64 (docs/validation_cologne.md)
+PRESSURE = "parabolic"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -123,30 +128,41 @@ def fastsim_tractive_ratio(system: System, xi: float) -> float:
 
 
 def rail_system(
-    contact: RailContact, base: System | None = None, creep: str = "transient_fastsim", grid: int = 32
+    contact: RailContact,
+    base: System | None = None,
+    creep: str = "transient_fastsim",
+    grid: int = 32,
+    pressure: str = PRESSURE,
 ) -> System:
-    """``base`` (the preset by default) with the contact of ``contact``, model.creep = ``creep`` and
-    model.creep_grid = ``grid``; the tractive ratio from :func:`fastsim_tractive_ratio`."""
+    """``base`` (the preset by default) with the contact of ``contact``, model.creep = ``creep``,
+    model.creep_grid = ``grid`` and model.creep_pressure = ``pressure``; the tractive ratio from
+    :func:`fastsim_tractive_ratio`."""
     base = load_preset(PRESET) if base is None else base
     s = replace(
         base,
         {
             "model.creep": creep,
             "model.creep_grid": grid,
+            "model.creep_pressure": pressure,
             "contact.normal_load": contact.normal_load,
             "contact.d_over_a": contact.d_over_a,
             "contact.lateral_creepage": contact.eta,
             "contact.spin": contact.phi,
         },
     )
-    tau = fastsim_tractive_ratio(replace(s, {"model.creep_grid": grid}), contact.xi)
+    tau = fastsim_tractive_ratio(s, contact.xi)
     return replace(s, {"contact.tractive_ratio": tau})
 
 
-def rail_systems(wheelset: int = 0, creep: str = "transient_fastsim", grid: int = 32) -> dict[str, System]:
+def rail_systems(
+    wheelset: int = 0, creep: str = "transient_fastsim", grid: int = 32, pressure: str = PRESSURE
+) -> dict[str, System]:
     """{"inner": System, "outer": System} of one wheelset (0 leading, 1 trailing): :func:`rail_system` of
     each :func:`rail_contacts`."""
-    return {k: rail_system(v, creep=creep, grid=grid) for k, v in rail_contacts(wheelset).items()}
+    return {
+        k: rail_system(v, creep=creep, grid=grid, pressure=pressure)
+        for k, v in rail_contacts(wheelset).items()
+    }
 
 
 def contact_table(systems: dict[str, System]) -> dict[str, np.ndarray]:
@@ -168,6 +184,7 @@ __all__ = [
     "INNER_RAIL_RADIUS",
     "OUTER_RAIL_RADIUS",
     "PRESET",
+    "PRESSURE",
     "RAILS",
     "SPEED",
     "RailContact",
