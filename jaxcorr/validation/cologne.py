@@ -164,7 +164,7 @@ def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> S
     carter = replace(inner, {"model.creep": "carter"})
     rows = [
         ("the study: inner rail, leading wheelset, transient FASTSIM", inner, ""),
-        ("outer rail (the outer wheel's contact on the shared track)", outer, ""),
+        ("outer-rail contact on the inner rail (= the outer rail: both share one track)", outer, ""),
         ("Carter's law (longitudinal only), lag = paper", carter, ""),
         ("Carter's law, lag = none", replace(carter, {"model.lag": "none"}), ""),
         ("Carter's law, lag = trailing_edge", replace(carter, {"model.lag": "trailing_edge"}), ""),
