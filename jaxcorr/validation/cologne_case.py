@@ -30,6 +30,7 @@ friction) with the contact of that rail's wheel:
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import jax.numpy as jnp
@@ -37,7 +38,7 @@ import numpy as np
 
 from ..contact import geometry
 from ..creep.fastsim import fastsim
-from ..curving import bogie_curving
+from ..curving import Creepages, bogie_curving
 from ..curving_cases import CANT_BASE, METRO_CANT, METRO_RADIUS, METRO_SPEED, metro_bogie, metro_creepages
 from ..params import System, replace
 from ..presets import load_preset
@@ -76,6 +77,15 @@ def contact_shape(rail_radius: float, wheel_radius: float) -> float:
     return 2.0 * (rail_radius / wheel_radius) ** (2.0 / 3.0)
 
 
+@functools.cache
+def _curving() -> tuple[Creepages, float, float]:
+    """The leading bogie's creepages, flange force (N) and flange side, computed once per process."""
+    c = metro_creepages()
+    state = bogie_curving(metro_bogie(), METRO_RADIUS, METRO_SPEED, METRO_CANT, CANT_BASE)
+    c = Creepages(*(np.asarray(v) for v in c))
+    return c, float(state.flange_force), float(state.flange_contact)
+
+
 def rail_contacts(wheelset: int = 0, base: System | None = None) -> dict[str, RailContact]:
     """The contacts of one wheelset of the leading bogie (0: leading, 1: trailing) on the inner and outer
     rail at 40 km/h in the 350 m curve, {rail: RailContact}; base: the system whose static wheel load Q and
@@ -83,11 +93,10 @@ def rail_contacts(wheelset: int = 0, base: System | None = None) -> dict[str, Ra
     if wheelset not in (0, 1):
         raise ValueError(f"wheelset = {wheelset!r} must be 0 (leading) or 1 (trailing)")
     base = load_preset(PRESET) if base is None else base
-    c = metro_creepages()
-    state = bogie_curving(metro_bogie(), METRO_RADIUS, METRO_SPEED, METRO_CANT, CANT_BASE)
+    c, flange_force, flange_contact = _curving()
     q = float(base.contact.normal_load)
     radius = float(base.wheel.radius)
-    flange = float(state.flange_force) if (wheelset == 0 and float(state.flange_contact) > 0) else 0.0
+    flange = flange_force if (wheelset == 0 and flange_contact > 0) else 0.0
     out = {}
     for j, rail in enumerate(RAILS):
         gamma = float(c.contact_angle[wheelset, j])
