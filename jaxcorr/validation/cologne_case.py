@@ -51,7 +51,7 @@ RAILS = ("inner", "outer")
 # FASTSIM pressure of the study: Kalker's parabolic one. With the Hertz (elliptic) pressure the slip zone
 # grows like tau^2 and the element friction work, which the transient FASTSIM deposits as wear, is not
 # converged on any affordable grid (docs/contact.md); with the parabolic one the growth of the key bands
-# changes by less than 30 % between grids 32, 48 and 64 (docs/validation_cologne.md)
+# varies by +-18 % or less about its mean over grids 32, 48 and 64 (docs/validation_cologne.md)
 PRESSURE = "parabolic"
 
 
