@@ -28,7 +28,6 @@ import dataclasses
 import time
 from collections.abc import Callable
 
-import jax
 import numpy as np
 
 from ..bogie import contact_force_matrix
@@ -119,8 +118,9 @@ def _fmt_mm(values) -> str:
 
 def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> Study:
     """The Cologne Egg study (module docstring). quick: FASTSIM grid 16 instead of 32, 3 instead of 9
-    wavelengths per band, 5 Hz instead of 1 Hz steps of the growth spectrum; same statements and rows."""
-    jax.config.update("jax_enable_x64", True)
+    wavelengths per band, 5 Hz instead of 1 Hz steps of the growth spectrum; same statements and rows.
+    The numbers of docs/validation_cologne.md are in double precision (``jax_enable_x64``, which the
+    command line switches on; the library does not switch it on by itself)."""
     say = progress or (lambda msg: None)
     t0 = time.perf_counter()
     grid, points, df = (16, 3, 5.0) if quick else (32, 9, 1.0)
