@@ -34,6 +34,7 @@ LAG_OPTIONS = ("paper", "none", "trailing_edge")
 CREEP_OPTIONS = ("carter", "fastsim", "transient_fastsim")
 CREEP_GRID_OPTIONS = (8, 16, 24, 32, 48, 64)
 CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
+CREEP_PATCH_OPTIONS = ("hertz", "fixed")
 FRICTION_LAWS = ("constant", "polach")
 WHEEL_ROTATIONS = ("rigid", "torsion")
 
@@ -449,6 +450,12 @@ class Model:
         "elliptic",
         choices=CREEP_PRESSURE_OPTIONS,
         doc="FASTSIM normal pressure: elliptic (Hertz) or parabolic (Kalker's FASTSIM choice)",
+    )
+    creep_patch: str = option(
+        "hertz",
+        choices=CREEP_PATCH_OPTIONS,
+        doc="contact patch of model.creep = transient_fastsim under the load fluctuation: hertz (a, b follow "
+        "N^(1/3)) or fixed (held at the mean size, only the pressure follows the load: an ablation)",
     )
     friction_law: str = option(
         "constant",

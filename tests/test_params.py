@@ -349,6 +349,7 @@ def test_static_paths_are_the_options():
         "model.creep",
         "model.creep_grid",
         "model.creep_pressure",
+        "model.creep_patch",
         "model.friction_law",
         "model.wheel_rotation",
     }

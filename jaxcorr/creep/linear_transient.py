@@ -130,6 +130,7 @@ def linear_transient(
     pressure_shape: str = "elliptic",
     wear_coefficient=WEAR_COEFFICIENT,
     hardness=HARDNESS,
+    patch_follows_load: bool = True,
 ) -> LinearTransient:
     """First-order harmonic response of the transient FASTSIM about its steady state, for both drives.
 
@@ -140,6 +141,9 @@ def linear_transient(
     element centres of :func:`jaxcorr.creep.transfer.rolling_transfer`'s grid, which only adds empty
     elements; with odd ny the central strip ends on an element edge, where the response has a kink).
     flexibility, pressure_shape, wear_coefficient, hardness: as in :func:`jaxcorr.creep.fastsim.fastsim`.
+    patch_follows_load: True (Hertz) lets a and b follow (N/N0)^(1/3); False holds the patch at its mean
+    size, so that only the pressure (and the traction bound mu p_n) follows the load: an ablation that
+    isolates the effect of the varying patch size on the response.
 
     Pure and differentiable in every float argument (jit with nx, ny, flexibility, pressure_shape
     static; bad concrete input raises ValueError). The stick/slip map is that of the steady state: the
@@ -150,10 +154,11 @@ def linear_transient(
         xi0, eta, phi, normal_load, a0, b, friction, shear_modulus, poisson_ratio, zeta, speed,
         nx, ny, flexibility, pressure_shape,
     )  # fmt: skip
-    key = (nx, ny, flexibility, pressure_shape)
+    key = (nx, ny, flexibility, pressure_shape, bool(patch_follows_load))
     if key not in _COMPILED:
         _COMPILED[key] = jax.jit(partial(_linear_transient, nx=nx, ny=ny, flexibility=flexibility,
-                                         pressure_shape=pressure_shape))  # fmt: skip
+                                         pressure_shape=pressure_shape,
+                                         patch_follows_load=bool(patch_follows_load)))  # fmt: skip
     return _COMPILED[key](
         xi0, eta, phi, normal_load, a0, b, friction, shear_modulus, poisson_ratio, zeta, speed,
         wear_coefficient, hardness,
@@ -166,6 +171,7 @@ _COMPILED: dict = {}
 def _linear_transient(
     xi0, eta, phi, normal_load, a0, b, friction, shear_modulus, poisson_ratio, zeta, speed,
     wear_coefficient, hardness, *, nx: int, ny: int, flexibility: str, pressure_shape: str,
+    patch_follows_load: bool = True,
 ) -> LinearTransient:  # fmt: skip
     dtype = jnp.result_type(float)
     xi0, eta, phi, n0, a0, b, mu, g, nu, speed = (
@@ -195,9 +201,12 @@ def _linear_transient(
         """The step of the strips' elements at column x from the traction their material carried one
         element upstream: N_OUT arrays (ny,) stacked (traction, force, power and moment contributions,
         Archard depth)."""
-        scale = (load / n0) ** (1 / 3)
+        if patch_follows_load:
+            scale = (load / n0) ** (1 / 3)
+            ratio = (load_prev / n0) ** (1 / 3) / scale
+        else:  # the patch held at its mean size (the ablation of patch_follows_load = False)
+            scale = ratio = jnp.ones_like(load)
         a, bb = a0 * scale, b * scale
-        ratio = (load_prev / n0) ** (1 / 3) / scale
         l1, l2, l3 = flex_at(xi, scale)
         half = strip_half_length(a, bb, y)  # a(y) at fixed y: the strip lengthens faster than a
         inc_x, inc_y, spin_y = rigid_increments(xi, eta, phi, y, l1, l2, l3)

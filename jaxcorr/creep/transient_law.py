@@ -79,6 +79,7 @@ def response(system, zeta):
         nx=n,
         ny=n,
         pressure_shape=system.model.creep_pressure,
+        patch_follows_load=system.model.creep_patch == "hertz",
     )
 
 
