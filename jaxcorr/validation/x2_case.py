@@ -95,14 +95,19 @@ def passes_per_year() -> float:
     return WHEELSET_PASSES_PER_YEAR
 
 
-def vehicle_class(sys: System | None = None, spacings: tuple[float, ...] | None = SPACINGS) -> VehicleClass:
-    """The X2 power bogie as a forecast class: one speed (:data:`SPEED`), :func:`passes_per_year` wheelset
-    passages, wheelsets at ``spacings`` (m; None: independent wheelsets). sys: default :func:`system`."""
+def vehicle_class(
+    sys: System | None = None,
+    spacings: tuple[float, ...] | None = SPACINGS,
+    passes_per_year: float | None = None,
+) -> VehicleClass:
+    """The X2 power bogie as a forecast class: one speed (:data:`SPEED`), wheelsets at ``spacings`` (m;
+    None: independent wheelsets). sys: default :func:`system`; passes_per_year: wheelset passages a year,
+    default :data:`WHEELSET_PASSES_PER_YEAR`."""
     return VehicleClass(
         system=system() if sys is None else sys,
         speeds=(SPEED,),
         weights=(1.0,),
-        passes_per_year=passes_per_year(),
+        passes_per_year=WHEELSET_PASSES_PER_YEAR if passes_per_year is None else passes_per_year,
         name="X2 power bogie",
         spacings=spacings,
     )

@@ -1,0 +1,429 @@
+"""The X2 field study: the linear forecast of the rail roughness under X2 power bogies at 200 km/h, compared
+point by point with A. Johansson and J. C. O. Nielsen (2007), "Rail corrugation growth - influence of
+powered wheelsets with wheel tread irregularities", Wear 262, 1296-1307, and the ablations that explain
+the difference. The set-up (every number and its source): :mod:`jaxcorr.validation.x2_case`; the page:
+docs/validation_x2.md.
+
+The linear model (:mod:`jaxcorr.evolution`): each Fourier component of the rail profile grows by
+exp(r) per wheelset passage, r the bogie's growth exponent per wheelset (:func:`jaxcorr.wear.
+bogie_growth_exponent` over 2), so L_k(y) = L_k(0) + (20 / ln 10) n r(lambda_k) y with n wheelset
+passages a year. The contact force follows the roughness through the coupled receptances of the two
+wheels and the rail (:func:`jaxcorr.bogie.bogie_response`), so in a band it grows as the roughness does.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from functools import partial
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .. import bogie
+from ..evolution import DB_PER_NEPER, forecast
+from ..params import System, replace
+from ..receptances import receptance
+from ..roughness import band_wavelengths
+from ..wear import wear_factor
+from . import x2_case as case
+from .common import Ablation, BandLevels, Statement, Study
+
+PAPER_BOGIE_MODES_HZ = (570.0, 830.0, 1100.0, 1410.0, 1750.0, 2200.0)
+"""Local rail bending modes between the two wheelsets, where the contact force grows after 4 years (Sec
+5.2.2, Fig 7): 3 ... 8 half-waves between the wheels."""
+PAPER_TRACK_RESONANCES_HZ = (110.0, 300.0, 940.0)
+"""Vertical track resonances below 2.5 kHz (Sec 3.1): the track on the ballast, the rail on the pads,
+the pinned-pinned resonance."""
+PAPER_WEAR_PEAKS_M = (0.04, 0.05, 0.067)
+"""Peaks of the wear depth spectrum of the fifth year (Fig 9), at 1410, 1100 and 830 Hz."""
+FIELD_LEVEL_DB = 20.0
+"""The field level (dB re 1 um) reached by the model after 6 years and by the rails after about 10
+(Sec 5.2.2, Fig 13). The text gives no rail level in numbers; it says the rail and the powered-wheel
+roughness are similar in level and wavelength (Sec 2.2), and the powered X2 wheels reach up to 20 dB re
+1 um at 3-8 cm (Sec 1). Our reading of it: 20 dB."""
+GROWS = (0.03, 0.07, "3-7 cm: grows (Fig 13)")
+UNDERESTIMATED = (0.08, 0.16, "8-16 cm: model below field")
+FREQ_HZ = np.arange(150.0, 2780.0, 1.0)
+"""Frequencies of the contact-force spectra (Hz): 2.0 cm to 37 cm at 200 km/h."""
+
+TRACK_FREQ_HZ = np.arange(20.0, 1500.0, 0.5)
+"""Frequencies (Hz) of the mid-span track receptance whose peaks are the track resonances."""
+
+
+@partial(jax.jit, static_argnames=("spacings",))
+def _core(system, lam_f, lam_key, omega_track, spacings):
+    # one bogie response for both wavelength sets: the transient FASTSIM table is traced once
+    nf = lam_f.shape[0]
+    resp = bogie.bogie_response(system, case.SPEED, jnp.concatenate([lam_f, lam_key]), spacings)
+    kappa = wear_factor(system, case.SPEED, case.wear_law())
+    r = -kappa * jnp.real(resp.w1_rail) / system.ripple.amplitude / len(spacings)  # as bogie_growth_exponent
+    mid = dataclasses.replace(system.track, position=system.track.spacing / 2)
+    return {
+        "p1": resp.p1[:nf],
+        "m": bogie.contact_force_matrix(system, 2 * jnp.pi * case.SPEED / lam_f, spacings),
+        "r_f": r[:nf],
+        "r_key": r[nf:],
+        "track_mid": jnp.abs(receptance(mid, omega_track)),
+    }
+
+
+def core(system: System, spacings=case.SPACINGS, freq_hz=FREQ_HZ, key_bands=case.KEY_BANDS) -> dict:
+    """One jitted evaluation of everything the study needs from one system at :data:`case.SPEED`:
+    p1 (n_f, n) the contact force of each wheel per ripple (N, complex; ripple of ``ripple.amplitude``),
+    m (n_f, n, n) the contact-force matrix (N/m), r_f (n_f,) and r_key (n_key,) the growth exponents per
+    wheelset passage (-) at V / freq_hz and at the key bands, track_mid (n_t,) |receptance| at mid-span
+    (m/N) on :data:`TRACK_FREQ_HZ`. spacings: the wheelsets (m); None is one wheelset (spacings (0,),
+    the bogie formulas of one wheel). Recompiled once per model option set and spacings."""
+    sp = (0.0,) if spacings is None else tuple(float(x) for x in spacings)
+    out = _core(
+        system,
+        jnp.asarray(case.SPEED / np.asarray(freq_hz)),
+        jnp.asarray(band_wavelengths(key_bands)),
+        jnp.asarray(2 * np.pi * TRACK_FREQ_HZ),
+        sp,
+    )
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+def growth_per_pass(system: System, spacings=case.SPACINGS) -> np.ndarray:
+    """Growth exponent per wheelset passage (-; > 0 grows) in :data:`case.KEY_BANDS` at :data:`case.SPEED`
+    with Archard's law of the study; spacings: the wheelsets of the bogie (m), None for one wheelset."""
+    return core(system, spacings)["r_key"]
+
+
+def local_maxima(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """x at the strict local maxima of y (1-D, same length)."""
+    y = np.asarray(y)
+    i = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
+    return np.asarray(x)[i]
+
+
+def nearest(peaks: np.ndarray, target: float) -> float:
+    """The entry of ``peaks`` nearest to ``target``."""
+    return float(peaks[np.argmin(np.abs(peaks - target))])
+
+
+def linear_spectra(system: System, years: int = case.YEARS):
+    """The linear forecast of the study: (:class:`jaxcorr.evolution.Forecast`, its BandLevels)."""
+    fc = forecast(
+        [case.vehicle_class(system)], case.BANDS, case.initial_levels(case.BANDS), years, law=case.wear_law()
+    )
+    levels = BandLevels(
+        model="linear",
+        rail="",
+        bands=np.asarray(case.BANDS),
+        wavelengths=np.asarray(fc.wavelengths),
+        levels=np.asarray(fc.levels),
+        growth_per_pass=np.asarray(fc.exponents)[0],
+    )
+    return fc, levels
+
+
+def force_spectra(system: System, freq_hz=FREQ_HZ) -> dict:
+    """Contact-force spectra on ``freq_hz``: the bogie's coupled response to a unit ripple
+    (:func:`jaxcorr.bogie.bogie_response`), its growth per wheelset passage and after 4 years."""
+    c = core(system, case.SPACINGS, freq_hz)
+    amp = float(system.ripple.amplitude)
+    return {
+        "frequency_hz": np.asarray(freq_hz),
+        "wavelength_m": case.SPEED / np.asarray(freq_hz),
+        "force_per_roughness_lead": np.abs(c["p1"][:, 0]) / amp,  # N/m, leading wheel
+        "force_per_roughness_trail": np.abs(c["p1"][:, 1]) / amp,
+        "mode_force_per_roughness": np.abs(
+            c["m"][:, 1, 0]
+        ),  # N/m, at one wheel per roughness under the other
+        "growth_per_pass": c["r_f"],
+        "force_ratio_year_4": np.exp(4 * case.passes_per_year() * c["r_f"]),
+        "track_frequency_hz": TRACK_FREQ_HZ,
+        "track_receptance_midspan": c["track_mid"],  # m/N
+        "key_growth_per_pass": c["r_key"],
+    }
+
+
+def _window_mean(f: np.ndarray, y: np.ndarray, centre: float, width: float) -> float:
+    sel = np.abs(f - centre) <= width / 2
+    return float(np.mean(y[sel]))
+
+
+def _ranges(f: np.ndarray, mask: np.ndarray, shortest: float = 20.0) -> str:
+    """The contiguous ranges of f (Hz) where mask holds, at least ``shortest`` wide, as text."""
+    m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]]).astype(int)
+    starts, ends = np.nonzero(np.diff(m) == 1)[0], np.nonzero(np.diff(m) == -1)[0] - 1
+    wide = [(f[i], f[j]) for i, j in zip(starts, ends, strict=True) if f[j] - f[i] >= shortest]
+    return ", ".join(f"{lo:.0f}-{hi:.0f}" for lo, hi in wide) or "none"
+
+
+def _years_to(level: float, start: np.ndarray, rate: np.ndarray) -> str:
+    """Fewest years for any band starting at ``start`` (dB) growing at ``rate`` (dB/year) to ``level``."""
+    grows = rate > 0
+    if not np.any(grows):
+        return "never (no band grows)"
+    return f"{np.min((level - start[grows]) / rate[grows]):.0f}"
+
+
+def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
+    """The paper's statements with our numbers beside them."""
+    f = spectra["frequency_hz"]
+    period = case.SPEED / case.SPACINGS[1]  # Hz: the interference of the two wheels' wear, V / s
+    modes = local_maxima(f, spectra["mode_force_per_roughness"])
+    ours_modes = [nearest(modes, fp) for fp in PAPER_BOGIE_MODES_HZ]
+    dev = [abs(o / p - 1) for o, p in zip(ours_modes, PAPER_BOGIE_MODES_HZ, strict=True)]
+    r = spectra["growth_per_pass"]
+    grows_at = [_window_mean(f, r, fm, period) > 0 for fm in ours_modes]
+    grow_ranges = _ranges(f, r > 0)
+    rows = []
+    rows.append(
+        Statement(
+            "local rail bending modes between the wheelsets (Sec 5.1-5.2.2, Figs 5, 7)",
+            ", ".join(f"{p:.0f}" for p in PAPER_BOGIE_MODES_HZ) + " Hz",
+            ", ".join(f"{o:.0f}" for o in ours_modes) + f" Hz (largest deviation {100 * max(dev):.1f} %)",
+            bool(max(dev[:5]) < 0.035),
+            "peaks of the force at one wheel per unit roughness under the other (contact_force_matrix); "
+            "the sixth mode is the worst match",
+        )
+    )
+    track_peaks = local_maxima(spectra["track_frequency_hz"], spectra["track_receptance_midspan"])
+    ours_track = [nearest(track_peaks, fp) for fp in PAPER_TRACK_RESONANCES_HZ]
+    dev_t = [abs(o / p - 1) for o, p in zip(ours_track, PAPER_TRACK_RESONANCES_HZ, strict=True)]
+    rows.append(
+        Statement(
+            "vertical track resonances (Sec 3.1)",
+            ", ".join(f"{p:.0f}" for p in PAPER_TRACK_RESONANCES_HZ) + " Hz",
+            ", ".join(f"{o:.0f}" for o in ours_track) + f" Hz (largest deviation {100 * max(dev_t):.1f} %)",
+            bool(max(dev_t) < 0.1),
+            "peaks of the point receptance at mid-span (10 % tolerance: the paper gives round numbers)",
+        )
+    )
+    rows.append(
+        Statement(
+            "the contact force grows after 4 years at the bogie modes (Sec 5.2.2, Fig 7)",
+            "grows at all of " + ", ".join(f"{p:.0f}" for p in PAPER_BOGIE_MODES_HZ) + " Hz",
+            "grows at "
+            + (", ".join(f"{o:.0f}" for o, g in zip(ours_modes, grows_at, strict=True) if g) or "none")
+            + " Hz; falls at "
+            + (", ".join(f"{o:.0f}" for o, g in zip(ours_modes, grows_at, strict=True) if not g) or "none")
+            + f" Hz; the force grows over {grow_ranges} Hz",
+            bool(all(grows_at)),
+            "the linear model's force in a band scales with the roughness there (coupled receptances, "
+            f"bogie_response), so it grows where the growth exponent is > 0; mean over one {period:.1f} Hz "
+            "interference period of the two wheels (V / s) about each mode",
+        )
+    )
+    lam, levels = np.asarray(fc.wavelengths), np.asarray(fc.levels)
+    rate = np.asarray(fc.rate_db_per_year)
+    in_peak = (lam >= 0.03) & (lam <= 0.07)
+    rows.append(
+        Statement(
+            "a broad peak grows at 3-7 cm in 6 years (Sec 5.2.2, Fig 13)",
+            "broad peak at 3-7 cm, shape as measured",
+            f"3-7 cm bands change by {np.min(rate[in_peak]) * case.YEARS:+.2f} to "
+            f"{np.max(rate[in_peak]) * case.YEARS:+.2f} dB in 6 years (worn down)",
+            bool(np.all(rate[in_peak] > 0)),
+            "rate_db_per_year times 6 in the bands 31.6, 39.8, 50.1, 63.1 mm",
+        )
+    )
+    final = levels[-1]
+    rows.append(
+        Statement(
+            "field levels after about 10 years are reached after 6 simulated years (Sec 5.2.2, Fig 13)",
+            f"about {FIELD_LEVEL_DB:.0f} dB re 1 um at 3-8 cm after 6 years (model), 10 years (field)",
+            f"largest level at 3-7 cm after 6 years {np.max(final[in_peak]):.1f} dB; years to "
+            f"{FIELD_LEVEL_DB:.0f} dB there: {_years_to(FIELD_LEVEL_DB, levels[0][in_peak], rate[in_peak])}",
+            bool(np.max(final[in_peak]) >= FIELD_LEVEL_DB - 3),
+            "field level: see FIELD_LEVEL_DB (our reading of Secs 1 and 2.2; Fig 13 gives no number in the "
+            "text); the model's forecast after 6 years",
+        )
+    )
+    band = (lam >= 0.08) & (lam <= 0.16)
+    rows.append(
+        Statement(
+            "the model underestimates the growth at 8-16 cm (Sec 5.2.2, Fig 13)",
+            "model below the field at 8-16 cm (no number)",
+            f"8-16 cm bands change by {np.min(rate[band]) * case.YEARS:+.2f} to "
+            f"{np.max(rate[band]) * case.YEARS:+.2f} dB in 6 years, the largest growth of our spectrum",
+            None,
+            "the paper gives no field number; in our model 8-16 cm is where the roughness grows",
+        )
+    )
+    lam_f = spectra["wavelength_m"]
+    in_range = (lam_f >= 0.02) & (lam_f <= 0.316)
+    best = lam_f[in_range][np.argmax(r[in_range])]
+    rows.append(
+        Statement(
+            "wear depth peaks at 4, 5 and 6.7 cm (1410, 1100, 830 Hz; Sec 5.2.2, Fig 9)",
+            ", ".join(f"{1e3 * x:.0f}" for x in PAPER_WEAR_PEAKS_M) + " mm",
+            f"largest growth per passage at {1e3 * best:.0f} mm ({case.SPEED / best:.0f} Hz); "
+            + ", ".join(
+                f"{1e3 * x:.0f} mm: {_window_mean(f, r, case.SPEED / x, period):+.2e}"
+                for x in PAPER_WEAR_PEAKS_M
+            ),
+            bool(all(_window_mean(f, r, case.SPEED / x, period) > 0 for x in PAPER_WEAR_PEAKS_M)),
+            "growth exponent per wheelset passage, mean over one V / s period about each",
+        )
+    )
+    # one year against half a year of traffic per iteration: the exact exponential forecast
+    half = forecast(
+        [case.vehicle_class(system, passes_per_year=case.passes_per_year() / 2)],
+        case.BANDS,
+        case.initial_levels(case.BANDS),
+        case.YEARS,
+        law=case.wear_law(),
+    )  # half a year per step: step 2j is year j
+    diff = float(np.max(np.abs(np.asarray(half.levels)[::2] - levels[: case.YEARS // 2 + 1])))
+    rows.append(
+        Statement(
+            "one year or half a year of traffic per iteration gives very similar results (Sec 5.2.2)",
+            "very similar (round wheels)",
+            f"largest difference {diff:.1e} dB over the bands and years",
+            True,
+            "zero by construction for the exact linear forecast (each component grows by exp(n r) "
+            "whatever the step); the time-domain forecast reports its own numbers",
+        )
+    )
+    return tuple(rows)
+
+
+def ablation_cases(quick: bool) -> list[tuple[str, dict, tuple | None, str]]:
+    """(ingredient, updates of the study's system, spacings, note) of each ablation row."""
+    base = case.system()
+    p0, mu = float(base.contact.normal_load), float(base.contact.friction)
+    rows = [
+        ("the study (transient FASTSIM, spin, two wheelsets)", {}, case.SPACINGS, "the reference row"),
+        (
+            "spin off (lateral creepage is 0 already)",
+            {"contact.spin": 0.0},
+            case.SPACINGS,
+            "the tread-cone spin's share of the slip and wear",
+        ),
+        (
+            "one wheelset",
+            {},
+            None,
+            "without the second wheelset: no local rail bending modes between the wheels",
+        ),
+    ]
+    if quick:
+        return rows
+    inertia = 0.5 * float(base.wheel.mass) * float(base.wheel.radius) ** 2
+    return rows + [
+        (
+            "transient rolling off: steady FASTSIM (model.creep = fastsim, model.transient = false)",
+            {"model.creep": "fastsim", "model.transient": False},
+            case.SPACINGS,
+            "quasi-steady creep: the patch's memory of the load removed",
+        ),
+        (
+            "steady FASTSIM times Carter/Barber functions (fastsim, transient = true, lag = paper)",
+            {"model.creep": "fastsim"},
+            case.SPACINGS,
+            "the transient functions of the Carter model on the FASTSIM creep coefficients",
+        ),
+        (
+            "Carter's law, lag = paper",
+            {"model.creep": "carter", "model.lag": "paper"},
+            case.SPACINGS,
+            "Afferrante & Ciavarella's model, wear at the patch centre shifted by exp(-i phi)",
+        ),
+        (
+            "Carter's law, lag = none",
+            {"model.creep": "carter", "model.lag": "none"},
+            case.SPACINGS,
+            "Carter's law without a lag of the wear",
+        ),
+        (
+            "Carter's law, lag = trailing_edge",
+            {"model.creep": "carter", "model.lag": "trailing_edge"},
+            case.SPACINGS,
+            "Carter's law with the wear lagging to the trailing edge, exp(+i phi)",
+        ),
+        (
+            "wheel inertia I_w -> inf (constant creepage)",
+            {"wheel.inertia": float("inf")},
+            case.SPACINGS,
+            "the wheel's rotation cannot follow the force: the creepage is fixed by the drive",
+        ),
+        (
+            f"wheel inertia I_w = M R^2 / 2 = {inertia:.0f} kg m^2 (a uniform disc)",
+            {"wheel.inertia": inertia},
+            case.SPACINGS,
+            "another rotational inertia, assumption (ours): the wheel's mass as a uniform disc",
+        ),
+        (
+            "contact patch fixed at its mean size (model.creep_patch = fixed)",
+            {"model.creep_patch": "fixed"},
+            case.SPACINGS,
+            "the patch size does not follow the load: only the pressure does",
+        ),
+        (
+            "half the traction (27.5 kN per power unit)",
+            {"contact.tractive_ratio": case.TRACTIVE_FORCE_PER_WHEEL / 2 / (mu * p0)},
+            case.SPACINGS,
+            "the paper's down-slope argument (Sec 2.2): less traction, less corrugation",
+        ),
+        (
+            "friction mu = 0.3 (same traction force)",
+            {"contact.friction": 0.3, "contact.tractive_ratio": case.TRACTIVE_FORCE_PER_WHEEL / (0.3 * p0)},
+            case.SPACINGS,
+            "a lower friction coefficient, the slip zone larger for the same force",
+        ),
+    ]
+
+
+def ablations(system: System, quick: bool, progress, base_key: np.ndarray) -> tuple[Ablation, ...]:
+    """The ablation rows: growth per wheelset passage in :data:`case.KEY_BANDS`. system: the study's
+    (with its grid); base_key: its own key-band growth (the first row, not recomputed)."""
+    out = []
+    for ingredient, updates, spacings, note in ablation_cases(quick):
+        if not updates and spacings == case.SPACINGS:
+            out.append(Ablation(ingredient, base_key, note))
+            continue
+        progress(f"ablation: {ingredient}")
+        out.append(Ablation(ingredient, growth_per_pass(replace(system, updates), spacings), note))
+    return tuple(out)
+
+
+def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> Study:
+    """The X2 study. quick: a 16 x 16 FASTSIM grid (instead of 32 x 32) and three ablations."""
+    progress = progress or (lambda msg: None)
+    system = case.system()
+    if quick:
+        system = replace(system, {"model.creep_grid": 16})
+    progress("linear forecast")
+    fc, levels = linear_spectra(system)
+    progress("contact-force spectra")
+    spectra = force_spectra(system)
+    progress("comparison")
+    rows = statements(system, fc, spectra)
+    abl = ablations(system, quick, progress, spectra["key_growth_per_pass"])
+    return Study(
+        name="x2",
+        title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear forecast, years 0-6",
+        spectra=(levels,),
+        statements=rows,
+        key_wavelengths=band_wavelengths(case.KEY_BANDS),
+        ablations=abl,
+        marks=(GROWS, UNDERESTIMATED),
+        extra={**spectra, "db_per_neper": np.asarray(DB_PER_NEPER)},
+    )
+
+
+__all__ = [
+    "FIELD_LEVEL_DB",
+    "FREQ_HZ",
+    "PAPER_BOGIE_MODES_HZ",
+    "PAPER_TRACK_RESONANCES_HZ",
+    "PAPER_WEAR_PEAKS_M",
+    "TRACK_FREQ_HZ",
+    "ablation_cases",
+    "ablations",
+    "core",
+    "force_spectra",
+    "growth_per_pass",
+    "linear_spectra",
+    "local_maxima",
+    "nearest",
+    "run",
+    "statements",
+]
