@@ -73,6 +73,8 @@ nav:
   - Long-term growth: longterm.md
   - Time domain: timedomain.md
   - Self-excited oscillation: stability.md
+  - Field validation:
+      - validation_x2.md
   - Performance:
       - performance.md
       - performance_cache.md
@@ -111,6 +113,8 @@ nav:
       - jaxcorr.wear: api/wear.md
       - jaxcorr.roughness: api/roughness.md
       - jaxcorr.evolution: api/evolution.md
+      - jaxcorr.validation.x2_case: api/validation/x2_case.md
+      - jaxcorr.validation.x2: api/validation/x2.md
       - jaxcorr.timedomain: api/timedomain.md
       - jaxcorr.plots: api/plots.md
       - jaxcorr.outputs: api/outputs.md

@@ -1,0 +1,163 @@
+"""The X2 field study (A. Johansson and J. C. O. Nielsen, "Rail corrugation growth - influence of powered
+wheelsets with wheel tread irregularities", Wear 262 (2007) 1296-1307): its set-up against the paper's
+numbers, the linear forecast against the closed form of the growth exponent, and (slow) the whole study
+and the ``jaxcorr validate x2`` files."""
+
+import csv
+import math
+
+import numpy as np
+import pytest
+
+import jaxcorr as jc
+from jaxcorr import cli
+from jaxcorr.curving_cases import x2_creepages
+from jaxcorr.roughness import band_wavelengths, profile_levels
+from jaxcorr.validation import x2, x2_case
+from jaxcorr.wear import bogie_growth_exponent, growth_exponent
+
+
+def test_setup_values_are_the_papers():
+    assert x2_case.SPEED == pytest.approx(200 / 3.6)  # Sec 2.2, 200 km/h
+    assert x2_case.SPACINGS == (0.0, 2.9)  # Sec 5.1, axle distance 2.9 m
+    assert x2_case.YEARS == 6  # Fig 13
+    # Sec 5.2.2: 44,000 bogie passages in 4 years, two powered wheelsets per bogie
+    assert x2_case.passes_per_year() == pytest.approx(2 * 44000 / 4)
+    law = x2_case.wear_law()
+    assert (law.wear_coefficient, law.hardness) == (1.0e-4, 2.65e9)  # Sec 5.2.1
+    s = x2_case.system()
+    assert float(s.contact.friction) == 0.4  # Sec 5.2.1
+    # Sec 2.2: 55 kN over the four powered wheelsets of one power unit, two wheels each
+    q0 = float(s.contact.tractive_ratio) * float(s.contact.friction) * float(s.contact.normal_load)
+    assert q0 == pytest.approx(55e3 / 8)
+    assert float(s.wheel.mass) == 1390 / 2  # Sec 5.1: rigid wheelsets of 1390 kg
+    assert float(s.wheel.radius) == pytest.approx(3.46 / (2 * math.pi), rel=2e-3)  # Sec 5.2.1
+    # Table A.1: EI_Y = 6.41 MN m^2, m = 60 kg/m; Table A.2: the vertical support
+    assert float(s.rail.youngs_modulus * s.rail.second_moment) == pytest.approx(6.41e6, rel=1e-4)
+    assert float(s.rail.mass_per_length) == 60.0
+    t = s.track
+    assert (float(t.pad_stiffness), float(t.pad_damping)) == (120e6, 16e3)
+    assert (float(t.ballast_stiffness), float(t.ballast_damping)) == (140e6, 165e3)
+    assert (float(t.sleeper_mass), float(t.spacing)) == (125.0, 0.65)
+    assert s.model.creep == "transient_fastsim"
+
+
+def test_spin_is_the_tread_cone_of_the_inclined_rail():
+    """sin(atan(1/30)) / r from the tangent-track kinematics of jaxcorr.curving, 0.0605 1/m."""
+    _, eta, phi, _ = x2_creepages()
+    s = x2_case.system()
+    assert float(s.contact.spin) == pytest.approx(abs(float(phi[0])), rel=1e-12)
+    assert float(s.contact.spin) == pytest.approx((1 / math.sqrt(901)) / (3.46 / (2 * math.pi)), rel=1e-12)
+    assert float(s.contact.lateral_creepage) == float(eta[0]) == 0.0
+
+
+def test_system_updates_and_bands():
+    s = x2_case.system(**{"contact.spin": 0.0, "model.creep": "carter"})
+    assert float(s.contact.spin) == 0.0 and s.model.creep == "carter"
+    lam = band_wavelengths(x2_case.BANDS)
+    assert lam.min() <= 0.02 * 1.001 and lam.max() >= 0.2  # covers 20-200 mm
+    np.testing.assert_allclose(
+        band_wavelengths(x2_case.KEY_BANDS), [0.0316, 0.0398, 0.0501, 0.0631], rtol=2e-3
+    )
+
+
+def test_initial_levels_are_iso3095_and_the_profile_carries_them():
+    # ISO 3095:2013 limit, dB re 1 um, at 31.5, 40, 50 and 63 mm
+    np.testing.assert_array_equal(x2_case.initial_levels(x2_case.KEY_BANDS), [-5.0, -3.2, -1.1, 0.9])
+    x, z = x2_case.initial_profile(seed=3, length=8.0, spacing=2e-3)
+    assert x.shape == z.shape == (4000,)
+    got = np.asarray(profile_levels(x, z, x2_case.BANDS, detrend="none"))
+    np.testing.assert_allclose(got, x2_case.initial_levels(), atol=1e-9)
+
+
+def test_local_maxima():
+    x = np.arange(7.0)
+    np.testing.assert_array_equal(x2.local_maxima(x, [0, 2, 1, 1, 3, 3, 0]), [1.0, 4.0])
+
+
+@pytest.fixture(scope="module")
+def carter():
+    """The study's system with Carter's law: cheap to compile, the same forecast machinery."""
+    return x2_case.system(**{"model.creep": "carter"})
+
+
+def test_linear_forecast_is_the_closed_form_of_the_growth_exponent(carter):
+    fc, levels = x2.linear_spectra(carter)
+    lam = band_wavelengths(x2_case.BANDS)
+    r = (
+        np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, lam, x2_case.SPACINGS, x2_case.wear_law()))
+        / 2
+    )
+    np.testing.assert_allclose(levels.growth_per_pass, r, rtol=1e-10)
+    y = np.arange(x2_case.YEARS + 1)
+    expected = (
+        x2_case.initial_levels()[None, :] + 20 / np.log(10) * x2_case.passes_per_year() * r * y[:, None]
+    )
+    np.testing.assert_allclose(levels.levels, expected, rtol=1e-10, atol=1e-10)
+    assert levels.levels.shape == (x2_case.YEARS + 1, len(x2_case.BANDS))
+    np.testing.assert_array_equal(levels.levels[0], x2_case.initial_levels())  # year 0 = ISO 3095
+
+
+@pytest.mark.slow
+def test_core_growth_is_the_library_growth(carter):
+    """The study's one-shot evaluation against jaxcorr.wear: the bogie per wheelset, and one wheelset."""
+    key = band_wavelengths(x2_case.KEY_BANDS)
+    law = x2_case.wear_law()
+    bog = np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, key, x2_case.SPACINGS, law)) / 2
+    np.testing.assert_allclose(x2.growth_per_pass(carter), bog, rtol=1e-10)
+    one = np.asarray(growth_exponent(carter, x2_case.SPEED, key, law))
+    np.testing.assert_allclose(x2.growth_per_pass(carter, None), one, rtol=1e-8)
+
+
+# --- the whole study (transient FASTSIM: compiling it takes minutes on a loaded machine) --------------
+
+
+@pytest.fixture(scope="module")
+def study():
+    return x2.run(quick=True)
+
+
+@pytest.mark.slow
+def test_study_spectra_and_statements(study):
+    assert study.name == "x2"
+    (s,) = study.spectra
+    assert (s.model, s.rail) == ("linear", "")
+    assert s.levels.shape == (x2_case.YEARS + 1, len(x2_case.BANDS))
+    np.testing.assert_array_equal(s.levels[0], jc.iso3095_limit(x2_case.BANDS))
+    # the linear forecast is linear in the years
+    np.testing.assert_allclose(
+        np.diff(s.levels, axis=0), np.diff(s.levels, axis=0)[:1].repeat(6, 0), atol=1e-9
+    )
+    assert len(study.statements) >= 7
+    for row in study.statements:
+        assert any(ch.isdigit() for ch in row.ours), row
+        assert row.reproduced in (True, False, None)
+    modes = study.statements[0]
+    assert modes.reproduced is True  # the bogie modes within 3.5 % for the first five
+    assert study.marks[0][:2] == (0.03, 0.07)
+
+
+@pytest.mark.slow
+def test_ablations_differ_where_the_ingredient_matters(study):
+    base = np.asarray(study.ablations[0].growth_per_pass)
+    assert base.shape == (4,) and np.all(np.isfinite(base))
+    assert len(study.ablations) >= 3
+    for row in study.ablations[1:]:
+        g = np.asarray(row.growth_per_pass)
+        assert np.max(np.abs(g - base)) > 0.05 * np.max(np.abs(base)), row.ingredient
+        assert row.note
+
+
+@pytest.mark.slow
+def test_validate_command_writes_the_documented_csvs(study, tmp_path):
+    out = tmp_path / "v"
+    assert cli.main(["validate", "x2", "--quick", "--out", str(out)]) in (0, None)
+    with open(out / "x2_bands.csv") as f:
+        header = next(csv.reader(f))
+    years = [f"year_{y}" for y in range(x2_case.YEARS + 1)]
+    assert header == ["model", "rail", "band", "wavelength_mm", *years, "growth_per_pass"]
+    with open(out / "x2_ablations.csv") as f:
+        header = next(csv.reader(f))
+    assert header[0] == "ingredient" and header[-1] == "note" and len(header) == 6
+    for name in ("x2_comparison.csv", "x2_spectra.png", "x2_extra.npz"):
+        assert (out / name).stat().st_size > 0
