@@ -172,7 +172,10 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
     dev = [abs(o / p - 1) for o, p in zip(ours_modes, PAPER_BOGIE_MODES_HZ, strict=True)]
     r = spectra["growth_per_pass"]
     grows_at = [_window_mean(f, r, fm, period) > 0 for fm in ours_modes]
-    grow_ranges = _ranges(f, r > 0)
+    # smoothed over one interference period V / s (the wear of the two wheels beats at that period)
+    width = max(int(round(period / float(np.mean(np.diff(f))))), 1)
+    smooth = np.convolve(r, np.ones(width) / width, mode="same")
+    grow_ranges = _ranges(f, smooth > 0)
     rows = []
     rows.append(
         Statement(
@@ -204,7 +207,7 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
             + (", ".join(f"{o:.0f}" for o, g in zip(ours_modes, grows_at, strict=True) if g) or "none")
             + " Hz; falls at "
             + (", ".join(f"{o:.0f}" for o, g in zip(ours_modes, grows_at, strict=True) if not g) or "none")
-            + f" Hz; the force grows over {grow_ranges} Hz",
+            + f" Hz; the force grows over {grow_ranges} Hz (mean over V / s)",
             bool(all(grows_at)),
             "the linear model's force in a band scales with the roughness there (coupled receptances, "
             f"bogie_response), so it grows where the growth exponent is > 0; mean over one {period:.1f} Hz "
@@ -236,6 +239,21 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
             "text); the model's forecast after 6 years",
         )
     )
+    # the paper's rate: from the ISO 3095 level to the field level in 6 years, in the 3-7 cm bands
+    needed = (FIELD_LEVEL_DB - levels[0][in_peak]) / case.YEARS / DB_PER_NEPER / case.passes_per_year()
+    key_r = np.asarray(fc.exponents)[0][in_peak]
+    rows.append(
+        Statement(
+            "growth per wheelset passage that the paper's rate implies at 3-7 cm (Sec 5.2.2, Fig 13)",
+            f"{np.min(needed):.1e} to {np.max(needed):.1e} (ISO 3095 to {FIELD_LEVEL_DB:.0f} dB in 6 years, "
+            f"{case.passes_per_year():.0f} passages a year)",
+            f"{np.min(key_r):+.1e} to {np.max(key_r):+.1e}; largest |ours| / smallest needed = "
+            f"{np.max(np.abs(key_r)) / np.min(needed):.3f}",
+            False,
+            "(L_field - L_0) / (6 years x 8.686 dB/neper x passages a year); even the magnitude of our "
+            "exponent is far below it",
+        )
+    )
     band = (lam >= 0.08) & (lam <= 0.16)
     rows.append(
         Statement(
@@ -249,12 +267,13 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
     )
     lam_f = spectra["wavelength_m"]
     in_range = (lam_f >= 0.02) & (lam_f <= 0.316)
-    best = lam_f[in_range][np.argmax(r[in_range])]
+    best = lam_f[in_range][np.argmax(smooth[in_range])]
     rows.append(
         Statement(
             "wear depth peaks at 4, 5 and 6.7 cm (1410, 1100, 830 Hz; Sec 5.2.2, Fig 9)",
             ", ".join(f"{1e3 * x:.0f}" for x in PAPER_WEAR_PEAKS_M) + " mm",
-            f"largest growth per passage at {1e3 * best:.0f} mm ({case.SPEED / best:.0f} Hz); "
+            f"largest mean growth per passage at {1e3 * best:.0f} mm ({case.SPEED / best:.0f} Hz, "
+            f"{np.max(smooth[in_range]):+.1e}); "
             + ", ".join(
                 f"{1e3 * x:.0f} mm: {_window_mean(f, r, case.SPEED / x, period):+.2e}"
                 for x in PAPER_WEAR_PEAKS_M
