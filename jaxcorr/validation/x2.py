@@ -382,6 +382,21 @@ def ablation_cases(quick: bool) -> list[tuple[str, dict, tuple | None, str]]:
             "the paper's down-slope argument (Sec 2.2): less traction, less corrugation",
         ),
         (
+            f"static wheel load 90 kN (same traction force; ours is {p0 / 1e3:.0f} kN)",
+            {
+                "contact.normal_load": 90e3,
+                "contact.tractive_ratio": case.TRACTIVE_FORCE_PER_WHEEL / (mu * 90e3),
+            },
+            case.SPACINGS,
+            "the load is an assumption (ours): a heavier axle (18.3 t), a larger patch",
+        ),
+        (
+            "contact shape d/a0 = 1.5 (ours is 3)",
+            {"contact.d_over_a": 1.5},
+            case.SPACINGS,
+            "the patch shape is an assumption (ours): a narrower, longer patch at the same load",
+        ),
+        (
             "friction mu = 0.3 (same traction force)",
             {"contact.friction": 0.3, "contact.tractive_ratio": case.TRACTIVE_FORCE_PER_WHEEL / (0.3 * p0)},
             case.SPACINGS,
