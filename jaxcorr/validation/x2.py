@@ -94,7 +94,7 @@ def growth_per_pass(system: System, spacings=case.SPACINGS) -> np.ndarray:
 
 
 def local_maxima(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """x at the strict local maxima of y (1-D, same length)."""
+    """x at the local maxima of y (1-D, same length; the first point of a flat top)."""
     y = np.asarray(y)
     i = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
     return np.asarray(x)[i]
@@ -131,9 +131,8 @@ def force_spectra(system: System, freq_hz=FREQ_HZ) -> dict:
         "wavelength_m": case.SPEED / np.asarray(freq_hz),
         "force_per_roughness_lead": np.abs(c["p1"][:, 0]) / amp,  # N/m, leading wheel
         "force_per_roughness_trail": np.abs(c["p1"][:, 1]) / amp,
-        "mode_force_per_roughness": np.abs(
-            c["m"][:, 1, 0]
-        ),  # N/m, at one wheel per roughness under the other
+        # N/m, the force at one wheel per roughness under the other: its peaks are the bogie modes
+        "mode_force_per_roughness": np.abs(c["m"][:, 1, 0]),
         "growth_per_pass": c["r_f"],
         "force_ratio_year_4": np.exp(4 * case.passes_per_year() * c["r_f"]),
         "track_frequency_hz": TRACK_FREQ_HZ,
@@ -184,7 +183,7 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
             ", ".join(f"{o:.0f}" for o in ours_modes) + f" Hz (largest deviation {100 * max(dev):.1f} %)",
             bool(max(dev[:5]) < 0.035),
             "peaks of the force at one wheel per unit roughness under the other (contact_force_matrix); "
-            "the sixth mode is the worst match",
+            "reproduced: the first five within 3.5 %; the sixth is the worst match",
         )
     )
     track_peaks = local_maxima(spectra["track_frequency_hz"], spectra["track_receptance_midspan"])
