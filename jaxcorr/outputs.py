@@ -27,12 +27,21 @@ def atomic_write(path, write):
 
 def write_csv(path, columns):
     """Write equal-length 1-D ``columns`` ({name: array}) as a plain CSV with one header row (SI units
-    in the column names); numbers with 10 significant digits, text columns (e.g. parameter paths) as is."""
+    in the column names); numbers with 10 significant digits, text columns (e.g. parameter paths) as is,
+    a text holding a comma, a double quote or a line break in double quotes (RFC 4180)."""
     names = list(columns)
     cols = [np.asarray(columns[n]).ravel() for n in names]
     text = [c.dtype.kind in "USO" for c in cols]
+
+    def field(v):
+        v = str(v)
+        return '"' + v.replace('"', '""') + '"' if any(ch in v for ch in ',"\n\r') else v
+
     rows = zip(
-        *[c if t else [f"{v:.10g}" for v in c.astype(float)] for c, t in zip(cols, text, strict=False)],
+        *[
+            [field(v) for v in c] if t else [f"{v:.10g}" for v in c.astype(float)]
+            for c, t in zip(cols, text, strict=False)
+        ],
         strict=False,
     )
 

@@ -12,6 +12,7 @@ import pytest
 import jaxcorr as jc
 from jaxcorr import cli
 from jaxcorr.curving_cases import x2_creepages
+from jaxcorr.outputs import write_csv
 from jaxcorr.roughness import band_wavelengths, profile_levels
 from jaxcorr.validation import x2, x2_case
 from jaxcorr.wear import bogie_growth_exponent, growth_exponent
@@ -68,6 +69,17 @@ def test_initial_levels_are_iso3095_and_the_profile_carries_them():
     assert x.shape == z.shape == (4000,)
     got = np.asarray(profile_levels(x, z, x2_case.BANDS, detrend="none"))
     np.testing.assert_allclose(got, x2_case.initial_levels(), atol=1e-9)
+
+
+def test_csv_text_with_commas_reads_back(tmp_path):
+    """The comparison rows hold commas ("570, 830 Hz"): write_csv quotes them so a CSV reader splits the
+    rows into the header's columns."""
+    texts = ["570, 830 Hz", 'a "quoted" word', "plain"]
+    write_csv(tmp_path / "t.csv", {"text": np.asarray(texts, dtype=object), "x": np.arange(3.0)})
+    with open(tmp_path / "t.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["text", "x"]
+    assert [r[0] for r in rows[1:]] == texts and [float(r[1]) for r in rows[1:]] == [0.0, 1.0, 2.0]
 
 
 def test_local_maxima():
@@ -159,5 +171,9 @@ def test_validate_command_writes_the_documented_csvs(study, tmp_path):
     with open(out / "x2_ablations.csv") as f:
         header = next(csv.reader(f))
     assert header[0] == "ingredient" and header[-1] == "note" and len(header) == 6
+    for name in ("x2_comparison.csv", "x2_ablations.csv"):
+        with open(out / name, newline="") as f:
+            rows = list(csv.reader(f))
+        assert len(rows) > 2 and all(len(r) == len(rows[0]) for r in rows), name
     for name in ("x2_comparison.csv", "x2_spectra.png", "x2_extra.npz"):
         assert (out / name).stat().st_size > 0
