@@ -69,8 +69,8 @@ WHEELSET_PASSES_PER_YEAR = 2 * 44_000 / 4
 
 def system(**updates: Any) -> System:
     """The study's system: the ``x2_uic60`` preset (Tables A.1-A.2, Sec 5.1) with the linearised transient
-    FASTSIM creep law (``model.creep = "transient_fastsim"``; the paper's contact model is FASTSIM with
-    Archard wear in the time domain, Sec 3.3-4), the lateral creepage and spin of :data:`LATERAL_CREEPAGE`
+    FASTSIM creep law (``model.creep = "transient_fastsim"``; the paper computes its wear with FASTSIM
+    and Archard's law, Sec 1 and 4, in the time domain), the lateral creepage and spin of :data:`LATERAL_CREEPAGE`
     and :data:`SPIN`, and the tractive force of :data:`TRACTIVE_FORCE_PER_WHEEL`. updates: {"path": value}
     overrides on top (e.g. ``system(**{"contact.spin": 0.0})``; dotted paths need the dict form)."""
     base = load_preset("x2_uic60")
