@@ -74,6 +74,8 @@ nav:
   - Time domain: timedomain.md
   - Self-excited oscillation: stability.md
   - Field validation:
+      - validation.md
+      - validation_x2.md
       - validation_cologne.md
   - Performance:
       - performance.md
@@ -113,8 +115,11 @@ nav:
       - jaxcorr.wear: api/wear.md
       - jaxcorr.roughness: api/roughness.md
       - jaxcorr.evolution: api/evolution.md
-      - jaxcorr.validation.cologne: api/validation/cologne.md
+      - jaxcorr.validation.common: api/validation/common.md
+      - jaxcorr.validation.x2_case: api/validation/x2_case.md
+      - jaxcorr.validation.x2: api/validation/x2.md
       - jaxcorr.validation.cologne_case: api/validation/cologne_case.md
+      - jaxcorr.validation.cologne: api/validation/cologne.md
       - jaxcorr.timedomain: api/timedomain.md
       - jaxcorr.plots: api/plots.md
       - jaxcorr.outputs: api/outputs.md
