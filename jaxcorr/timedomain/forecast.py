@@ -1,0 +1,256 @@
+"""A time-domain roughness forecast: the wear iteration loop of Johansson & Nielsen (2007), "Rail
+corrugation growth - influence of powered wheelsets with wheel tread irregularities", Wear 262, Fig 4,
+run over years from a random-phase initial roughness, with the one-third-octave rail roughness levels
+(their eqs 1-2) after each year.
+
+For each seed the initial profile is a random-phase realisation of the initial band levels
+(:func:`jaxcorr.roughness.synthetic_profile`). Each iteration simulates one pass of the wheel(s) over
+the current profile (:func:`.integrate.simulate`), scales its wear to the traffic of
+1 / ``iterations_per_year`` of a year and updates the profile in rail coordinates
+(:func:`.wear.iterate`, one iteration per call). Johansson & Nielsen scale one simulated pass to one year
+(or half a year) of traffic: within an iteration the profile, and so the dynamics, is frozen, so the
+iteration is the explicit Euler step Delta -> Delta (1 + N lambda) of the linear growth
+Delta -> Delta exp(N lambda) (:mod:`jaxcorr.wear`, N the passages of the iteration); a finer scaling
+(more iterations per year) converges to the exponential, and the two agree to O((N lambda)^2).
+
+Passages: ``passes_per_year`` counts wheelset passages, as :class:`jaxcorr.evolution.VehicleClass` does;
+a simulated pass of n wheels (``wheel_offsets``) is n wheelset passages, so each iteration scales the
+pass by passes_per_year / (iterations_per_year n).
+
+Window: the band levels are those of the profile over the measured window, the rail that every wheel
+crosses in its settled state: from ``x_start + settle`` (the start transient excluded, as Johansson &
+Nielsen exclude the first sleeper bays) to the end of the record (one wheel) or to
+:func:`.wear.common_end` less the taper (several wheels). The initial profile is one period of the
+random-phase profile over that window, repeated along the whole rail, so its levels in the window are
+the initial levels exactly (every band energy on whole window harmonics) and the wheel has run over the
+same stationary roughness before it enters the window.
+"""
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any, NamedTuple
+
+import jax.numpy as jnp
+import numpy as np
+
+from ..roughness import (
+    REFERENCE_RMS,
+    band_edges,
+    band_levels,
+    band_wavelengths,
+    resolved_bands,
+    synthetic_profile,
+)
+from ..wear import DEFAULT_LAW
+from .integrate import Plan, make_plan, simulate
+from .wear import TAPER, common_end, iterate
+
+DB_PER_NEPER = 20 / math.log(10)
+WINDOW_WAVELENGTHS = 15  # window / longest band wavelength: >= 3 FFT bins in every band (0.23 L / lambda)
+F_MAX_FACTOR = 1.2  # f_max over the highest band-edge frequency V / lambda_lower of the shortest band
+
+
+class TimeDomainForecast(NamedTuple):
+    """Result of :func:`roughness_forecast`.
+
+    bands (n_b,): band indices k, lambda_k = 0.01 * 10^(k/10) m; wavelengths (n_b,): lambda_k (m);
+    years (n_y + 1,): 0 ... n_y; levels (n_y + 1, n_b): rail roughness levels (dB re 1 um) after each
+    year, energy-averaged over the seeds, 10 log10(mean_s 10^(L_s / 10)); seed_levels (n_s, n_y + 1,
+    n_b): each seed's; growth_per_pass (n_b,): growth exponent per wheelset passage (-, > 0 grows), the
+    least-squares slope of ``levels`` against wheelset passages over DB_PER_NEPER = 20 / ln 10;
+    force_levels (n_s, n_y + 1, n_b): band levels of the normal contact force (dB re 1 N, energy sum
+    over the wheels) of the pass over the profile of each year (the first pass of the year; the last
+    row from one extra pass after the last year, NaN when ``contact_force`` is False), force bands
+    by wavelength, i.e. at the frequencies V / lambda_k; frequencies (n_b,): V / lambda_k (Hz);
+    profiles (n_s, n_profile): each seed's final profile at ``plan.profile_positions()`` (m);
+    window: (start, end) of the measured window (m, rail coordinates); passages_per_iteration:
+    simulated passes each iteration stands for (passes of all wheels together); plan: the
+    :class:`~.integrate.Plan`."""
+
+    bands: np.ndarray
+    wavelengths: np.ndarray
+    years: np.ndarray
+    levels: np.ndarray
+    seed_levels: np.ndarray
+    growth_per_pass: np.ndarray
+    force_levels: np.ndarray
+    frequencies: np.ndarray
+    profiles: np.ndarray
+    window: tuple[float, float]
+    passages_per_iteration: float
+    plan: Any
+
+
+def energy_mean(levels, axis=0):
+    """Energy average of levels (dB) along ``axis``: 10 log10(mean 10^(L / 10))."""
+    return 10 * np.log10(np.mean(10 ** (np.asarray(levels) / 10), axis=axis))
+
+
+def default_travel(speed, bands, wheel_offsets=(0.0,), settle_time=0.03):
+    """The travel (m) that gives a measured window of WINDOW_WAVELENGTHS times the longest band
+    wavelength (at least three FFT bins in every band: a band holds 0.23 L_w / lambda_k of them) after
+    the settling distance settle_time V and the wheel spacing s_max, plus the two tapers."""
+    longest = float(np.max(band_edges(bands)[1]))
+    return settle_time * float(speed) + float(wheel_offsets[-1]) + 2 * TAPER + WINDOW_WAVELENGTHS * longest
+
+
+def default_f_max(speed, bands):
+    """Resolved frequency (Hz): F_MAX_FACTOR times V / lambda at the lower edge of the shortest band."""
+    return F_MAX_FACTOR * float(speed) / float(np.min(band_edges(bands)[0]))
+
+
+def measured_window(plan: Plan) -> tuple[int, int]:
+    """Index range [i0, i1) of ``plan.profile_positions()`` of the measured window (see the module)."""
+    xp = plan.profile_positions()
+    end = xp[-1] + 0.5 * plan.step_length if plan.n_wheels == 1 else common_end(plan) - TAPER
+    inside = np.nonzero((xp >= plan.x_start + plan.settle) & (xp < end - 1e-12))[0]
+    return int(inside[0]), int(inside[-1]) + 1
+
+
+def _check(bands, initial_levels, years, passes_per_year, iterations_per_year, seeds):
+    bands = np.atleast_1d(np.asarray(bands))
+    if bands.ndim != 1 or bands.size == 0 or not np.all(bands == np.round(bands)):
+        raise ValueError(f"bands = {bands.tolist()} must be a non-empty list of integer band indices")
+    bands = bands.astype(int)
+    levels = np.atleast_1d(np.asarray(initial_levels, dtype=float))
+    if levels.shape != bands.shape or not np.all(np.isfinite(levels)):
+        raise ValueError(
+            f"initial_levels = {levels.tolist()} must be {bands.size} finite values (dB re 1 um), one per band"
+        )
+    if not (isinstance(years, int | np.integer) and years >= 1):
+        raise ValueError(f"years = {years!r} must be an integer >= 1")
+    if not (isinstance(iterations_per_year, int | np.integer) and iterations_per_year >= 1):
+        raise ValueError(f"iterations_per_year = {iterations_per_year!r} must be an integer >= 1")
+    n = float(passes_per_year)
+    if not (math.isfinite(n) and n >= 0):
+        raise ValueError(f"passes_per_year = {passes_per_year!r} must be finite and >= 0 (wheelset passages)")
+    seeds = tuple(int(s) for s in seeds)
+    if not seeds:
+        raise ValueError("seeds = () must hold at least one seed")
+    return bands, levels, seeds
+
+
+def _check_resolved(bands, speed, plan, n_window):
+    h = 0.5 * plan.step_length
+    have = set(resolved_bands(n_window, h).tolist())
+    lo, _ = band_edges(bands)
+    fast = [int(k) for k, lam in zip(bands, lo, strict=True) if speed / lam > plan.f_max_hz]
+    missing = [int(k) for k in bands if int(k) not in have]
+    if missing or fast:
+        raise ValueError(
+            f"bands = {bands.tolist()}: band(s) {missing + fast} are not resolved: the measured window "
+            f"({n_window * h:.4g} m at {h:.3g} m) holds bands {min(have)} ... {max(have)}, and a band's "
+            f"highest frequency V / lambda_lower must be <= f_max_hz = {plan.f_max_hz:g} Hz"
+        )
+
+
+def roughness_forecast(
+    system,
+    speed: float,
+    bands: Sequence[int],
+    initial_levels: Sequence[float],
+    years: int,
+    passes_per_year: float,
+    iterations_per_year: int = 1,
+    seeds: Sequence[int] = (0, 1, 2),
+    law=DEFAULT_LAW,
+    wheel_offsets: Sequence[float] = (0.0,),
+    travel: float | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+    contact_force: bool = True,
+    **plan_options,
+) -> TimeDomainForecast:
+    """The time-domain roughness forecast (see the module): for each seed, ``years`` years of the wear
+    iteration loop, ``iterations_per_year`` simulated passes a year, each scaled to passes_per_year /
+    (iterations_per_year n_wheels) passes of the wheels at ``wheel_offsets`` (m, a bogie's wheelsets).
+
+    system: the System (concrete; its wheel, contact and track); speed V (m/s); bands: one-third-octave
+    band indices k; initial_levels: dB re 1 um, one per band (e.g. :func:`jaxcorr.roughness.iso3095_limit`);
+    passes_per_year: wheelset passages a year (>= 0); seeds: of the random phases; law: the wear law
+    (:mod:`jaxcorr.wear`, e.g. ArchardWear()); travel (m): default :func:`default_travel`, a measured
+    window of 15 times the longest band wavelength (>= 3 FFT bins per band) after the settling distance
+    and s_max; plan_options: of :func:`~.integrate.make_plan` (creep_law, f_max_hz: default
+    :func:`default_f_max`, 1.2 V / lambda at the shortest band's lower edge, ...). Every band must be
+    resolved by the window and lie below f_max (ValueError naming ``bands`` otherwise). progress: called
+    as progress(done, total, note) after each iteration. contact_force: run one more pass per seed over
+    the final profile for the last row of ``force_levels``.
+
+    One plan for every pass: :func:`~.integrate.simulate` compiles once for the whole loop. Cost: (years
+    iterations_per_year + contact_force) passes per seed, each n_steps = travel / (V dt) RK4 steps.
+    Returns a :class:`TimeDomainForecast`."""
+    bands, levels0, seeds = _check(bands, initial_levels, years, passes_per_year, iterations_per_year, seeds)
+    offsets = tuple(float(s) for s in wheel_offsets)
+    plan_options.setdefault("f_max_hz", default_f_max(speed, bands))
+    if travel is None:
+        travel = default_travel(speed, bands, offsets, plan_options.get("settle_time", 0.03))
+    plan = make_plan(system, speed, travel, wheel_offsets=offsets, **plan_options)
+    i0, i1 = measured_window(plan)
+    n_w, h = i1 - i0, 0.5 * plan.step_length
+    _check_resolved(bands, float(speed), plan, n_w)
+
+    passages = float(passes_per_year) / (iterations_per_year * plan.n_wheels)
+    n_profile = plan.profile_positions().size
+    n_iter = int(years) * iterations_per_year
+    rec_keep = plan.positions() >= plan.x_start + plan.settle
+
+    def force_levels(record):
+        p = np.reshape(np.asarray(record.normal_force), (plan.n_steps, -1))[rec_keep]
+        per_wheel = [
+            np.asarray(band_levels(REFERENCE_RMS * p[:, j], plan.step_length, bands, "mean"))
+            for j in range(p.shape[1])
+        ]
+        return 10 * np.log10(np.sum(10 ** (np.asarray(per_wheel) / 10), axis=0))
+
+    seed_levels = np.empty((len(seeds), int(years) + 1, bands.size))
+    forces = np.full_like(seed_levels, np.nan)
+    finals = np.empty((len(seeds), n_profile))
+    done, total = 0, len(seeds) * n_iter
+    for s, seed in enumerate(seeds):
+        _, period = synthetic_profile(levels0, bands, n_w * h, h, seed)
+        profile = jnp.asarray(period[(np.arange(n_profile) - i0) % n_w])
+        seed_levels[s, 0] = np.asarray(band_levels(profile[i0:i1], h, bands, "mean"))
+        for i in range(n_iter):
+            it = iterate(system, plan, profile, 1, passages, law=law)
+            if i % iterations_per_year == 0:
+                forces[s, i // iterations_per_year] = force_levels(it.record)
+            profile = it.profiles[-1]
+            done += 1
+            if (i + 1) % iterations_per_year == 0:
+                seed_levels[s, (i + 1) // iterations_per_year] = np.asarray(
+                    band_levels(profile[i0:i1], h, bands, "mean")
+                )
+            if progress is not None:
+                rms = float(jnp.sqrt(jnp.mean(profile[i0:i1] ** 2)))
+                progress(done, total, f"seed {seed}, year {(i + 1) / iterations_per_year:g}, rms {rms:.3g} m")
+        if contact_force:
+            forces[s, -1] = force_levels(simulate(system, plan, profile))
+        finals[s] = np.asarray(profile)
+
+    mean = energy_mean(seed_levels)
+    t = np.arange(int(years) + 1, dtype=float)
+    slope = np.polyfit(t, mean, 1)[0]  # dB per year, per band
+    per_pass = slope / (DB_PER_NEPER * passes_per_year) if passes_per_year > 0 else np.zeros(bands.size)
+    return TimeDomainForecast(
+        bands=bands,
+        wavelengths=band_wavelengths(bands),
+        years=t,
+        levels=mean,
+        seed_levels=seed_levels,
+        growth_per_pass=np.asarray(per_pass),
+        force_levels=forces,
+        frequencies=float(speed) / band_wavelengths(bands),
+        profiles=finals,
+        window=(float(plan.profile_positions()[i0]), float(plan.profile_positions()[i1 - 1] + h)),
+        passages_per_iteration=passages,
+        plan=plan,
+    )
+
+
+__all__ = [
+    "TimeDomainForecast",
+    "default_f_max",
+    "default_travel",
+    "energy_mean",
+    "measured_window",
+    "roughness_forecast",
+]
