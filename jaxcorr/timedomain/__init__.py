@@ -3,10 +3,12 @@ library (:mod:`.track`), a wheel with vertical and rotational degrees of freedom
 several at fixed offsets), nonlinear Hertz contact with loss of contact and saturating creep (:mod:`.contact`;
 Kalker's FASTSIM on the patch, steady or transient, with the wear of each strip across the rail: :mod:`.patch`),
 RK4 in a checkpointed ``lax.scan`` (:mod:`.integrate`), wear and the wear iteration loop (:mod:`.wear`),
+the roughness forecast over years by that loop (:mod:`.forecast`),
 the validation of the linear model (:mod:`.validate`), and the self-excited oscillation of the
 wheel's rotation (:mod:`.selfexcited`)."""
 
 from .contact import CREEP_LAWS, creep_force, hertz_constant, normal_force
+from .forecast import TimeDomainForecast, roughness_forecast
 from .integrate import Plan, Record, State, initial_state, make_plan, mechanical_energy, run_from, simulate
 from .patch import FASTSIM_LAWS
 from .selfexcited import (
@@ -72,4 +74,6 @@ __all__ = [
     "fit_oscillation",
     "kicked_pass",
     "onset_comparison",
+    "TimeDomainForecast",
+    "roughness_forecast",
 ]

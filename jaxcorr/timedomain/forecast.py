@@ -33,6 +33,8 @@ from typing import Any, NamedTuple
 import jax.numpy as jnp
 import numpy as np
 
+from ..evolution import DB_PER_NEPER
+from ..params import DiscreteTrack
 from ..roughness import (
     REFERENCE_RMS,
     band_edges,
@@ -45,7 +47,6 @@ from ..wear import DEFAULT_LAW
 from .integrate import Plan, make_plan, simulate
 from .wear import TAPER, common_end, iterate
 
-DB_PER_NEPER = 20 / math.log(10)
 WINDOW_WAVELENGTHS = 15  # window / longest band wavelength: >= 3 FFT bins in every band (0.23 L / lambda)
 F_MAX_FACTOR = 1.2  # f_max over the highest band-edge frequency V / lambda_lower of the shortest band
 
@@ -65,7 +66,7 @@ class TimeDomainForecast(NamedTuple):
     profiles (n_s, n_profile): each seed's final profile at ``plan.profile_positions()`` (m);
     window: (start, end) of the measured window (m, rail coordinates); passages_per_iteration:
     simulated passes each iteration stands for (passes of all wheels together); plan: the
-    :class:`~.integrate.Plan`."""
+    :class:`~.integrate.Plan`. Not a pytree: concrete results of a loop of simulations."""
 
     bands: np.ndarray
     wavelengths: np.ndarray
@@ -86,12 +87,14 @@ def energy_mean(levels, axis=0):
     return 10 * np.log10(np.mean(10 ** (np.asarray(levels) / 10), axis=axis))
 
 
-def default_travel(speed, bands, wheel_offsets=(0.0,), settle_time=0.03):
+def default_travel(speed, bands, wheel_offsets=(0.0,), settle_time=0.03, bay=0.0):
     """The travel (m) that gives a measured window of WINDOW_WAVELENGTHS times the longest band
     wavelength (at least three FFT bins in every band: a band holds 0.23 L_w / lambda_k of them) after
-    the settling distance settle_time V and the wheel spacing s_max, plus the two tapers."""
+    the settling distance settle_time V and the wheel spacing s_max, plus the two tapers and one sleeper
+    bay ``bay`` (m; 0 for a continuous track), which :func:`measured_window` may trim."""
     longest = float(np.max(band_edges(bands)[1]))
-    return settle_time * float(speed) + float(wheel_offsets[-1]) + 2 * TAPER + WINDOW_WAVELENGTHS * longest
+    window = WINDOW_WAVELENGTHS * longest + bay
+    return settle_time * float(speed) + float(wheel_offsets[-1]) + 2 * TAPER + window
 
 
 def default_f_max(speed, bands):
@@ -100,11 +103,18 @@ def default_f_max(speed, bands):
 
 
 def measured_window(plan: Plan) -> tuple[int, int]:
-    """Index range [i0, i1) of ``plan.profile_positions()`` of the measured window (see the module)."""
+    """Index range [i0, i1) of ``plan.profile_positions()`` of the measured window (see the module); on
+    a discrete track trimmed to the nearest whole number of sleeper bays below its length, so that the
+    wear of the sleeper passing, periodic in the bay, falls on window harmonics and leaks into no band."""
     xp = plan.profile_positions()
     end = xp[-1] + 0.5 * plan.step_length if plan.n_wheels == 1 else common_end(plan) - TAPER
     inside = np.nonzero((xp >= plan.x_start + plan.settle) & (xp < end - 1e-12))[0]
-    return int(inside[0]), int(inside[-1]) + 1
+    i0, n = int(inside[0]), inside.size
+    if plan.n_supports is not None:
+        bay, h = plan.length / plan.n_supports, 0.5 * plan.step_length
+        bays = math.floor(n * h / bay + 1e-9)
+        n = round(bays * bay / h) if bays >= 1 else n
+    return i0, i0 + n
 
 
 def _check(bands, initial_levels, years, passes_per_year, iterations_per_year, seeds):
@@ -182,7 +192,8 @@ def roughness_forecast(
     offsets = tuple(float(s) for s in wheel_offsets)
     plan_options.setdefault("f_max_hz", default_f_max(speed, bands))
     if travel is None:
-        travel = default_travel(speed, bands, offsets, plan_options.get("settle_time", 0.03))
+        bay = float(system.track.spacing) if isinstance(system.track, DiscreteTrack) else 0.0
+        travel = default_travel(speed, bands, offsets, plan_options.get("settle_time", 0.03), bay)
     plan = make_plan(system, speed, travel, wheel_offsets=offsets, **plan_options)
     i0, i1 = measured_window(plan)
     n_w, h = i1 - i0, 0.5 * plan.step_length
