@@ -132,3 +132,31 @@ def test_bad_input_names_the_parameter(name, kwargs):
         args["initial_levels"] = np.zeros(len(args["bands"]))
     with pytest.raises(ValueError, match=name):
         roughness_forecast(validation_system(), SPEED, travel=3.0, **args)
+
+
+@pytest.mark.slow
+def test_x2_six_years_in_the_time_domain():
+    """The X2 study's six-year loop (two wheelsets, transient FASTSIM, Archard, three seeds, 13 bands, one
+    year and half a year per iteration; minutes): year 0 is the ISO 3095 spectrum in every seed, the
+    growth per passage is the fitted slope of the levels, and the statements follow their stated rules."""
+    from jaxcorr.validation import x2_case as case
+    from jaxcorr.validation import x2_timedomain as x2td
+
+    spectra, statements, extra = x2td.run()
+    (td,) = spectra
+    assert td.model == "time_domain" and td.rail == ""
+    assert td.levels.shape == (case.YEARS + 1, len(case.BANDS)) and np.all(np.isfinite(td.levels))
+    iso = case.initial_levels(case.BANDS)
+    np.testing.assert_allclose(
+        extra["td_seed_levels_half_year"][:, 0], np.broadcast_to(iso, (3, iso.size)), atol=1e-9
+    )
+    passes = case.passes_per_year() * np.arange(case.YEARS + 1)
+    slope = np.polyfit(passes, td.levels, 1)[0] / DB_PER_NEPER
+    np.testing.assert_allclose(td.growth_per_pass, slope, rtol=1e-9, atol=1e-15)
+    scaling, _, force = statements
+    diff = np.max(np.abs(extra["td_levels_one_year"][-1] - extra["td_levels_half_year"][-1]))
+    assert scaling.reproduced == bool(diff <= x2td.SIMILAR_DB)
+    growth = extra["td_force_levels_db_re_1N"][x2td.FORCE_YEAR] - extra["td_force_levels_db_re_1N"][0]
+    assert np.all(np.isfinite(growth))
+    if np.all(growth <= x2td.FORCE_GROWTH_DB):  # no band grows: none of the paper's frequencies is found
+        assert force.reproduced is False

@@ -120,8 +120,9 @@ def study():
 @pytest.mark.slow
 def test_study_spectra_and_statements(study):
     assert study.name == "x2"
-    (s,) = study.spectra
-    assert (s.model, s.rail) == ("linear", "")
+    s, td = study.spectra
+    assert (s.model, s.rail) == ("linear", "") and (td.model, td.rail) == ("time_domain", "")
+    assert td.levels.shape == s.levels.shape[:1] + (len(x2_case.KEY_BANDS),)  # quick: the key bands
     assert s.levels.shape == (x2_case.YEARS + 1, len(x2_case.BANDS))
     np.testing.assert_array_equal(s.levels[0], jc.iso3095_limit(x2_case.BANDS))
     # the linear forecast is linear in the years

@@ -28,6 +28,7 @@ from ..receptances import receptance
 from ..roughness import band_wavelengths
 from ..wear import wear_factor
 from . import x2_case as case
+from . import x2_timedomain
 from .common import Ablation, BandLevels, Statement, Study
 
 PAPER_BOGIE_MODES_HZ = (570.0, 830.0, 1100.0, 1410.0, 1750.0, 2200.0)
@@ -416,15 +417,17 @@ def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> S
     progress("comparison")
     rows = statements(system, fc, spectra)
     abl = ablations(system, quick, progress, spectra["key_growth_per_pass"])
+    progress("time domain")
+    td_spectra, td_rows, td_extra = x2_timedomain.run(quick, progress, years=case.YEARS)
     return Study(
         name="x2",
         title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear forecast, years 0-6",
-        spectra=(levels,),
-        statements=rows,
+        spectra=(levels, *td_spectra),
+        statements=(*rows, *td_rows),
         key_wavelengths=band_wavelengths(case.KEY_BANDS),
         ablations=abl,
         marks=(GROWS, UNDERESTIMATED),
-        extra={**spectra, "db_per_neper": np.asarray(DB_PER_NEPER)},
+        extra={**spectra, **td_extra, "db_per_neper": np.asarray(DB_PER_NEPER)},
     )
 
 

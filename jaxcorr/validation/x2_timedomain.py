@@ -35,6 +35,7 @@ FORCE_YEAR = 4  # the paper compares the contact forces after 4 years with the i
 PAPER_FORCE_HZ = (570.0, 830.0, 1100.0, 1410.0, 1750.0, 2200.0)  # Sec 5.2.2
 FORCE_GROWTH_DB = 1.0  # a band's contact force "grows" when its level rises by more than this
 SIMILAR_DB = 1.0  # "very similar" (Sec 5.2.2): one year and half a year per iteration within this, every band
+QUICK_PATCH = (8, 6)  # FASTSIM elements (along, across) of the quick version (default: 16 x 10)
 LINEAR_AMPLITUDE = 1e-6  # m, the linear model's ripple (it is linear in it; the growth exponent is not)
 
 
@@ -50,7 +51,8 @@ def run(
     forecast, the frequencies where the contact force grows); extra: named arrays (the one-year
     levels, per-seed levels, the contact-force levels by year, the linear levels).
 
-    quick: one seed, the key bands (:data:`.x2_case.KEY_BANDS`), one year (default), a short travel; years:
+    quick: one seed, the key bands (:data:`.x2_case.KEY_BANDS`; a shorter travel), a coarser FASTSIM grid
+    (:data:`QUICK_PATCH`), one year (default); years:
     default :data:`.x2_case.YEARS` (1 when quick); bands: default :data:`.x2_case.BANDS` (the key bands
     when quick). progress: called as progress(message) after each iteration."""
     years = (1 if quick else case.YEARS) if years is None else int(years)
@@ -75,6 +77,8 @@ def run(
         wheel_offsets=case.SPACINGS,
         creep_law=CREEP_LAW,
     )
+    if quick:
+        common["patch_elements"] = QUICK_PATCH
     half = roughness_forecast(system, iterations_per_year=2, progress=report("half a year"), **common)
     one = roughness_forecast(
         system, iterations_per_year=1, progress=report("one year"), contact_force=False, **common
