@@ -115,6 +115,7 @@ nav:
       - jaxcorr.evolution: api/evolution.md
       - jaxcorr.validation.x2_case: api/validation/x2_case.md
       - jaxcorr.validation.x2: api/validation/x2.md
+      - jaxcorr.validation.x2_timedomain: api/validation/x2_timedomain.md
       - jaxcorr.timedomain: api/timedomain.md
       - jaxcorr.plots: api/plots.md
       - jaxcorr.outputs: api/outputs.md
