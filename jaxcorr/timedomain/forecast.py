@@ -187,7 +187,10 @@ def roughness_forecast(
 
     One plan for every pass: :func:`~.integrate.simulate` compiles once for the whole loop. Cost: (years
     iterations_per_year + contact_force) passes per seed, each n_steps = travel / (V dt) RK4 steps.
-    Returns a :class:`TimeDomainForecast`."""
+    The initial levels must stand well above the wear that is not proportional to the roughness (the
+    decay of the start transient, the sleeper passing): 1 um per band is, 10 nm is not (docs/timedomain.md).
+    Run in float64 (``jax_enable_x64``, as the command line does): in float32 the FASTSIM passes of the
+    X2 case return NaN after a few thousand steps. Returns a :class:`TimeDomainForecast`."""
     bands, levels0, seeds = _check(bands, initial_levels, years, passes_per_year, iterations_per_year, seeds)
     offsets = tuple(float(s) for s in wheel_offsets)
     plan_options.setdefault("f_max_hz", default_f_max(speed, bands))
