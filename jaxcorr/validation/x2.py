@@ -421,7 +421,7 @@ def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> S
     td_spectra, td_rows, td_extra = x2_timedomain.run(quick, progress, years=case.YEARS)
     return Study(
         name="x2",
-        title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear forecast, years 0-6",
+        title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear and time-domain forecasts, years 0-6",
         spectra=(levels, *td_spectra),
         statements=(*rows, *td_rows),
         key_wavelengths=band_wavelengths(case.KEY_BANDS),
