@@ -118,6 +118,7 @@ nav:
       - jaxcorr.validation.common: api/validation/common.md
       - jaxcorr.validation.x2_case: api/validation/x2_case.md
       - jaxcorr.validation.x2: api/validation/x2.md
+      - jaxcorr.validation.x2_timedomain: api/validation/x2_timedomain.md
       - jaxcorr.validation.cologne_case: api/validation/cologne_case.md
       - jaxcorr.validation.cologne: api/validation/cologne.md
       - jaxcorr.timedomain: api/timedomain.md
