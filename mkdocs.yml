@@ -73,6 +73,8 @@ nav:
   - Long-term growth: longterm.md
   - Time domain: timedomain.md
   - Self-excited oscillation: stability.md
+  - Field validation:
+      - geometric_filter.md
   - Performance:
       - performance.md
       - performance_cache.md
@@ -110,6 +112,7 @@ nav:
       - jaxcorr.sweep: api/sweep.md
       - jaxcorr.wear: api/wear.md
       - jaxcorr.roughness: api/roughness.md
+      - jaxcorr.geometric_filter: api/geometric_filter.md
       - jaxcorr.evolution: api/evolution.md
       - jaxcorr.timedomain: api/timedomain.md
       - jaxcorr.plots: api/plots.md

@@ -143,7 +143,14 @@ def transfer(system, speed, wavelength):
         gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
     omega1 = c.q_p * gi  # from eqs 6 and 25
     q1 = c.q_p * (1 + c.q_omega * gi)  # eq 26
-    w1 = c.w_p + c.w_omega * c.q_p * gi  # eq 28
+    if system.model.geometric_filter == "none":
+        w1 = c.w_p + c.w_omega * c.q_p * gi  # eq 28
+    else:  # Müller's geometric filter on each part of W1 (jaxcorr.geometric_filter)
+        from .geometric_filter import check_geometric_filter, geometric_gains
+
+        check_geometric_filter(system)
+        gains = geometric_gains(system, wavelength)
+        w1 = gains.load * c.w_p + gains.creepage * c.w_omega * c.q_p * gi
     if lagged:
         w1 = w1 * lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
     return Transfer(q1=q1, omega1=omega1, w1=w1, omega=omega, zeta=zeta, k_hertz=g.k_hertz)

@@ -36,6 +36,7 @@ CREEP_GRID_OPTIONS = (8, 16, 24, 32, 48, 64)
 CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
 FRICTION_LAWS = ("constant", "polach")
 WHEEL_ROTATIONS = ("rigid", "torsion")
+GEOMETRIC_FILTER_OPTIONS = ("none", "muller")
 
 _META_KEY = "jaxcorr"
 
@@ -408,6 +409,22 @@ class Contact:
         symbol="B",
         doc="falling friction (model.friction_law = polach): decay of μ with the slip velocity w",
     )
+    angle_of_attack: Scalar = param(
+        0.0,
+        unit="rad",
+        range="[-0.1, 0.1]",
+        symbol="ψ0",
+        doc="mean angle of attack (yaw) of the wheelset to the rail over the passes "
+        "(model.geometric_filter = muller)",
+    )
+    angle_of_attack_spread: Scalar = param(
+        0.0,
+        unit="rad",
+        range="[0, 0.1]",
+        symbol="σψ",
+        doc="standard deviation of the angle of attack from pass to pass, Gaussian (vehicles, wheel "
+        "profiles, curving; model.geometric_filter = muller)",
+    )
 
 
 @pytree_dataclass
@@ -460,6 +477,13 @@ class Model:
         choices=WHEEL_ROTATIONS,
         doc="wheel rotation: rigid, inertia I_w; or torsion, on an elastic axle to a drive (wheel.axle_*, "
         "wheel.drive_inertia)",
+    )
+    geometric_filter: str = option(
+        "none",
+        choices=GEOMETRIC_FILTER_OPTIONS,
+        doc="Müller's geometric filter of the wear fluctuation: none, or muller (the FASTSIM lateral wear "
+        "distribution read and worn along the strips of a wheelset at angle of attack ψ, Gaussian over "
+        "the passes; docs/geometric_filter.md)",
     )
 
 
