@@ -351,6 +351,7 @@ def test_static_paths_are_the_options():
         "model.creep_pressure",
         "model.friction_law",
         "model.wheel_rotation",
+        "model.geometric_filter",
     }
     leaves = {
         ".".join(k.name for k in keys).replace("track.rail.", "rail.")
