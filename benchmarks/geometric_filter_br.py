@@ -104,6 +104,7 @@ def main(argv=None):
     lam = np.geomspace(0.002, 0.5, 2001)
     grows = lam[r > 0]
     print(f"dynamics omitted: grows for {1e3 * grows.min():.1f} to {1e3 * grows.max():.1f} mm (any speed)")
+    lam = np.geomspace(0.01, 0.5, 3001)  # the band's search grid (as in tests/test_geometric_filter.py)
     for v in (20.0, 30.0, 50.0):
         r = np.asarray(dynamics_omitted_growth(system, v, lam))
         i = int(np.argmax(np.where((lam > 0.015) & (lam < 0.2), r, -np.inf)))  # the hump's peak
