@@ -77,6 +77,7 @@ nav:
       - validation.md
       - validation_x2.md
       - validation_cologne.md
+      - geometric_filter.md
   - Performance:
       - performance.md
       - performance_cache.md
@@ -114,6 +115,7 @@ nav:
       - jaxcorr.sweep: api/sweep.md
       - jaxcorr.wear: api/wear.md
       - jaxcorr.roughness: api/roughness.md
+      - jaxcorr.geometric_filter: api/geometric_filter.md
       - jaxcorr.evolution: api/evolution.md
       - jaxcorr.validation.common: api/validation/common.md
       - jaxcorr.validation.x2_case: api/validation/x2_case.md
