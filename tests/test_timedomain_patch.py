@@ -51,9 +51,14 @@ def test_steady_law_is_fastsim_on_grid(eta, phi):
             got = STEADY(c, GRID, load, xi, V)
             ref = _reference(c, load, xi)
             assert float(got.fx) == pytest.approx(float(ref.fx), rel=1e-12, abs=1e-9)
-            assert float(got.power) == pytest.approx(float(ref.power), rel=1e-12, abs=1e-9)
-            archard = got.strip_work * fs.WEAR_COEFFICIENT / (float(c.friction) * fs.HARDNESS)
-            np.testing.assert_allclose(archard, ref.wear, rtol=1e-12, atol=1e-12 * float(ref.wear.max()))
+            # the strips' friction work is their rigid-slip work (steady energy balance), summed here
+            # from fastsim_on_grid's tractions; in total the creepage power V (xi Fx + eta Fy + phi Mz)
+            rate = (xi - phi * GRID.y[:, None]) * ref.traction_x + (eta + phi * GRID.x) * ref.traction_y
+            strips = np.sum(np.asarray(rate * ref.fraction) * float(GRID.dx), axis=-1)
+            scale = float(np.abs(strips).max())
+            np.testing.assert_allclose(got.strip_work, strips, rtol=1e-11, atol=1e-12 * scale)
+            creepage_power = V * (xi * float(ref.fx) + eta * float(ref.fy) + phi * float(ref.mz))
+            assert float(got.power) == pytest.approx(creepage_power, rel=1e-11, abs=1e-9)
             # sum_j strip_work_j dy = power / V
             assert float(jnp.sum(got.strip_work) * GRID.dy * V) == pytest.approx(float(got.power), rel=1e-12)
 
@@ -85,7 +90,7 @@ def test_march_is_transient_fastsim_and_constant_input_gives_steady():
     st, smap = STEADY_MAP(C, grid, 6e4, 8e-4, V)
     assert float(f.fx) == pytest.approx(float(st.fx), rel=1e-12)
     np.testing.assert_allclose(
-        f.strip_work, st.strip_work, rtol=1e-10, atol=1e-12 * float(st.strip_work.max())
+        f.strip_work, smap.wear[:, -1], rtol=1e-10, atol=1e-12 * float(smap.wear.max())
     )
     np.testing.assert_allclose(trac.wear, smap.wear, rtol=1e-10, atol=1e-12 * float(st.strip_work.max()))
     np.testing.assert_allclose(trac.px, smap.px, rtol=0, atol=1e-9 * float(jnp.abs(smap.px).max()))
@@ -150,6 +155,8 @@ def test_plan_of_the_fastsim_laws():
     assert plan.patch.dx == pytest.approx(plan.step_length, rel=1e-12)
     n = 2 * float(C.a0) / plan.patch.dx
     assert n == pytest.approx(round(n), abs=1e-9) and round(n) >= pt.DEFAULT_ELEMENTS[0]
+    assert round(n) % 2 == 0  # element edges on the ends and the centre of the static patch
+    assert np.min(np.abs(plan.patch.grid().x)) == pytest.approx(plan.patch.dx / 2, rel=1e-12)
     assert plan.dt <= 1 / (10 * 5000.0)
     steady = ig.make_plan(SYSTEM, V, 0.2, margin=5.0, creep_law="fastsim", patch_elements=(12, 8))
     assert steady.patch.dx == pytest.approx(2 * float(C.a0) / 12)
@@ -160,6 +167,7 @@ def test_plan_of_the_fastsim_laws():
     for bad, match in (
         (dict(relaxation_length=0.01), "relaxation_length"),
         (dict(patch_elements=(1, 8)), "patch_elements"),
+        (dict(patch_elements=(15, 8)), "two even integers"),
         (dict(patch_cover=0.5), "patch_cover"),
     ):
         with pytest.raises(jc.ParameterError, match=match):
@@ -312,12 +320,58 @@ def test_gradient_of_the_strip_wear_matches_finite_differences():
 @pytest.mark.parametrize(
     "law", [pytest.param("fastsim"), pytest.param("transient_fastsim", marks=pytest.mark.slow)]
 )
-def test_harmonics_agree_with_the_law_linearised_on_its_grid(law):
-    """Small ripple at 800 Hz: P1, Q1, Omega1, W1 of the pass within 3 % and 3 deg of the law's
-    linearisation by AD on the same grid (measured at 300, 800, 1500 Hz: steady law <= 0.30 % and
-    0.11 deg, transient law <= 1.2 % and 1.6 deg)."""
-    v = va.validation_table(SYSTEM, V, [800.0], margin=5.0, settle_time=0.03, window_time=0.02, creep_law=law)
+def test_harmonics_agree_with_the_frequency_domain_law_on_one_grid(law):
+    """Small ripple at 800 Hz: P1, Q1, Omega1, W1 of the pass within 3 % and 3 deg of the frequency-domain
+    model with the same law (model.creep, on the same 16 x 16 grid; 18 x 18 for the transient law, whose
+    step rule needs 18 along at 30 m/s) and of the law linearised by AD on the pass's own grid.
+    Measured at 300, 800, 1500 Hz against the frequency-domain law: steady <= 2.3 % and 0.11 deg (the
+    grid refitted to the patch at every load there), transient (see docs/timedomain.md)."""
+    system = jc.replace(SYSTEM, {"model.creep_grid": 16})
+    v = va.validation_table(system, V, [800.0], margin=5.0, settle_time=0.03, window_time=0.02, creep_law=law)
+    n = 18 if law == "transient_fastsim" else 16
+    assert va.static_elements(system, v.plan.patch) == n
+    assert round(2 * float(C.b0) / v.plan.patch.dy) == n
+    assert f"model.creep_grid = {n}" in v.reference
     for key in v.sim:
         assert abs(v.patch[key][0]) == pytest.approx(1.0, abs=0.03), key
         assert abs(np.degrees(np.angle(v.patch[key][0]))) < 3.0, key
+        assert abs(v.magnitude_error[key][0]) < 0.03, key
+        assert abs(v.phase_error_deg[key][0]) < 3.0, key
     assert abs(v.linear["p1"][0]) > 10.0
+
+
+def test_one_grid_gives_the_frequency_domain_laws_in_both_domains():
+    """On n x n elements on the static patch (edges on its ends and centre lines), the time-domain laws
+    linearised by AD give the frequency-domain laws of model.creep with model.creep_grid = n: the
+    transient law all four coefficients (the same march, the same element friction work; at zeta on
+    nodes of its interpolation table, where the table is exact), the steady law Q_Omega and W_Omega at
+    P0 (the same grid there) and W_P / Q_P = V xi0 (the same strip measure, the rigid-slip work; Q_P
+    itself differs by the grid refitted to the patch at every load)."""
+    import dataclasses
+
+    from jaxcorr.creep import law as fd_law
+    from jaxcorr.creep import transient_law
+    from jaxcorr.timedomain import patch_linear
+
+    n = 8
+    system = jc.replace(SYSTEM, {"model.creep_grid": n})
+    a0 = float(C.a0)
+    zeta = np.array([1.0, 3.0])  # table nodes (spacing 0.5)
+    omega = zeta * V / (2 * a0)
+    steady_plan = ig.make_plan(system, V, 0.05, margin=5.0, creep_law="fastsim", patch_elements=(n, n))
+    dt = 2 * a0 / (n * V)
+    spec = pt.patch_spec(system, "transient_fastsim", V * dt, (n, n))
+    plan = dataclasses.replace(steady_plan, creep_law="transient_fastsim", dt=dt, patch=spec)
+    td = patch_linear.coefficients(system, plan, omega)
+    model = dataclasses.replace(system.model, creep="transient_fastsim")
+    fd_c, _ = transient_law.coefficients(dataclasses.replace(system, model=model), V, 2 * np.pi * V / omega)
+    for key in ("q_p", "q_omega", "w_p", "w_omega"):
+        np.testing.assert_allclose(getattr(td, key), np.asarray(getattr(fd_c, key)), rtol=1e-9, err_msg=key)
+    st = patch_linear.coefficients(system, steady_plan, omega[:1])
+    model = dataclasses.replace(system.model, creep="fastsim")
+    fd_s = fd_law.zeroth_order(dataclasses.replace(system, model=model), V)
+    for key in ("q_omega", "w_omega"):
+        assert complex(getattr(st, key)[0]) == pytest.approx(float(getattr(fd_s, key)), rel=1e-9), key
+    ratio = float(fd_s.w_p) / float(fd_s.q_p)
+    assert ratio == pytest.approx(V * st.xi0, rel=1e-9)
+    assert complex(st.w_p[0] / st.q_p[0]) == pytest.approx(ratio, rel=1e-9)

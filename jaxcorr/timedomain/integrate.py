@@ -269,8 +269,10 @@ def make_plan(
 
     FASTSIM laws (:mod:`.patch`): patch_elements (nx, ny) elements along and across the static patch
     2 a0 x 2 b0, patch_cover the largest normal load covered by the grid (multiples of P0; beyond it the
-    patch is cut at the grid's edge). ``transient_fastsim`` moves the material one element per step,
-    dx = V dt: the step is shortened where needed so that 2 a0 / (V dt) is a whole number, at least nx.
+    patch is cut at the grid's edge); both even, so that the element edges fall on the ends and the
+    centre of the static patch, as on the frequency-domain grid of ``model.creep_grid``.
+    ``transient_fastsim`` moves the material one element per step, dx = V dt: the step is shortened
+    where needed so that 2 a0 / (V dt) is an even whole number, at least nx.
     """
     check_system(system)
     try:
@@ -323,7 +325,10 @@ def make_plan(
     if fast:
         if creep_law == "transient_fastsim":
             two_a = 2 * float(fd_contact.geometry(system).a0)
-            dt = two_a / (speed * max(math.ceil(two_a / (speed * dt) - 1e-9), patch_elements[0]))
+            # an even number of elements on the static patch 2 a0, so that the element edges fall on
+            # its ends and centre, as on the grid of the frequency-domain law (model.creep_grid)
+            n_along = max(math.ceil(two_a / (speed * dt) - 1e-9), patch_elements[0])
+            dt = two_a / (speed * (n_along + n_along % 2))
         spec = patch.patch_spec(system, creep_law, speed * dt, patch_elements, patch_cover)
         if spec.nx * spec.ny > patch.MAX_ELEMENTS:
             raise ParameterError(
@@ -367,8 +372,11 @@ def _check_patch_options(creep_law, relaxation_length, elements, cover):
             "(give None; transient_fastsim carries the contact's own memory)"
         )
     ok = isinstance(elements, tuple | list) and len(elements) == 2
-    if not ok or not all(isinstance(n, int | np.integer) and 2 <= n <= 200 for n in elements):
-        raise ParameterError(f"patch_elements = {elements!r} must be two integers (nx, ny) in [2, 200]")
+    if not ok or not all(isinstance(n, int | np.integer) and 2 <= n <= 200 and n % 2 == 0 for n in elements):
+        raise ParameterError(
+            f"patch_elements = {elements!r} must be two even integers (nx, ny) in [2, 200] (element edges "
+            "on the ends and the centre of the static patch)"
+        )
     if not (math.isfinite(float(cover)) and float(cover) >= 1):
         raise ParameterError(f"patch_cover = {cover!r} must be >= 1 (the largest load covered, / P0)")
 

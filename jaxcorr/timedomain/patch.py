@@ -12,7 +12,7 @@ Two laws:
 
 - ``fastsim``: steady FASTSIM at the instantaneous input, :func:`steady` (the march of
   :func:`jaxcorr.creep.fastsim.fastsim_on_grid`, unrolled over the grid columns so that it fuses into
-  the integrator's step; the same arithmetic, tested equal).
+  the integrator's step; the same tractions, tested equal).
 - ``transient_fastsim``: the non-steady FASTSIM of J. Alonso & J.G. Giménez, "Non-steady state modelling
   of wheel–rail contact problem for the dynamic simulation of railway vehicles", Vehicle System Dynamics
   46 (2008), as in :mod:`jaxcorr.creep.transient`: the traction of every element is carried with the
@@ -23,6 +23,19 @@ The grid (:class:`PatchSpec`) is fixed in the moving contact frame and covers th
 load ``cover`` P0; its strips are fixed lateral positions y_j on the rail (m, from the nominal contact
 line), so each strip wears its own line of the rail. Where P = 0 (loss of contact) force, power and wear
 are zero, with finite gradients.
+
+The wear measure is the frictional work of the slip zone, whose Archard wear is k_w p |s| dt / H
+(A. Johansson & J.C.O. Nielsen, "Rail corrugation growth — influence of powered wheelsets with wheel
+tread irregularities", Wear 262 (2007), eq 4). ``transient_fastsim`` takes it element by element (the
+slip-released elastic energy of :func:`jaxcorr.creep.fastsim.element_update`), carried with the rail
+material through the patch: in transient rolling the stored elastic energy changes, so only the local
+slip work is the dissipation. ``fastsim`` takes each strip's total by the steady energy balance: the
+material of a strip enters and leaves the patch without traction, so its elastic energy is the same at
+entry and exit and the strip's friction work per passage is its rigid-slip work
+sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dx, which converges with the tractions, while the
+element work needs the slip zone resolved (9.5 % low in W_P on 16 x 16 elements at a tractive ratio of
+0.5). The frequency-domain law of ``model.creep = "fastsim"`` (:mod:`jaxcorr.creep.law`) uses the same
+strip measure, ``"transient_fastsim"`` (:mod:`jaxcorr.creep.transient_law`) the same element work.
 """
 
 from __future__ import annotations
@@ -140,7 +153,8 @@ class Traction(NamedTuple):
 class PatchForces(NamedTuple):
     """fx: longitudinal creep force (N, the sign of the creepage, as the Carter law's Q); power:
     frictional power (W); strip_work: frictional energy per unit rail area on each strip (J/m^2, (ny,)):
-    steady (:func:`steady`), what one passage of the patch in this state dissipates, so that
+    steady (:func:`steady`), what one passage of the patch in this state dissipates (the strip's
+    rigid-slip work, module docstring), so that
     sum_j strip_work_j dy = power / V; marched (:func:`march`), what the rail point leaving the grid at
     this step (x = grid.x[-1], behind the patch) received during its whole passage."""
 
@@ -206,7 +220,11 @@ def steady_map(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1):
     _, (px, py, work) = jax.lax.scan(column, (zero, zero), cols, unroll=unroll)
     px, py, work = (f.T for f in (px, py, work))
     received = jnp.cumsum(work * s.fraction * grid.dx, axis=-1)
-    return _reduce(grid, px, work, s.fraction, speed), Traction(px, py, s.a, received)
+    # the strips' frictional work per passage by the steady energy balance: the rigid-slip work
+    # sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dx (module docstring, "wear measure")
+    rate = (xi - c.phi * grid.y[:, None]) * px + (c.eta + c.phi * grid.x[None, :]) * py
+    rate = jnp.where(s.touching, rate, 0.0)
+    return _reduce(grid, px, rate, s.fraction, speed), Traction(px, py, s.a, received)
 
 
 def steady(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1) -> PatchForces:

@@ -49,7 +49,7 @@ def coefficients(system, plan, omega) -> Linear:
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     c, grid, v = patch.patch_constants(system), plan.patch.grid(), plan.speed
     radius = float(system.wheel.radius)
-    xi0 = patch.mean_creepage(c, grid, wheels.mean_tangential_force(system))
+    xi0 = jax.jit(lambda cc, t: patch.mean_creepage(cc, grid, t))(c, wheels.mean_tangential_force(system))
     u0 = jnp.stack([jnp.asarray(c.load0, dtype=xi0.dtype), xi0])
     if plan.creep_law == "fastsim":
 
@@ -57,19 +57,20 @@ def coefficients(system, plan, omega) -> Linear:
             f = patch.steady(c, grid, u[0], u[1], v)
             return jnp.stack([f.fx, f.power])
 
-        jac = np.asarray(jax.jacfwd(out)(u0))  # rows fx, power; columns P, xi
+        jac = np.asarray(jax.jit(jax.jacfwd(out))(u0))  # rows fx, power; columns P, xi
         ones = np.ones_like(omega) + 0j
         d_fx, d_w = jac[0][None, :] * ones[:, None], jac[1][None, :] * ones[:, None]
     else:
-        steady = patch.steady_map(c, grid, c.load0, xi0, v)[1]
+        steady = jax.jit(lambda cc, xi: patch.steady_map(cc, grid, cc.load0, xi, v)[1])(c, xi0)
         s0, unravel = ravel_pytree(steady)
 
         def step(s_flat, u):
             f, new = patch.march(c, grid, unravel(s_flat), u[0], u[1], v)
             return ravel_pytree(new)[0], jnp.stack([f.fx, jnp.sum(f.strip_work) * grid.dy * v])
 
-        a_mat, b_mat = (np.asarray(m) for m in jax.jacfwd(lambda s, u: step(s, u)[0], argnums=(0, 1))(s0, u0))
-        o_s, o_u = (np.asarray(m) for m in jax.jacfwd(lambda s, u: step(s, u)[1], argnums=(0, 1))(s0, u0))
+        # both Jacobians of the step in one compiled program: state (A, B) and outputs (O_s, O_u)
+        jac = jax.jit(jax.jacfwd(step, argnums=(0, 1)))(s0, u0)
+        (a_mat, b_mat), (o_s, o_u) = ((np.asarray(m) for m in row) for row in jac)
         d_fx = np.empty((omega.size, 2), complex)
         d_w = np.empty((omega.size, 2), complex)
         for k, w in enumerate(omega):

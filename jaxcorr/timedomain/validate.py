@@ -20,6 +20,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .. import contact as fd_contact
 from ..bogie import bogie_response
 from ..coupling import response
 from ..params import ContinuousTrack, ParameterError, Ripple
@@ -87,6 +88,11 @@ class Validation(NamedTuple):
     patch: Any = None
 
 
+def static_elements(system, spec) -> int:
+    """Elements of the FASTSIM grid ``spec`` along the static patch 2 a0 (nearest whole number)."""
+    return round(2 * float(fd_contact.geometry(system).a0) / spec.dx)
+
+
 def ripple_profiles(plan, wavelengths, amplitude):
     """Delta cos(2 pi x / lambda) at ``plan.profile_positions()``: (len(wavelengths), 2 n + 1)."""
     x = plan.profile_positions()
@@ -114,9 +120,11 @@ def validation_table(
     long after the start and send waves back from the rail ends; plan_options: passed to make_plan.
 
     FASTSIM laws (``creep_law="fastsim"`` or ``"transient_fastsim"``, one wheel): the reference is
-    :func:`jaxcorr.coupling.response` with that ``model.creep`` where the frequency-domain model has it,
-    else the law linearised on the plan's grid (:func:`.patch_linear.response`); ``patch`` holds the
-    ratios to the latter in both cases. ``transient_fastsim``: W1 is the harmonic of the friction work
+    :func:`jaxcorr.coupling.response` with that ``model.creep``; ``patch`` holds the ratios to the law
+    linearised on the plan's grid (:func:`.patch_linear.response`). Both domains use one grid: n x n
+    elements on the static patch with n = ``model.creep_grid`` (``patch_elements`` defaults to (n, n));
+    where the transient step rule needs more elements along (2 a0 / (V dt), even), the pass and the
+    reference both take that number, n x n (the reference's ``model.creep_grid`` is then set to it). ``transient_fastsim``: W1 is the harmonic of the friction work
     that each rail point received in its passage of the patch, V sum_j strip_work_j dy, at the rail
     point where it landed (``plan.strip_offset`` behind the contact), which is what that
     ``model.creep`` calls W1 (the wear deposited at a fixed rail point, in watts)."""
@@ -124,15 +132,29 @@ def validation_table(
     if np.any(f <= 0):
         raise ParameterError("frequencies must be > 0 (Hz)")
     speed = float(speed)
-    plan = make_plan(
-        system,
-        speed,
-        speed * (settle_time + window_time),
-        margin=margin,
-        settle_time=settle_time,
-        wheel_offsets=wheel_offsets,
-        **plan_options,
-    )
+    if plan_options.get("creep_law") in FASTSIM_LAWS:
+        n = int(system.model.creep_grid)
+        plan_options.setdefault("patch_elements", (n, n))
+
+    def plan_with(**options):
+        return make_plan(
+            system,
+            speed,
+            speed * (settle_time + window_time),
+            margin=margin,
+            settle_time=settle_time,
+            wheel_offsets=wheel_offsets,
+            **options,
+        )
+
+    plan = plan_with(**plan_options)
+    if plan.patch is not None:
+        # the frequency-domain law's grid is n x n elements on the static patch: the pass runs on the
+        # same grid (the transient step rule may ask for more elements along: both then take that many)
+        n = static_elements(system, plan.patch)
+        if plan_options["patch_elements"] != (n, n):
+            plan = plan_with(**{**plan_options, "patch_elements": (n, n)})
+        system = dataclasses.replace(system, model=dataclasses.replace(system.model, creep_grid=n))
     wavelengths = speed / f
     profiles = ripple_profiles(plan, wavelengths, amplitude)
     recs = jax.vmap(lambda prof: simulate(system, plan, prof))(jnp.asarray(profiles))
@@ -144,7 +166,11 @@ def validation_table(
     if plan.n_wheels == 1:
         lin = response(steady_linear(system, amplitude, plan.creep_law), speed, jnp.asarray(wavelengths))
         if own is not None:
-            reference = f"coupling.response, model.creep = {plan.creep_law}, steady, no lag"
+            n = system.model.creep_grid
+            reference = (
+                f"coupling.response, model.creep = {plan.creep_law}, model.creep_grid = {n} "
+                f"({n} x {n} elements in both), steady, no lag"
+            )
     else:
         lin = bogie_response(
             steady_linear(system, amplitude), speed, jnp.asarray(wavelengths), plan.wheel_offsets
