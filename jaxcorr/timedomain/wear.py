@@ -72,11 +72,14 @@ def lateral_depth(plan, depth):
     xp = jnp.asarray(plan.profile_positions())
     depth = jnp.reshape(jnp.asarray(depth), (plan.n_steps, -1, jnp.shape(depth)[-1]))
     xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1)) + plan.strip_offset
+    # a landing point that is a profile point up to round-off counts as inside the landed range
+    tol = 1e-9 * plan.step_length
+    inside = [(xp >= xw[0, w] - tol) & (xp <= xw[-1, w] + tol) for w in range(depth.shape[1])]
     cols = []
     for j in range(depth.shape[-1]):
         cols.append(
             sum(
-                jnp.interp(xp, jnp.asarray(xw[:, w]), depth[:, w, j], left=0.0, right=0.0)
+                jnp.where(inside[w], jnp.interp(xp, jnp.asarray(xw[:, w]), depth[:, w, j]), 0.0)
                 for w in range(depth.shape[1])
             )
         )
