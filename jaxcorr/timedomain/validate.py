@@ -124,10 +124,11 @@ def validation_table(
     linearised on the plan's grid (:func:`.patch_linear.response`). Both domains use one grid: n x n
     elements on the static patch with n = ``model.creep_grid`` (``patch_elements`` defaults to (n, n));
     where the transient step rule needs more elements along (2 a0 / (V dt), even), the pass and the
-    reference both take that number, n x n (the reference's ``model.creep_grid`` is then set to it). ``transient_fastsim``: W1 is the harmonic of the friction work
-    that each rail point received in its passage of the patch, V sum_j strip_work_j dy, at the rail
-    point where it landed (``plan.strip_offset`` behind the contact), which is what that
-    ``model.creep`` calls W1 (the wear deposited at a fixed rail point, in watts)."""
+    reference both take that number, n x n (the reference's ``model.creep_grid`` is then set to it).
+    ``transient_fastsim``: W1 is the harmonic of the friction work that each rail point received in its
+    passage of the patch, V sum_j strip_work_j dy, at the rail point where it landed
+    (``plan.strip_offset`` behind the contact), which is what that ``model.creep`` calls W1 (the wear
+    deposited at a fixed rail point, in watts)."""
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if np.any(f <= 0):
         raise ParameterError("frequencies must be > 0 (Hz)")
