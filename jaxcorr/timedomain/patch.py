@@ -33,8 +33,8 @@ slip work is the dissipation. ``fastsim`` takes each strip's total by the steady
 material of a strip enters and leaves the patch without traction, so its elastic energy is the same at
 entry and exit and the strip's friction work per passage is its rigid-slip work
 sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dx, which converges with the tractions, while the
-element work needs the slip zone resolved (9.5 % low in W_P on 16 x 16 elements at a tractive ratio of
-0.5). The frequency-domain law of ``model.creep = "fastsim"`` (:mod:`jaxcorr.creep.law`) uses the same
+element work needs the slip zone resolved (9.5 % off in W_P on 16 x 16 elements at a tractive ratio
+of 0.5). The frequency-domain law of ``model.creep = "fastsim"`` (:mod:`jaxcorr.creep.law`) uses the same
 strip measure, ``"transient_fastsim"`` (:mod:`jaxcorr.creep.transient_law`) the same element work.
 """
 
