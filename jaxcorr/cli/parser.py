@@ -131,7 +131,8 @@ def add_simulate_parser(sub) -> None:
         choices=("carter", "johnson_vermeulen", "fastsim", "transient_fastsim"),
         help="creep law of the time domain (default carter; fastsim, transient_fastsim: Kalker's FASTSIM "
         "on the patch, with the wear of each strip across the rail); --validate compares it with the "
-        "linear model of the same law",
+        "linear model of the same law, both on model.creep_grid x model.creep_grid elements on the "
+        "static patch (default 32; --set model.creep_grid=16 for a quicker table)",
     )
     p.add_argument("--f-max-hz", type=float, default=5000.0, help="highest resolved frequency (default 5000)")
     p.add_argument(
