@@ -4,7 +4,7 @@ docs/timedomain.md (the well-damped test track of tests/timedomain_systems.py, 3
 0.03 s of settling, 5 m margins), at 300, 800 and 1500 Hz.
 
 Run from the repository root:
-    python benchmarks/validate_fastsim_laws.py [--grid 16] [--laws fastsim,transient_fastsim]
+    python benchmarks/validate_fastsim_laws.py [--grid 16] [--laws fastsim,transient_fastsim] [--ripple-um 0.1]
 
 --grid sets model.creep_grid, the n x n elements on the static patch that both domains use (the
 transient law takes more along, and then as many across, where its step rule needs them). Prints,
@@ -38,12 +38,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--grid", type=int, default=16, help="model.creep_grid (default 16)")
     parser.add_argument("--laws", default="fastsim,transient_fastsim")
+    parser.add_argument("--ripple-um", type=float, default=0.1, help="ripple amplitude (um, default 0.1)")
     args = parser.parse_args()
     system = jc.replace(validation_system(), {"model.creep_grid": args.grid})
     for law in args.laws.split(","):
         t0 = time.perf_counter()
         v = va.validation_table(
-            system, 30.0, list(FREQUENCIES_HZ), margin=5.0, settle_time=0.03, creep_law=law
+            system,
+            30.0,
+            list(FREQUENCIES_HZ),
+            amplitude=args.ripple_um * 1e-6,
+            margin=5.0,
+            settle_time=0.03,
+            creep_law=law,
         )
         n = va.static_elements(system, v.plan.patch)
         print(

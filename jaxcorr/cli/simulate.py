@@ -18,6 +18,12 @@ from .report import nonlinearity_rows, validation_columns, validation_rows, whee
 
 NONLINEARITY_HZ = 1000.0  # frequency of the departure-from-linearity table
 NONLINEARITY_MULTIPLES = (0.01, 0.5, 1.0, 1.5, 2.0, 4.0)  # ripples, in units of the contact-loss amplitude
+# --validate ripple (m); transient_fastsim: its wear is linear over a narrower range (the stick/slip
+# state of single elements at the slip-zone boundary switches within a 0.1 um ripple on 32 x 32 elements:
+# on the test track of docs/timedomain.md W1 is 5.7 % and 8.2 % off the linear model at 800 and 1500 Hz,
+# 0.13 % and 0.48 % at 0.01 um)
+VALIDATE_RIPPLE = {"transient_fastsim": 1e-8}
+VALIDATE_RIPPLE_DEFAULT = 1e-7
 
 
 def parse_ripple(text: str) -> tuple[float, float]:
@@ -75,10 +81,17 @@ def validate(args, system, freq, offsets) -> None:
             "model's stationary receptance applies"
         )
     system = dataclasses.replace(system, track=track)
-    print(f"[1/2] {len(freq)} passes at {args.speed:g} m/s, ripple 0.1 um ...", flush=True)
+    amplitude = VALIDATE_RIPPLE.get(args.creep_law, VALIDATE_RIPPLE_DEFAULT)
+    print(f"[1/2] {len(freq)} passes at {args.speed:g} m/s, ripple {amplitude * 1e6:g} um ...", flush=True)
     t0 = time.perf_counter()
     v = va.validation_table(
-        system, args.speed, freq, creep_law=args.creep_law, f_max_hz=args.f_max_hz, wheel_offsets=offsets
+        system,
+        args.speed,
+        freq,
+        amplitude=amplitude,
+        creep_law=args.creep_law,
+        f_max_hz=args.f_max_hz,
+        wheel_offsets=offsets,
     )
     print(
         f"time-domain ({args.creep_law}) vs linear model ({v.reference}): |X1_sim|/|X1_lin| - 1 (%), "
