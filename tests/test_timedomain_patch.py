@@ -325,7 +325,8 @@ def test_harmonics_agree_with_the_frequency_domain_law_on_one_grid(law):
     model with the same law (model.creep, on the same 16 x 16 grid; 18 x 18 for the transient law, whose
     step rule needs 18 along at 30 m/s) and of the law linearised by AD on the pass's own grid.
     Measured at 300, 800, 1500 Hz against the frequency-domain law: steady <= 2.3 % and 0.11 deg (the
-    grid refitted to the patch at every load there), transient (see docs/timedomain.md)."""
+    grid refitted to the patch at every load there), transient <= 0.94 % and 0.59 deg (before the
+    common grid and wear measure: 9.2 % and 113 % in W1; docs/timedomain.md)."""
     system = jc.replace(SYSTEM, {"model.creep_grid": 16})
     v = va.validation_table(system, V, [800.0], margin=5.0, settle_time=0.03, window_time=0.02, creep_law=law)
     n = 18 if law == "transient_fastsim" else 16
