@@ -6,6 +6,7 @@ year with the paper's wavelength ranges marked) and, where the study has more, `
 
 import os
 import sys
+import textwrap
 import time
 
 import numpy as np
@@ -64,41 +65,49 @@ def ablation_columns(study: Study) -> dict:
 
 
 def spectra_figure(study: Study) -> Figure:
-    """One panel per rail: the band levels of every year (lighter to darker), the linear model solid and
+    """One column per rail: above, the band levels of every year (lighter to darker); below, each year's
+    change from year 0 (dB), which shows growth too small to see on the levels. The linear model solid,
     the time domain dashed, the paper's wavelength ranges shaded."""
     rails = sorted({s.rail for s in study.spectra})
-    fig = Figure(figsize=(6.5 * len(rails), 4.5), layout="constrained")
-    axes = np.atleast_1d(fig.subplots(1, len(rails), squeeze=False)[0])
-    for ax, rail in zip(axes, rails, strict=True):
-        for lo, hi, label in study.marks:
-            ax.axvspan(1e3 * lo, 1e3 * hi, color="0.88", zorder=0)
-            ax.text(
-                1e3 * np.sqrt(lo * hi),
-                1.0,
-                label,
-                transform=ax.get_xaxis_transform(),
-                ha="center",
-                va="top",
-                fontsize=7,
-            )
+    fig = Figure(figsize=(6.5 * len(rails), 7.0), layout="constrained")
+    grid = fig.subplots(2, len(rails), squeeze=False, sharex="col")
+    for col, rail in enumerate(rails):
+        top, bottom = grid[0, col], grid[1, col]
+        for ax in (top, bottom):
+            for lo, hi, label in study.marks:
+                ax.axvspan(1e3 * lo, 1e3 * hi, color="0.88", zorder=0)
+                if ax is top:
+                    ax.text(
+                        1e3 * np.sqrt(lo * hi),
+                        1.0,
+                        label,
+                        transform=ax.get_xaxis_transform(),
+                        ha="center",
+                        va="top",
+                        fontsize=7,
+                    )
         for s in (s for s in study.spectra if s.rail == rail):
             levels = np.asarray(s.levels)
-            colours = "Blues" if s.model == "linear" else "Oranges"
-            cmap = colormaps[colours]
+            cmap = colormaps["Blues" if s.model == "linear" else "Oranges"]
+            lam = 1e3 * np.asarray(s.wavelengths)
             for y, row in enumerate(levels):
-                ax.semilogx(
-                    1e3 * np.asarray(s.wavelengths),
-                    row,
-                    ls="-" if s.model == "linear" else "--",
-                    color=cmap(0.35 + 0.65 * y / max(len(levels) - 1, 1)),
-                    label=f"{s.model}, year {y}" if y in (0, len(levels) - 1) else None,
-                )
-        ax.set_xlabel("wavelength (mm)")
-        ax.set_ylabel("rail roughness level (dB re 1 µm)")
-        ax.set_title(f"{rail} rail" if rail else study.name, fontsize=9)
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
-    fig.suptitle(study.title, fontsize=10)
+                style = {
+                    "ls": "-" if s.model == "linear" else "--",
+                    "color": cmap(0.35 + 0.65 * y / max(len(levels) - 1, 1)),
+                    "label": f"{s.model}, year {y}" if y in (0, len(levels) - 1) else None,
+                }
+                top.semilogx(lam, row, **style)
+                if y > 0:
+                    bottom.semilogx(lam, row - levels[0], **style)
+        bottom.axhline(0.0, color="k", lw=0.6)
+        top.set_ylabel("rail roughness level (dB re 1 µm)")
+        bottom.set_ylabel("change since year 0 (dB)")
+        bottom.set_xlabel("wavelength (mm)")
+        top.set_title(f"{rail} rail" if rail else study.name, fontsize=9)
+        for ax in (top, bottom):
+            ax.grid(True, which="both", alpha=0.3)
+        top.legend(fontsize=7)
+    fig.suptitle(textwrap.fill(study.title, 60 * len(rails)), fontsize=10)
     return fig
 
 

@@ -437,7 +437,11 @@ def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> S
         name="x2",
         title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear and time-domain forecasts, years 0-6",
         spectra=(levels, *td_spectra),
-        statements=(*rows, *td_rows),
+        statements=tuple(
+            r._replace(ours=f"{model}: {r.ours}")
+            for model, group in (("linear", rows), ("time domain", td_rows))
+            for r in group
+        ),
         key_wavelengths=band_wavelengths(case.KEY_BANDS),
         ablations=abl,
         marks=(GROWS, UNDERESTIMATED),
