@@ -202,57 +202,67 @@ _SLOPE_LEFT = (_LOGC[:, 1] - _LOGC[:, 0]) / _H[0] - _H[0] * (2.0 * _M[:, 0] + _M
 _SLOPE_RIGHT = (_LOGC[:, -1] - _LOGC[:, -2]) / _H[-1] + _H[-1] * (_M[:, -2] + 2.0 * _M[:, -1]) / 6.0
 
 
-def _lagrange_nu(nu: jax.Array) -> jax.Array:
-    """Quadratic Lagrange weights for the ν nodes 0, 0.25, 0.5; shape (..., 3)."""
-    return jnp.stack(
-        [(nu - 0.25) * (nu - 0.5) / 0.125, -nu * (nu - 0.5) / 0.0625, nu * (nu - 0.25) / 0.125], axis=-1
-    )
+def _lagrange_nu(nu: jax.Array) -> tuple:
+    """Quadratic Lagrange weights for the ν nodes 0, 0.25, 0.5: three arrays of the shape of nu."""
+    return ((nu - 0.25) * (nu - 0.5) / 0.125, -nu * (nu - 0.5) / 0.0625, nu * (nu - 0.25) / 0.125)
 
 
-def _combine_nu(logc_nodes: jax.Array, weights: jax.Array) -> jax.Array:
-    """ln C at ν from ln C at the three ν nodes (last axis).
+def _weigh(weights: tuple, nodes: jax.Array) -> jax.Array:
+    """Σ_j w_j v_j over the ν nodes j (axis 1 of nodes, of size 3), written out as elementwise products.
+
+    The node axis is a leading (major) axis and the states the trailing ones, so the products fuse into
+    vectorised loops over the states (a reduction over a minor axis of size 3 does not vectorise).
+    """
+    return weights[0] * nodes[:, 0] + weights[1] * nodes[:, 1] + weights[2] * nodes[:, 2]
+
+
+def _combine_nu(logc_nodes: jax.Array, weights: tuple) -> jax.Array:
+    """ln C at ν from ln C at the three ν nodes (axis 1 of logc_nodes, shape (4, 3, ...)).
 
     C11, C22, C23: 1/C quadratic in ν (exact for their 1/(1-ν) and (Λ - 2ν)-type limits); C33: ln C
     quadratic in ν (1/C would not keep the table's monotone ν-dependence at b/a = 0.1).
     """
-    recip = -jnp.log(jnp.sum(weights * jnp.exp(-logc_nodes[:3]), axis=-1))
-    log = jnp.sum(weights * logc_nodes[3:], axis=-1)
+    recip = -jnp.log(_weigh(weights, jnp.exp(-logc_nodes[:3])))
+    log = _weigh(weights, logc_nodes[3:])
     return jnp.concatenate([recip, log], axis=0)
 
 
 def _spline_nodes(x: jax.Array, dtype) -> jax.Array:
-    """ln C of the per-ν node splines at x (clipped to the table range); shape (4, ..., 3)."""
+    """ln C of the per-ν node splines at x (clipped to the table range); shape (4, 3, ...)."""
     nodes = jnp.asarray(_X, dtype)
     # where (not clip): at an end node the whole derivative must flow to x (clip would halve it)
     xc = jnp.where(x < nodes[0], nodes[0], jnp.where(x > nodes[-1], nodes[-1], x))
-    i = jnp.clip(jnp.searchsorted(nodes, xc) - 1, 0, len(_X) - 2)
+    # interval index: the count of interior nodes at or below xc (19 nodes: a compare per node, no search)
+    i = jnp.sum(xc[..., None] >= nodes[1:-1], axis=-1)
     x0, x1 = nodes[i], nodes[i + 1]
-    h = (x1 - x0)[None, ..., None]
-    t0 = (x1 - xc)[None, ..., None]
-    t1 = (xc - x0)[None, ..., None]
-    y, m = jnp.asarray(_LOGC, dtype), jnp.asarray(_M, dtype)
-    y0, y1, m0, m1 = y[:, i], y[:, i + 1], m[:, i], m[:, i + 1]
+    h, t0, t1 = x1 - x0, x1 - xc, xc - x0
+    # tables (4, 3, 19): one gather per table picks the (4, 3) values of interval i, states trailing
+    y, m = jnp.asarray(np.moveaxis(_LOGC, 1, -1), dtype), jnp.asarray(np.moveaxis(_M, 1, -1), dtype)
+    y0, y1, m0, m1 = y[..., i], y[..., i + 1], m[..., i], m[..., i + 1]
     return (m0 * t0**3 + m1 * t1**3) / (6.0 * h) + (y0 / h - m0 * h / 6.0) * t0 + (y1 / h - m1 * h / 6.0) * t1
 
 
-def _end_state(logc_end: np.ndarray, slope_end: np.ndarray, curv_end: np.ndarray, weights: jax.Array, dtype):
+def _end_state(
+    logc_end: np.ndarray, slope_end: np.ndarray, curv_end: np.ndarray, weights: tuple, ndim: int, dtype
+):
     """Value, slope and curvature in x of the interpolated ln C at an end node, at the actual ν.
 
     For the 1/C rule, P = Σ_j w_j exp(-y_j(x)) and ln C = -ln P, y_j the node splines; for the ln C rule
-    (C33) the node values, slopes and curvatures combine linearly. Each of shape (4, ...).
+    (C33) the node values, slopes and curvatures combine linearly. Each of shape (4, ...) with ndim
+    trailing axes (of size 1 where ν is one scalar for all shapes).
     """
-    w = weights[None]  # (1, ..., 3)
-    shape = (4,) + (1,) * (w.ndim - 2) + (3,)
-    y = jnp.asarray(logc_end, dtype).reshape(shape)
-    m = jnp.asarray(slope_end, dtype).reshape(shape)
-    k = jnp.asarray(curv_end, dtype).reshape(shape)
-    e = jnp.exp(-y[:3])
-    p = jnp.sum(w * e, axis=-1)
-    dp = jnp.sum(w * (-m[:3]) * e, axis=-1)
-    d2p = jnp.sum(w * (m[:3] ** 2 - k[:3]) * e, axis=-1)
-    value = jnp.concatenate([-jnp.log(p), jnp.sum(w * y[3:], axis=-1)])
-    slope = jnp.concatenate([-dp / p, jnp.sum(w * m[3:], axis=-1)])
-    curvature = jnp.concatenate([-d2p / p + (dp / p) ** 2, jnp.sum(w * k[3:], axis=-1)])
+    shape = (4, 3) + (1,) * ndim
+    y = np.reshape(logc_end, shape)
+    m = np.reshape(slope_end, shape)
+    k = np.reshape(curv_end, shape)
+    e = np.exp(-y[:3])
+    # the node values are constants: only the ν weights are arrays
+    p = _weigh(weights, jnp.asarray(e, dtype))
+    dp = _weigh(weights, jnp.asarray(-m[:3] * e, dtype))
+    d2p = _weigh(weights, jnp.asarray((m[:3] ** 2 - k[:3]) * e, dtype))
+    value = jnp.concatenate([-jnp.log(p), _weigh(weights, jnp.asarray(y[3:], dtype))])
+    slope = jnp.concatenate([-dp / p, _weigh(weights, jnp.asarray(m[3:], dtype))])
+    curvature = jnp.concatenate([-d2p / p + (dp / p) ** 2, _weigh(weights, jnp.asarray(k[3:], dtype))])
     return value, slope, curvature
 
 
@@ -368,17 +378,21 @@ def kalker_coefficients(a_over_b: ArrayLike, poisson_ratio: ArrayLike):
     if _is_concrete(poisson_ratio):
         _check_range("poisson_ratio", poisson_ratio, 0.0, 0.5, False, "Poisson ratio")
     dtype = _float_dtype(a_over_b, poisson_ratio)
-    g, nu = jnp.broadcast_arrays(jnp.asarray(a_over_b, dtype), jnp.asarray(poisson_ratio, dtype))
+    g, nu = jnp.asarray(a_over_b, dtype), jnp.asarray(poisson_ratio, dtype)
+    # one ν for every shape (the common case): its ν weights and end states stay scalars
+    g = jnp.broadcast_to(g, jnp.broadcast_shapes(g.shape, nu.shape))
+    if nu.ndim:
+        nu = jnp.broadcast_to(nu, g.shape)
     x = jnp.log(g)
     w = _lagrange_nu(nu)
 
-    inner = _combine_nu(_spline_nodes(x, dtype), w[None])
+    inner = _combine_nu(_spline_nodes(x, dtype), w)
 
-    left_state = _end_state(_LOGC[:, 0], _SLOPE_LEFT, _M[:, 0], w, dtype)
+    left_state = _end_state(_LOGC[:, 0], _SLOPE_LEFT, _M[:, 0], w, x.ndim, dtype)
     x_l = jnp.where(x < _X_LEFT, x, _X_LEFT)
     left = _extension(x_l, _X_LEFT, _DECAY, lambda z: _log_limit_small_a(z, nu), left_state)
 
-    right_state = _end_state(_LOGC[:, -1], _SLOPE_RIGHT, _M[:, -1], w, dtype)
+    right_state = _end_state(_LOGC[:, -1], _SLOPE_RIGHT, _M[:, -1], w, x.ndim, dtype)
     x_r = jnp.where(x > _X_RIGHT, x, _X_RIGHT)
     tangent = (right_state[0][3], right_state[1][3])
     right = _extension(x_r, _X_RIGHT, -_DECAY, lambda z: _log_limit_small_b(z, nu, tangent), right_state)
