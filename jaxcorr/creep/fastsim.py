@@ -608,9 +608,9 @@ def _batch(nx: int, ny: int, flexibility: str, pressure_shape: str):
         def run(xi, eta, phi, normal_load, a, b, friction, shear_modulus, poisson_ratio, speed):
             args = (xi, eta, phi, normal_load, a, b, friction, shear_modulus, poisson_ratio, speed)
             n = max(jnp.shape(v)[0] for v in args if jnp.ndim(v) > 0)
-            xi, eta, phi, normal_load, a, b, friction, shear_modulus, poisson_ratio, speed = (
-                jnp.broadcast_to(jnp.asarray(v), (n,)) for v in args
-            )
+            xi, eta, phi, normal_load, a, b = (jnp.broadcast_to(jnp.asarray(v), (n,)) for v in args[:6])
+            # a shear modulus and a Poisson ratio shared by the batch stay scalars: the Kalker table's
+            # ν weights are then computed once, not per state
             flex = flexibilities(xi, eta, phi, a, b, shear_modulus, poisson_ratio, flexibility)
             return _patch_forces(
                 xi, eta, phi, normal_load, a, b, friction, flex, speed, tables, pressure_shape
