@@ -492,9 +492,13 @@ def _patch_forces(
     )
     ny, nx = tables.step.shape
     cx, cy, cs = rigid_increments(xi, eta, phi, 0.0, l1, l2, l3)
-    spin_a = cs * a
     bound0 = friction * pressure(normal_load, a, b, 0.0, 0.0, shape)
-    sx_scale, sy_scale = l1 / a, l2 / a
+    # the state factors of the stick increment along y, (eta/L2) a step + (phi/L3) a^2 mid step, and the
+    # constant tables they multiply, formed once (not per element and state)
+    cy_a, cs_a2 = cy * a, cs * a * a
+    mid_step = tables.mid * tables.step
+    # the power's slip factor over the element: 1 / step times the area (zero outside the patch)
+    power_area = tables.inv_step * tables.area
 
     def march(rows: slice):
         """The five per-strip sums of the strips in rows, (strips, *S)."""
@@ -504,13 +508,13 @@ def _patch_forces(
             return jnp.asarray(v[rows, i].reshape(lead), dtype)
 
         yhat = table(tables.y[:, None], 0)
-        inc_x = cx - (phi / l3 * b) * yhat  # xi/L1 - phi y_j/L3
+        cx_a = (cx - (cs * b) * yhat) * a  # (xi/L1 - phi y_j/L3) a
         px = py = jnp.zeros(lead[:1] + s, dtype)
         sum_x = sum_y = sum_m = sum_w = sum_s = px
         for i in range(nx):
-            step = a * table(tables.step, i)
-            hx = px + inc_x * step
-            hy = py + (cy + spin_a * table(tables.mid, i)) * step
+            step = table(tables.step, i)
+            hx = px + cx_a * step
+            hy = py + cy_a * step + cs_a2 * table(mid_step, i)
             # zero outside the patch: the traction saturates to zero there (and the area is zero)
             bound = bound0 * table(tables.pressure, i)
             n2 = hx * hx + hy * hy
@@ -520,18 +524,15 @@ def _patch_forces(
             f = jnp.where(slip, bound / jnp.where(slip, norm, 1.0), 1.0)
             px = hx * f
             py = hy * f
-            # slip implies step > 0 (see element_update); inv_step is a / step there
-            inv = table(tables.inv_step, i)
-            sx = jnp.where(slip, sx_scale * inv * (hx - px), 0.0)
-            sy = jnp.where(slip, sy_scale * inv * (hy - py), 0.0)
             area = table(tables.area, i)
-            ax, ay = px * area, py * area
-            sum_x = sum_x + ax
-            sum_y = sum_y + ay
-            sum_m = sum_m + tables.x[i] * ay
-            sum_w = sum_w + ((hx + px) * sx + (hy + py) * sy) * area
+            sum_x = sum_x + px * area
+            sum_y = sum_y + py * area
+            sum_m = sum_m + py * (tables.x[i] * area)
+            # power density (h + p) . s, s = L (h - p) / (a step) the slip (element_update; zero in
+            # stick) and p = f h: (1 - f^2)(L1 hx^2 + L2 hy^2) / (a step), f = 1 in stick; the 1/a at the end
+            sum_w = sum_w + ((1 - f * f) * table(power_area, i)) * (l1 * (hx * hx) + l2 * (hy * hy))
             sum_s = sum_s + jnp.where(slip, area, 0.0)
-        return sum_x, sum_y, sum_m - (b / a) * yhat * sum_x, sum_w, sum_s
+        return sum_x, sum_y, sum_m - (b / a) * yhat * sum_x, sum_w / a, sum_s
 
     half = (ny + 1) // 2
     parts = [march(slice(0, half))]
