@@ -586,8 +586,8 @@ def fastsim_batch(
     """:func:`fastsim_forces` for a batch of contact states, jitted, the states along the leading axis.
 
     Every argument is an array of shape (n,) or a scalar shared by the batch; returns :class:`Forces`
-    with fields of shape (n,). 10^5 states of 20 x 20 elements take about 0.5 to 0.7 s (either pressure)
-    on two shared CPU cores after compilation (benchmarks/bench_fastsim.py).
+    with fields of shape (n,). Timings for 10^5 states of 20 x 20 elements on two CPU cores:
+    benchmarks/RESULTS.md (benchmarks/bench_fastsim.py).
     """
     _check_count("nx", nx)
     _check_count("ny", ny)
