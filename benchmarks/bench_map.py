@@ -115,8 +115,8 @@ def main():
     paths = [p for p in paths if np.size(jc.get(system, p)) == 1]  # scalars (no wheel-mode lists)
     for path in paths:
         x = float(jc.get(system, path))
-        if x == 0:  # e.g. rail.loss_factor = 0: on the edge of its range, no central difference
-            continue
+        if x == 0 or not np.isfinite(x):  # on the edge of its range (rail.loss_factor = 0, a rigid
+            continue  # axle's torsional stiffness = inf): no central difference
         h = 1e-5 * abs(x)
         fp = float(jc.worst_re_w1(jc.replace(system, {path: x + h}), speeds, waves))
         fm = float(jc.worst_re_w1(jc.replace(system, {path: x - h}), speeds, waves))
