@@ -118,6 +118,7 @@ nav:
       - jaxcorr.geometric_filter: api/geometric_filter.md
       - jaxcorr.evolution: api/evolution.md
       - jaxcorr.validation.common: api/validation/common.md
+      - jaxcorr.validation.peaks: api/validation/peaks.md
       - jaxcorr.validation.x2_case: api/validation/x2_case.md
       - jaxcorr.validation.x2: api/validation/x2.md
       - jaxcorr.validation.x2_timedomain: api/validation/x2_timedomain.md

@@ -15,6 +15,7 @@ from jaxcorr.curving_cases import x2_creepages
 from jaxcorr.outputs import write_csv
 from jaxcorr.roughness import band_wavelengths, profile_levels
 from jaxcorr.validation import x2, x2_case
+from jaxcorr.validation.peaks import local_maxima
 from jaxcorr.wear import bogie_growth_exponent, growth_exponent
 
 
@@ -84,7 +85,7 @@ def test_csv_text_with_commas_reads_back(tmp_path):
 
 def test_local_maxima():
     x = np.arange(7.0)
-    np.testing.assert_array_equal(x2.local_maxima(x, [0, 2, 1, 1, 3, 3, 0]), [1.0, 4.0])
+    np.testing.assert_array_equal(local_maxima(x, [0, 2, 1, 1, 3, 3, 0]), [1.0, 4.0])
 
 
 @pytest.fixture(scope="module")

@@ -38,6 +38,7 @@ from ..roughness import band_edges, band_wavelengths, iso3095_limit
 from ..wear import EnergyWear
 from .cologne_case import SPEED, rail_contacts, rail_system
 from .common import Ablation, BandLevels, Statement, Study
+from .peaks import local_maxima, nearest_peaks
 
 LAW = EnergyWear(coefficient=1e-9)  # kg/J, the paper's eq 5 (K = 1e-9 kg/(N m)); rho = 7800 kg/m^3 (eq 6)
 BANDS = np.arange(2, 15)  # one-third-octave bands 15.8 mm ... 251 mm (44-700 Hz at 40 km/h)
@@ -79,19 +80,6 @@ def growth_spectrum(system: System, frequencies: np.ndarray) -> np.ndarray:
     """Growth exponent per passage at 40 km/h at the passing frequencies ``frequencies`` (Hz)."""
     traffic = (VehicleClass(system, (SPEED,), (1.0,), 1.0),)
     return np.asarray(class_exponents(traffic, SPEED / np.asarray(frequencies), LAW)[0])
-
-
-def local_maxima(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """x at the interior local maxima of y (1-D arrays of one length)."""
-    i = np.where((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
-    return x[i]
-
-
-def nearest_peaks(peaks: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """For each target, the nearest of ``peaks`` (nan if there is none)."""
-    if peaks.size == 0:
-        return np.full(targets.shape, np.nan)
-    return peaks[np.argmin(np.abs(peaks[None, :] - targets[:, None]), axis=1)]
 
 
 def coupled_resonances(system: System, frequencies: np.ndarray) -> np.ndarray:
@@ -313,8 +301,6 @@ __all__ = [
     "band_growth",
     "coupled_resonances",
     "growth_spectrum",
-    "local_maxima",
-    "nearest_peaks",
     "run",
     "wheel_resonances",
 ]

@@ -30,6 +30,7 @@ from ..wear import wear_factor
 from . import x2_case as case
 from . import x2_timedomain
 from .common import Ablation, BandLevels, Statement, Study
+from .peaks import local_maxima, nearest_peaks
 
 PAPER_BOGIE_MODES_HZ = (570.0, 830.0, 1100.0, 1410.0, 1750.0, 2200.0)
 """Local rail bending modes between the two wheelsets, where the contact force grows after 4 years (Sec
@@ -94,18 +95,6 @@ def growth_per_pass(system: System, spacings=case.SPACINGS) -> np.ndarray:
     return core(system, spacings)["r_key"]
 
 
-def local_maxima(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """x at the local maxima of y (1-D, same length; the first point of a flat top)."""
-    y = np.asarray(y)
-    i = np.nonzero((y[1:-1] > y[:-2]) & (y[1:-1] >= y[2:]))[0] + 1
-    return np.asarray(x)[i]
-
-
-def nearest(peaks: np.ndarray, target: float) -> float:
-    """The entry of ``peaks`` nearest to ``target``."""
-    return float(peaks[np.argmin(np.abs(peaks - target))])
-
-
 def linear_spectra(system: System, years: int = case.YEARS):
     """The linear forecast of the study: (:class:`jaxcorr.evolution.Forecast`, its BandLevels)."""
     fc = forecast(
@@ -168,7 +157,7 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
     f = spectra["frequency_hz"]
     period = case.SPEED / case.SPACINGS[1]  # Hz: the interference of the two wheels' wear, V / s
     modes = local_maxima(f, spectra["mode_force_per_roughness"])
-    ours_modes = [nearest(modes, fp) for fp in PAPER_BOGIE_MODES_HZ]
+    ours_modes = nearest_peaks(modes, PAPER_BOGIE_MODES_HZ).tolist()
     dev = [abs(o / p - 1) for o, p in zip(ours_modes, PAPER_BOGIE_MODES_HZ, strict=True)]
     r = spectra["growth_per_pass"]
     grows_at = [_window_mean(f, r, fm, period) > 0 for fm in ours_modes]
@@ -188,7 +177,7 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
         )
     )
     track_peaks = local_maxima(spectra["track_frequency_hz"], spectra["track_receptance_midspan"])
-    ours_track = [nearest(track_peaks, fp) for fp in PAPER_TRACK_RESONANCES_HZ]
+    ours_track = nearest_peaks(track_peaks, PAPER_TRACK_RESONANCES_HZ).tolist()
     dev_t = [abs(o / p - 1) for o, p in zip(ours_track, PAPER_TRACK_RESONANCES_HZ, strict=True)]
     rows.append(
         Statement(
@@ -462,8 +451,6 @@ __all__ = [
     "force_spectra",
     "growth_per_pass",
     "linear_spectra",
-    "local_maxima",
-    "nearest",
     "run",
     "statements",
 ]
