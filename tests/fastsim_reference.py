@@ -52,7 +52,9 @@ def _element(px_in, py_in, x, y, half, pbar, mu, xi, eta, phi, l1, l2, l3, dx):
     return hx, hy, False, 0.0, 0.0, 0.0
 
 
-def _sums(xs, ys, dx, dy, px, py, work, frac, mu, speed, kw, hard):
+def _sums(xs, ys, dx, dy, px, py, work, frac, mu, speed, kw, hard, release=None):
+    """Forces, power, centroid and wear per strip; release (J/m^2 per element, or None): the energy the
+    material carries out of the contact, booked as slip work on the element where it leaves."""
     fx = fy = mz = power = moment = 0.0
     wear = np.zeros(len(ys))
     for j, y in enumerate(ys):
@@ -65,6 +67,10 @@ def _sums(xs, ys, dx, dy, px, py, work, frac, mu, speed, kw, hard):
             power += q * da
             moment += x * q * da
             wear[j] += kw * work[j, i] / mu * frac[j, i] * dx / hard
+            if release is not None:
+                power += release[j, i] * speed * dy
+                moment += x * release[j, i] * speed * dy
+                wear[j] += kw * release[j, i] / (mu * hard)
     centroid = moment / power if power > 0 else 0.0
     return {"fx": fx, "fy": fy, "mz": mz, "power": power, "centroid": centroid, "wear": wear}
 
@@ -126,6 +132,7 @@ def transient(
     px = np.zeros((nyy, nxx))
     py = np.zeros((nyy, nxx))
     acc = np.zeros((nyy, nxx))
+    frac_old = np.zeros((nyy, nxx))
     a_old = a0 * (load_t[0] / load0) ** (1 / 3)
     hist = {"fx": [], "fy": [], "mz": [], "power": [], "centroid": [], "wear_exit": []}
     for n in range(len(load_t)):
@@ -140,6 +147,7 @@ def transient(
         pbar = np.zeros((nyy, nxx))
         frac = np.zeros((nyy, nxx))
         work = np.zeros((nyy, nxx))
+        release = np.zeros((nyy, nxx))
         for j, y in enumerate(ys):
             half = a * math.sqrt(max(1.0 - (y / b) ** 2, 0.0))
             for i, x in enumerate(xs):
@@ -147,13 +155,17 @@ def transient(
                 up_y = py[j, i - 1] * a_old / a if i > 0 else 0.0
                 up_w = acc[j, i - 1] if i > 0 else 0.0
                 pbar[j, i], frac[j, i] = strip_pressure(shape, load_t[n], a, b, x, y, dx)
+                # the share of the element that left the contact carries the traction out: its springs'
+                # energy (L1 px^2 + L2 py^2) / 2 per unit area is freed by slip
+                up_f = frac_old[j, i - 1] if i > 0 else 0.0
+                release[j, i] = max(up_f - frac[j, i], 0.0) * (l1 * up_x**2 + l2 * up_y**2) / 2
                 if frac[j, i] > 0:
                     new_px[j, i], new_py[j, i], _, sx[j, i], sy[j, i], work[j, i] = _element(
                         up_x, up_y, x, y, half, pbar[j, i], mu, xi_t[n], eta_t[n], phi_t[n], l1, l2, l3, dx
                     )
-                new_acc[j, i] = up_w + kw * work[j, i] / mu * frac[j, i] * dx / hard
-        px, py, acc, a_old = new_px, new_py, new_acc, a
-        out = _sums(xs, ys, dx, dy, px, py, work, frac, mu, speed, kw, hard)
+                new_acc[j, i] = up_w + kw * (work[j, i] * frac[j, i] * dx + release[j, i]) / (mu * hard)
+        px, py, acc, a_old, frac_old = new_px, new_py, new_acc, a, frac
+        out = _sums(xs, ys, dx, dy, px, py, work, frac, mu, speed, kw, hard, release)
         for k in ("fx", "fy", "mz", "power", "centroid"):
             hist[k].append(out[k])
         hist["wear_exit"].append(acc[:, -1].copy())

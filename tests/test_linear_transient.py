@@ -46,15 +46,20 @@ def test_matches_rolling_transfer(system, linear, drive, amplitude):
     shifts the mean and feeds the second harmonic), so at e = 0.001 the two agree to 2e-5 = 20 e^2. At
     e = 0.01 the load drive moves each strip's ends by e a / 3 = 3e-3 a and some end then crosses an
     element edge during the cycle (element length a / 8): a kink whose share of the first harmonic is of
-    the order of e, so there the bound is 3 e. The creepage drive's force is piecewise linear in the
-    creepage at fixed load and no element changes its stick/slip state: equal to round-off.
+    the order of e, so there the bound is 3 e relative to the ratio where it exceeds 1 (the dissipation,
+    which counts the elastic energy the material carries out of the patch, reaches 3 times its
+    quasi-steady harmonic at zeta = 5). The creepage drive's force is piecewise linear in the creepage at
+    fixed load and no element changes its stick/slip state: equal to round-off.
     """
     a0 = tf.setup(system).a0
     rt = tf.rolling_transfer(system, 4 * np.pi * a0 / ZETA, drive, amplitude=amplitude, **SMALL)
     lin = linear[drive]
     assert float(lin.creepage) == pytest.approx(rt.creepage, rel=1e-12)
     np.testing.assert_allclose(np.asarray(lin.zeta), ZETA, rtol=1e-12)
-    errors = {name: np.abs(np.asarray(getattr(lin, name)) - getattr(rt, name)).max() for name in RATIOS}
+    errors = {}
+    for name in RATIOS:
+        want = np.asarray(getattr(lin, name))
+        errors[name] = (np.abs(want - getattr(rt, name)) / np.maximum(1.0, np.abs(want))).max()
     bound = 20 * amplitude**2 if amplitude < 0.005 else 3 * amplitude
     for name in RATIOS:
         assert errors[name] < bound, (name, errors[name])
@@ -109,7 +114,9 @@ def test_matches_the_march_per_strip(drive):
 
 def steady_outputs(xi0, eta, phi, nx, ny, flexibility, shape):
     """Steady FASTSIM on the fixed grid at relative load and creepage changes (e_load, e_xi)."""
-    grid = fs.patch_grid(A, B, nx, ny)
+    fitted = fs.patch_grid(A, B, nx, ny)
+    # with the empty column behind the patch where the linear law books the released energy
+    grid = fitted._replace(x=jnp.concatenate([fitted.x, fitted.x[-1:] - fitted.dx]))
 
     def outputs(e):
         load = N * (1 + e[0])
@@ -117,7 +124,7 @@ def steady_outputs(xi0, eta, phi, nx, ny, flexibility, shape):
         scale = (load / N) ** (1 / 3)
         a, b = A * scale, B * scale
         flex = fs.flexibilities(xi, eta, phi, a, b, G, NU, flexibility)
-        r = fs.fastsim_on_grid(xi, eta, phi, load, a, b, MU, flex, grid, pressure_shape=shape)
+        r = fs.fastsim_on_grid(xi, eta, phi, load, a, b, MU, flex, grid, pressure_shape=shape, release=True)
         return jnp.concatenate(
             [jnp.stack([r.fx, r.fy, r.power, r.centroid * r.power, jnp.sum(r.wear) * grid.dy]), r.wear]
         )
@@ -408,3 +415,32 @@ def test_bad_drive_and_wavelength(system):
         lt.transfer_ratios(r, "speed")
     with pytest.raises(ValueError, match="wavelength"):
         lt.linear_transient_system(system, np.array([0.05, -0.01]), **SMALL)
+
+
+def wear_response(system, n, zeta):
+    """(load-driven, creepage-driven) wear harmonics of the linearised law on n x n elements."""
+    s = tf.setup(system)
+    xi0 = tf.mean_creepage(s, fs.patch_grid(s.a0, s.b, n, n), "three", "elliptic")
+    r = lt.linear_transient(
+        xi0, s.eta, s.phi, s.load, s.a0, s.b, s.friction, s.shear_modulus, s.poisson_ratio, zeta, nx=n, ny=n
+    )
+    return np.asarray(r.load.wear), np.asarray(r.creepage.wear)
+
+
+@pytest.mark.slow
+def test_load_driven_wear_converges_with_the_grid():
+    """W_P (the load-driven wear) on the time-domain validation track (tau = 0.5) at 300 and 800 Hz,
+    30 m/s: the change from n = 16 to 32 is more than twice that from 32 to 64 (it converges; before the
+    energy leaving the patch was booked, the second change was the larger: docs/contact.md, "The energy
+    that leaves the patch"), and n = 32 is within 3 % of n = 64; W_Omega within 2.5 %."""
+    from timedomain_systems import validation_system
+
+    system = validation_system()
+    a0 = tf.setup(system).a0
+    zeta = 4 * np.pi * a0 * np.array([300.0, 800.0]) / 30.0
+    w = {n: wear_response(system, n, zeta) for n in (16, 32, 64)}
+    first = np.abs(w[16][0] - w[32][0])
+    second = np.abs(w[32][0] - w[64][0])
+    assert np.all(second < first / 2), (first / np.abs(w[64][0]), second / np.abs(w[64][0]))
+    assert np.all(second < 0.03 * np.abs(w[64][0]))
+    assert np.all(np.abs(w[32][1] - w[64][1]) < 0.025 * np.abs(w[64][1]))

@@ -50,6 +50,7 @@ def test_constant_input_is_steady_fastsim(shape, kind):
         grid,
         20.0,
         pressure_shape=shape,
+        release=True,
     )
     f = out.final
     np.testing.assert_array_equal(np.asarray(f.slip), np.asarray(st.slip))
@@ -155,13 +156,41 @@ def small_zeta(system):
     )
 
 
-def test_transfer_tends_to_one(small_zeta):
-    """All four ratios -> 1 as zeta -> 0, with a deviation proportional to zeta (first order)."""
+def stored_energy_lag(system, nx=16, ny=6):
+    """(V / 2 a0) (dE/dN) / (dP/dN) at V = 1 m/s: the first-order lag of the instantaneous dissipation P
+    behind the quasi-steady one per unit zeta that the elastic energy E = sum L p^2 / 2 dA stored in the
+    patch gives (P = creepage power - dE/dt, omega = zeta V / (2 a0)); steady FASTSIM by central
+    differences of the load at the mean creepage, the released energy booked."""
+    s = tf.setup(system)
+    grid = covering_grid(s.a0 * 1.01 ** (1 / 3), s.b * 1.01 ** (1 / 3), 2 * s.a0 / nx, 2 * s.b / ny)
+    xi0 = tf.mean_creepage(s, grid, "three", "parabolic")
+
+    def energy_and_power(e):
+        load = s.load * (1 + e)
+        a, b = s.a0 * (1 + e) ** (1 / 3), s.b * (1 + e) ** (1 / 3)
+        flex = fs.flexibilities(xi0, s.eta, s.phi, a, b, s.shear_modulus, s.poisson_ratio)
+        r = fs.fastsim_on_grid(
+            xi0, s.eta, s.phi, load, a, b, s.friction, flex, grid, pressure_shape="parabolic", release=True
+        )
+        area = r.fraction * grid.dx * grid.dy
+        return float(jnp.sum(area * (flex[0] * r.traction_x**2 + flex[1] * r.traction_y**2)) / 2), float(r.power)
+
+    (e1, p1), (e0, p0) = energy_and_power(1e-4), energy_and_power(-1e-4)
+    return (e1 - e0) / (p1 - p0) / (2 * s.a0)
+
+
+def test_transfer_tends_to_one(system, small_zeta):
+    """All four ratios -> 1 as zeta -> 0, with a deviation proportional to zeta (first order). The
+    dissipation, which books the energy the material carries out of the patch at the instant it leaves,
+    also lags by the rate of the stored elastic energy: its deviation is below zeta (1 + that lag)."""
     zeta, r = small_zeta
+    lag = stored_energy_lag(system)
+    assert 0.5 < lag < 1.5  # the stored energy's share is of order one at the preset's tractive ratio
     for name in ("force", "dissipation", "centroid", "wear"):
         dev = np.abs(getattr(r, name) - 1)
-        assert np.all(dev < zeta), name
+        assert np.all(dev < zeta * (1 + lag if name == "dissipation" else 1)), name
         assert dev[0] / dev[1] == pytest.approx(0.5, abs=0.1), name
+    assert np.all(np.imag(r.dissipation) < 0)  # the dissipation lags
     assert r.zeta == pytest.approx(zeta, rel=1e-12)
 
 
@@ -228,3 +257,58 @@ def test_compare_writes_numbers(system, tmp_path):
     write_csv(r, tmp_path / "t.csv")
     lines = (tmp_path / "t.csv").read_text().splitlines()
     assert len(lines) == 3 and lines[0].startswith("zeta,load_force_abs")
+
+
+def test_exit_release_books_the_springs_energy():
+    """A single element whose material leaves the contact with traction q books L q^2 / 2 per unit area
+    (per direction); a share that stays books nothing; where the contact grows nothing either."""
+    q, r, ell = 1.3e6, -0.4e6, 2.0e-11
+    assert float(fs.exit_release(q, r, 1.0, 0.0, ell, 3 * ell)) == pytest.approx(
+        ell * q * q / 2 + 3 * ell * r * r / 2, rel=1e-15
+    )
+    assert float(fs.exit_release(q, r, 0.7, 0.2, ell, ell)) == pytest.approx(0.5 * ell * (q * q + r * r) / 2)
+    assert float(fs.exit_release(q, r, 1.0, 1.0, ell, ell)) == 0.0
+    assert float(fs.exit_release(q, r, 0.3, 0.6, ell, ell)) == 0.0
+
+
+@pytest.mark.parametrize("shape", fs.PRESSURE_OPTIONS)
+def test_release_is_the_energy_leaving_the_steady_patch(shape):
+    """Steady FASTSIM with the release booked minus without it, in power and wear, is the closed form
+    V dy sum_i max(f_{i-1} - f_i, 0) (L1 px_{i-1}^2 + L2 py_{i-1}^2) / 2 of the steady tractions (NumPy)."""
+    grid = covering_grid(1.02 * A, 1.02 * B, 2 * A / 12, 2 * B / 8)
+    xi, eta, phi, speed = 1e-3, 3e-4, 0.5, 20.0
+    flex = fs.flexibilities(xi, eta, phi, A, B, G, NU)
+    run = [
+        fs.fastsim_on_grid(xi, eta, phi, N, A, B, MU, flex, grid, speed, pressure_shape=shape, release=r)
+        for r in (False, True)
+    ]
+    px, py, f = (np.asarray(v) for v in (run[0].traction_x, run[0].traction_y, run[0].fraction))
+    l1, l2 = float(flex[0]), float(flex[1])
+    gone = np.maximum(f[:, :-1] - f[:, 1:], 0.0) * (l1 * px[:, :-1] ** 2 + l2 * py[:, :-1] ** 2) / 2
+    assert gone.sum() > 0 and np.abs(px[:, -1]).max() == 0  # released inside the grid
+    dy = float(grid.dy)
+    assert float(run[1].power - run[0].power) == pytest.approx(speed * dy * gone.sum(), rel=1e-10)
+    depth = fs.WEAR_COEFFICIENT * gone.sum(axis=1) / (MU * fs.HARDNESS)
+    np.testing.assert_allclose(np.asarray(run[1].wear - run[0].wear), depth, rtol=1e-10, atol=1e-12 * depth.max())
+    for name in ("fx", "fy", "mz"):
+        assert float(getattr(run[1], name)) == float(getattr(run[0], name))
+
+
+@pytest.mark.parametrize("shape", fs.PRESSURE_OPTIONS)
+def test_release_closes_the_steady_energy_balance(shape):
+    """Steady rolling: the strip's elastic energy is zero at entry and exit, so slip work = creepage work
+    V xi Fx (eta = phi = 0). With the release booked the element power meets it to O(1/n) where the slip
+    zone is not resolved (xi = 2e-4: a fraction of an element slips); without, it misses most of it."""
+    xi = 2e-4
+    gaps = []
+    for n in (16, 32, 64):
+        fitted = fs.patch_grid(A, B, n, n)
+        grid = fitted._replace(x=jnp.concatenate([fitted.x, fitted.x[-1:] - fitted.dx]))
+        flex = fs.flexibilities(xi, 0.0, 0.0, A, B, G, NU)
+        r = [
+            fs.fastsim_on_grid(xi, 0.0, 0.0, N, A, B, MU, flex, grid, pressure_shape=shape, release=k)
+            for k in (False, True)
+        ]
+        assert float(r[0].power / (xi * r[0].fx)) < 0.7
+        gaps.append(abs(float(r[1].power / (xi * r[1].fx)) - 1))
+    assert gaps[0] < 0.08 and gaps[1] < 0.6 * gaps[0] and gaps[2] < 0.6 * gaps[1]

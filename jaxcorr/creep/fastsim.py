@@ -162,6 +162,23 @@ class ElementPressure(NamedTuple):
     fraction: Any
 
 
+def _overlap(a, b, x, y, dx):
+    """The strip half-length (1 outside the patch), the ends of each element's overlap with its strip
+    [-a(y), a(y)] and the overlap fraction of dx (zero outside the patch)."""
+    half = strip_half_length(a, b, y)
+    pos = half > 0
+    h = jnp.where(pos, half, 1.0)
+    hi = jnp.clip(x + dx / 2, -h, h)
+    lo = jnp.clip(x - dx / 2, -h, h)
+    return h, hi, lo, jnp.where(pos, (hi - lo) / dx, 0.0)
+
+
+def element_fraction(a, b, x, y, dx):
+    """The share of each element's length dx inside the patch of semi-axes a, b (-), as
+    :func:`element_pressure` gives it (which needs the load for the pressure only). Broadcasts."""
+    return _overlap(a, b, x, y, dx)[3]
+
+
 def element_pressure(normal_load, a, b, x, y, dx, shape: str = "elliptic") -> ElementPressure:
     """The pressure of each element: the exact average of p (shape as in :func:`pressure`) over the
     element's overlap with its strip [-a(y), a(y)] along x, and the overlap fraction. Broadcasts x
@@ -173,12 +190,7 @@ def element_pressure(normal_load, a, b, x, y, dx, shape: str = "elliptic") -> El
     small amplitude (the transient model), and the stick traction at the trailing edge counts only inside
     the patch.
     """
-    half = strip_half_length(a, b, y)
-    pos = half > 0
-    h = jnp.where(pos, half, 1.0)
-    hi = jnp.clip(x + dx / 2, -h, h)
-    lo = jnp.clip(x - dx / 2, -h, h)
-    fraction = jnp.where(pos, (hi - lo) / dx, 0.0)
+    h, hi, lo, fraction = _overlap(a, b, x, y, dx)
     inside = fraction > 0
     if shape == "parabolic":
         integral = h * h * (hi - lo) - (hi**3 - lo**3) / 3  # int (a(y)^2 - x^2) dx
@@ -239,6 +251,28 @@ def element_update(
     return Step(px=px, py=py, slip=slip, sx=sx, sy=sy, work=work)
 
 
+def exit_release(px_up, py_up, fraction_up, fraction, lx, ly):
+    """Elastic energy released, per unit element area (J/m^2), by the material that leaves the contact
+    in this step, to be booked as slip work (docs/contact.md, "The energy that leaves the patch").
+
+    px_up, py_up: the traction its material carried one element upstream, already scaled to the
+    present flexibilities lx, ly (m/Pa); fraction_up: that upstream element's share in the contact one
+    step earlier, fraction: this element's share now. The share max(fraction_up - fraction, 0) of the
+    element carried the traction out of the contact, where the Coulomb bound mu p -> 0 makes it slip
+    free: the friction work of that slip is the energy of the springs, (lx px^2 + ly py^2) / 2 per unit
+    area. Zero inside the patch (both shares 1) and where the contact grows; continuous in the patch
+    size, because the shares are.
+    """
+    gone = jnp.maximum(fraction_up - fraction, 0.0)
+    return gone * (lx * px_up * px_up + ly * py_up * py_up) / 2
+
+
+def release_depth(release, friction, wear_coefficient, hardness):
+    """Archard depth (m) of the released energy :func:`exit_release` (J/m^2): k_w release / (mu H), the
+    friction work per unit area over mu as in :func:`wear_depth`."""
+    return wear_coefficient * release / (friction * hardness)
+
+
 def rigid_increments(xi, eta, phi, y, l1, l2, l3):
     """Stick traction growth per rolled length (Pa/m), jaxcorr sign: along x xi/L1 - phi y/L3, along y
     eta/L2 + phi x/L3 (returned as the constant eta/L2 and the spin coefficient phi/L3)."""
@@ -250,9 +284,13 @@ def strip_half_length(a, b, y):
     return a * safe_sqrt(1 - (y / b) ** 2)
 
 
-def reduce_fields(grid: Grid, px, py, work, fraction, friction, speed, wear_coefficient, hardness):
+def reduce_fields(
+    grid: Grid, px, py, work, fraction, friction, speed, wear_coefficient, hardness, release=None
+):
     """Forces (N, N, N m), power density (W/m^2), power (W), dissipation centroid (m) and wear per strip
-    (m) from the (..., ny, nx) element fields; element areas are fraction dx dy."""
+    (m) from the (..., ny, nx) element fields; element areas are fraction dx dy. release: the energy
+    :func:`exit_release` per unit element area and step (J/m^2) or None; it adds release V dy per
+    element to the power and its depth to the wear (the power density stays the slip work's)."""
     area = fraction * (grid.dx * grid.dy)
     xx = grid.x
     yy = grid.y[:, None]
@@ -260,11 +298,16 @@ def reduce_fields(grid: Grid, px, py, work, fraction, friction, speed, wear_coef
     fy = jnp.sum(py * area, axis=(-2, -1))
     mz = jnp.sum((xx * py - yy * px) * area, axis=(-2, -1))
     density = work * speed
-    power = jnp.sum(density * area, axis=(-2, -1))
-    moment = jnp.sum(xx * density * area, axis=(-2, -1))
+    element_power = density * area
+    depth = wear_depth(work, fraction, grid.dx, friction, wear_coefficient, hardness)
+    if release is not None:
+        element_power = element_power + release * (speed * grid.dy)
+        depth = depth + release_depth(release, friction, wear_coefficient, hardness)
+    power = jnp.sum(element_power, axis=(-2, -1))
+    moment = jnp.sum(xx * element_power, axis=(-2, -1))
     pos = power > 0
     centroid = jnp.where(pos, moment / jnp.where(pos, power, 1.0), 0.0)
-    wear = jnp.sum(wear_depth(work, fraction, grid.dx, friction, wear_coefficient, hardness), axis=-1)
+    wear = jnp.sum(depth, axis=-1)
     return fx, fy, mz, density, power, centroid, wear
 
 
@@ -288,12 +331,16 @@ def fastsim_on_grid(
     wear_coefficient=WEAR_COEFFICIENT,
     hardness=HARDNESS,
     pressure_shape: str = "elliptic",
+    release: bool = False,
 ) -> Fastsim:
     """Steady FASTSIM on a given grid with given flexibilities flex = (L1, L2, L3) (m/Pa) and pressure
     shape ("elliptic" or "parabolic", see :func:`pressure`).
 
     The march runs over the grid columns (lax.scan), vectorised over the strips. Use :func:`fastsim`
-    unless you need your own grid or flexibilities (the transient model and the tests do).
+    unless you need your own grid or flexibilities (the transient model and the tests do). release:
+    also book the elastic energy that the material carries out of the patch as slip work
+    (:func:`exit_release`; power, centroid and wear), as the transient march does, whose steady state
+    this then is in every output.
     """
     _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)
     l1, l2, l3 = flex
@@ -302,20 +349,21 @@ def fastsim_on_grid(
     inc_x, inc_y, spin_y = rigid_increments(xi, eta, phi, y, l1, l2, l3)
 
     def column(carry, x):
-        px_up, py_up = carry
+        px_up, py_up, fraction_up = carry
         pe = element_pressure(normal_load, a, b, x, y, grid.dx, pressure_shape)
         contact = pe.fraction > 0
         s = element_update(
             px_up, py_up, contact, x, half, friction * pe.mean, inc_x, inc_y, spin_y, grid.dx, l1, l2
         )
-        return (s.px, s.py), (s.px, s.py, pe.mean, pe.fraction, s.slip, s.sx, s.sy, s.work)
+        gone = exit_release(px_up, py_up, fraction_up, pe.fraction, l1, l2)
+        return (s.px, s.py, pe.fraction), (s.px, s.py, pe.mean, pe.fraction, s.slip, s.sx, s.sy, s.work, gone)
 
     zero = jnp.zeros(jnp.shape(y), dtype=jnp.result_type(y, xi, normal_load))
-    init = (zero, zero)
+    init = (zero, zero, zero)
     _, cols = jax.lax.scan(column, init, grid.x)
-    px, py, pn, fraction, slip, sx, sy, work = (jnp.swapaxes(c, 0, 1) for c in cols)
+    px, py, pn, fraction, slip, sx, sy, work, gone = (jnp.swapaxes(c, 0, 1) for c in cols)
     fx, fy, mz, density, power, centroid, wear = reduce_fields(
-        grid, px, py, work, fraction, friction, speed, wear_coefficient, hardness
+        grid, px, py, work, fraction, friction, speed, wear_coefficient, hardness, gone if release else None
     )
     return Fastsim(
         fx=fx,

@@ -40,7 +40,11 @@ correction e^{-i w x_exit} leads to the same sum). At zeta = 0 (z = 1, no phase)
 derivative of steady FASTSIM, the quasi-steady response. The ratios of ``rolling_transfer`` follow by
 division (:func:`transfer_ratios`); they agree with it to the nonlinearity of its finite amplitude.
 
-The derivation and the checks are in docs/contact.md ("Linearised transient FASTSIM").
+The elastic energy the material carries out of the contact is booked as slip work where it leaves
+(:func:`jaxcorr.creep.fastsim.exit_release`, with the upstream element's share in the patch at the load
+one step earlier); the grid has one empty column behind the patch for the material of the last column.
+The derivation and the checks are in docs/contact.md ("Linearised transient FASTSIM", "The energy that
+leaves the patch").
 """
 
 from __future__ import annotations
@@ -58,9 +62,12 @@ from .fastsim import (
     HARDNESS,
     PRESSURE_OPTIONS,
     WEAR_COEFFICIENT,
+    element_fraction,
     element_pressure,
     element_update,
+    exit_release,
     patch_grid,
+    release_depth,
     rigid_increments,
     strip_half_length,
     wear_depth,
@@ -179,7 +186,10 @@ def _linear_transient(
         for v in (xi0, eta, phi, normal_load, a0, b, friction, shear_modulus, poisson_ratio, speed)
     )
     zeta = jnp.asarray(zeta, dtype=dtype)
-    grid = patch_grid(a0, b, nx, ny)
+    fitted = patch_grid(a0, b, nx, ny)
+    # one empty column behind the patch, where the material of the last column leaves the contact and
+    # its released energy is booked (the time-domain grid covers it too)
+    grid = fitted._replace(x=jnp.concatenate([fitted.x, fitted.x[-1:] - fitted.dx]))
     # Kalker's L1, L2, L3 at N0; they depend on a/b, fixed as a and b follow N^(1/3), so each is a0's
     # multiple and scales with a (one evaluation of the creep coefficients serves every load)
     base = creepage_flexibilities(a0, b, g, nu)
@@ -202,10 +212,11 @@ def _linear_transient(
         element upstream: N_OUT arrays (ny,) stacked (traction, force, power and moment contributions,
         Archard depth)."""
         if patch_follows_load:
+            scale_prev = (load_prev / n0) ** (1 / 3)
             scale = (load / n0) ** (1 / 3)
-            ratio = (load_prev / n0) ** (1 / 3) / scale
+            ratio = scale_prev / scale
         else:  # the patch held at its mean size (the ablation of patch_follows_load = False)
-            scale = ratio = jnp.ones_like(load)
+            scale = ratio = scale_prev = jnp.ones_like(load)
         a, bb = a0 * scale, b * scale
         l1, l2, l3 = flex_at(xi, scale)
         half = strip_half_length(a, bb, y)  # a(y) at fixed y: the strip lengthens faster than a
@@ -215,10 +226,16 @@ def _linear_transient(
             px_in * ratio, py_in * ratio, pe.fraction > 0, x, half, mu * pe.mean, inc_x, inc_y, spin_y,
             grid.dx, l1, l2,
         )  # fmt: skip
+        # the material that leaves the contact frees its springs by slip, booked as slip work; its share
+        # one step earlier is that of the upstream element on the patch of the previous load
+        fraction_up = element_fraction(a0 * scale_prev, b * scale_prev, x + grid.dx, y, grid.dx)
+        gone = exit_release(px_in * ratio, py_in * ratio, fraction_up, pe.fraction, l1, l2)
         area = pe.fraction * (grid.dx * grid.dy)
-        density = s.work * speed
-        wear = wear_depth(s.work, pe.fraction, grid.dx, mu, wear_coefficient, hardness)
-        return jnp.stack([s.px, s.py, s.px * area, s.py * area, density * area, x * density * area, wear])
+        power = s.work * speed * area + gone * (speed * grid.dy)
+        wear = wear_depth(s.work, pe.fraction, grid.dx, mu, wear_coefficient, hardness) + release_depth(
+            gone, mu, wear_coefficient, hardness
+        )
+        return jnp.stack([s.px, s.py, s.px * area, s.py * area, power, x * power, wear])
 
     # five tangents, in the order of the arguments: unit upstream px, unit upstream py, relative load
     # one step earlier, relative creepage, relative load now (the element rule acts strip by strip, so

@@ -127,9 +127,11 @@ def _quasi_steady(s: Setup, grid: Grid, flexibility: str, pressure_shape: str):
         scale = (load_k / s.load) ** (1 / 3)
         a, b = s.a0 * scale, s.b * scale
         flex = flexibilities(xi_k, s.eta, s.phi, a, b, s.shear_modulus, s.poisson_ratio, flexibility)
+        # the released energy booked as slip work, as in the transient march (its steady state)
         r = fastsim_on_grid(
-            xi_k, s.eta, s.phi, load_k, a, b, s.friction, flex, grid, pressure_shape=pressure_shape
-        )
+            xi_k, s.eta, s.phi, load_k, a, b, s.friction, flex, grid, pressure_shape=pressure_shape,
+            release=True,
+        )  # fmt: skip
         return jnp.stack([r.fx, r.power, r.centroid * r.power, jnp.sum(r.wear) * grid.dy])
 
     return one

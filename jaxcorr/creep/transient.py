@@ -13,9 +13,12 @@ displacement now and the displacement its material had one element upstream one 
 What is carried is the displacement u = L p of each material point; the flexibilities L1, L2, L3 all
 scale with the semi-axis a (a/b is fixed when a and b both follow N^(1/3)), so the traction carried from
 the previous step is multiplied by a(t - dt)/a(t) before the stick increment is added. Material that
-enters the patch starts from zero displacement. The grid is fixed to the moving patch and must cover the
+enters the patch starts from zero displacement. Material that leaves it slips free (the Coulomb bound
+mu p falls to zero at the trailing edge), and the elastic energy it carried out is booked as slip work
+on the element where it left (:func:`jaxcorr.creep.fastsim.exit_release`; docs/contact.md, "The energy
+that leaves the patch"). The grid is fixed to the moving patch and must cover the
 largest patch of the run (:func:`covering_grid`); with constant input the march is the steady FASTSIM of
-:func:`jaxcorr.creep.fastsim.fastsim_on_grid` on the same grid, to round-off, once the first material in
+:func:`jaxcorr.creep.fastsim.fastsim_on_grid` (``release=True``) on the same grid, to round-off, once the first material in
 contact has left the grid (nx steps).
 """
 
@@ -34,8 +37,10 @@ from .fastsim import (
     Grid,
     element_pressure,
     element_update,
+    exit_release,
     flexibilities,
     reduce_fields,
+    release_depth,
     rigid_increments,
     strip_half_length,
     wear_depth,
@@ -120,7 +125,7 @@ def transient_fastsim(
         return a0 * s, b0 * s
 
     def step(carry, inp):
-        px_prev, py_prev, acc_prev, a_prev = carry[:4]
+        px_prev, py_prev, acc_prev, a_prev, fraction_prev = carry[:5]
         xi_t, eta_t, phi_t, load_t = inp
         a, b = geometry(load_t)
         l1, l2, l3 = flexibilities(xi_t, eta_t, phi_t, a, b, shear_modulus, poisson_ratio, flexibility)
@@ -134,11 +139,15 @@ def transient_fastsim(
         s = element_update(
             px_up, py_up, contact, x, half, friction * pe.mean, inc_x, inc_y, spin_y, grid.dx, l1, l2
         )
+        # the material that leaves the contact frees its springs by slip: booked as slip work
+        gone = exit_release(px_up, py_up, _shift(fraction_prev, 0.0), pe.fraction, l1, l2)
         fx, fy, mz, density, power, centroid, _ = reduce_fields(
-            grid, s.px, s.py, s.work, pe.fraction, friction, speed, wear_coefficient, hardness
+            grid, s.px, s.py, s.work, pe.fraction, friction, speed, wear_coefficient, hardness, gone
         )
-        acc = _shift(acc_prev, 0.0) + wear_depth(
-            s.work, pe.fraction, grid.dx, friction, wear_coefficient, hardness
+        acc = (
+            _shift(acc_prev, 0.0)
+            + wear_depth(s.work, pe.fraction, grid.dx, friction, wear_coefficient, hardness)
+            + release_depth(gone, friction, wear_coefficient, hardness)
         )
         new = (s.px, s.py, acc, a, pe.fraction, pe.mean, s.slip, s.sx, s.sy, density)
         return new, History(fx=fx, fy=fy, mz=mz, power=power, centroid=centroid, wear_exit=acc[:, -1])

@@ -27,7 +27,8 @@ are zero, with finite gradients.
 The wear measure is the frictional work of the slip zone, whose Archard wear is k_w p |s| dt / H
 (A. Johansson & J.C.O. Nielsen, "Rail corrugation growth — influence of powered wheelsets with wheel
 tread irregularities", Wear 262 (2007), eq 4). ``transient_fastsim`` takes it element by element (the
-slip-released elastic energy of :func:`jaxcorr.creep.fastsim.element_update`), carried with the rail
+slip-released elastic energy of :func:`jaxcorr.creep.fastsim.element_update`, and the energy the material
+carries out of the contact, :func:`jaxcorr.creep.fastsim.exit_release`), carried with the rail
 material through the patch: in transient rolling the stored elastic energy changes, so only the local
 slip work is the dissipation. ``fastsim`` takes each strip's total by the steady energy balance: the
 material of a strip enters and leaves the patch without traction, so its elastic energy is the same at
@@ -52,8 +53,10 @@ import numpy as np
 from .. import contact as fd_contact
 from ..creep.fastsim import (
     Grid,
+    element_fraction,
     element_pressure,
     element_update,
+    exit_release,
     flexibilities,
     rigid_increments,
     strip_half_length,
@@ -189,9 +192,11 @@ def _input(c: Patch, grid: Grid, load, xi) -> _Input:
     return _Input(touching, a, flex, half, inc, pe.fraction, contact, c.friction * pe.mean)
 
 
-def _reduce(grid: Grid, px, work, fraction, speed, exit_work=None) -> PatchForces:
+def _reduce(grid: Grid, px, work, fraction, speed, exit_work=None, release=None) -> PatchForces:
     length = fraction * grid.dx
     strip_work = jnp.sum(work * length, axis=-1)
+    if release is not None:
+        strip_work = strip_work + jnp.sum(release, axis=-1)
     return PatchForces(
         fx=jnp.sum(px * length) * grid.dy,
         power=jnp.sum(strip_work) * grid.dy * speed,
@@ -219,7 +224,11 @@ def steady_map(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1):
     cols = (grid.x, s.contact.T, s.bound.T)
     _, (px, py, work) = jax.lax.scan(column, (zero, zero), cols, unroll=unroll)
     px, py, work = (f.T for f in (px, py, work))
-    received = jnp.cumsum(work * s.fraction * grid.dx, axis=-1)
+    # what the rail material has received on its way through the patch, the energy it carries out
+    # of the contact included (as :func:`march` books it, so that constant input marches to this map)
+    l1, l2, _ = s.flex
+    gone = exit_release(_shift(px), _shift(py), _shift(s.fraction * s.touching), s.fraction, l1, l2)
+    received = jnp.cumsum(work * s.fraction * grid.dx + gone, axis=-1)
     # the strips' frictional work per passage by the steady energy balance: the rigid-slip work
     # sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dx (module docstring, "wear measure")
     rate = (xi - c.phi * grid.y[:, None]) * px + (c.eta + c.phi * grid.x[None, :]) * py
@@ -243,16 +252,22 @@ def march(c: Patch, grid: Grid, traction: Traction, load, xi, speed):
     a), plus the stick increment, saturated at mu p (:func:`jaxcorr.creep.fastsim.element_update`);
     the same update as :func:`jaxcorr.creep.transient.transient_fastsim`; the rail material's received
     friction work moves with it (its ``wear_exit``). Returns (PatchForces, Traction)."""
-    return _march(grid, _input(c, grid, load, xi), traction, speed)
+    return _march(grid, _input(c, grid, load, xi), traction, speed, c.b0 / c.a0)
 
 
-def _march(grid: Grid, s: _Input, traction: Traction, speed):
+def _march(grid: Grid, s: _Input, traction: Traction, speed, b_over_a):
     ratio = traction.semi_axis / s.a
     inc_x, inc_y, spin_y = s.inc
     l1, l2, _ = s.flex
+    px_up, py_up = _shift(traction.px) * ratio, _shift(traction.py) * ratio
+    # the material that leaves the contact frees its springs by slip, booked as slip work; its share in
+    # the contact one step earlier follows from the semi-axis the map was computed on
+    a_prev = traction.semi_axis
+    fraction_prev = element_fraction(a_prev, a_prev * b_over_a, grid.x[None, :], grid.y[:, None], grid.dx)
+    gone = exit_release(px_up, py_up, _shift(fraction_prev), s.fraction, l1, l2)
     st = element_update(
-        _shift(traction.px) * ratio,
-        _shift(traction.py) * ratio,
+        px_up,
+        py_up,
         s.contact,
         grid.x[None, :],
         s.half,
@@ -264,8 +279,8 @@ def _march(grid: Grid, s: _Input, traction: Traction, speed):
         l1,
         l2,
     )
-    received = _shift(traction.wear) + st.work * s.fraction * grid.dx
-    forces = _reduce(grid, st.px, st.work, s.fraction, speed, received[..., -1])
+    received = _shift(traction.wear) + st.work * s.fraction * grid.dx + gone
+    forces = _reduce(grid, st.px, st.work, s.fraction, speed, received[..., -1], gone)
     return forces, Traction(st.px, st.py, s.a, received)
 
 
@@ -291,7 +306,7 @@ def stage_force(c: Patch, grid: Grid, traction: Traction, load, xi, speed, fract
     material moves linearly through the element, so this is second order in dt for the stick part, and the
     slip part responds to the stage's load at once."""
     s = _input(c, grid, load, xi)
-    moved = _march(grid, s, traction, speed)[0].fx
+    moved = _march(grid, s, traction, speed, c.b0 / c.a0)[0].fx
     if fraction == 1:
         return moved
     return (1 - fraction) * _held(grid, s, traction) + fraction * moved
