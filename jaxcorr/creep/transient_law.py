@@ -16,8 +16,10 @@ with Archard's law the worn volume per metre of rail is k_w W / (mu H V) (:mod:`
 c V wear is the frictional power that deposits that wear. W1 is then the wear that the rail point
 receives, in watts: the place where the dissipation lands is part of the mechanics, and the lag factor of
 ``model.lag`` is not applied (nor the Carter/Barber functions: ``model.transient`` is not used). The
-wear is FASTSIM's element friction work, so the slip zone must be resolved by the grid
-(``model.creep_grid``; docs/contact.md, "Creep laws in the growth model").
+wear is FASTSIM's element friction work plus the elastic energy the material carries out of the patch,
+booked as slip work where it leaves (:func:`jaxcorr.creep.fastsim.exit_release`): in steady rolling the
+two together meet the creepage work even where the slip zone is a fraction of an element (docs/contact.md,
+"The energy that leaves the patch"; grid: ``model.creep_grid``).
 
 The responses depend on the wavelength through zeta = 4 pi a0 / lambda only. They are computed once per
 system on ``N_NODES`` equally spaced nodes 0 <= zeta <= ``ZETA_MAX`` (values and their zeta-derivatives by
