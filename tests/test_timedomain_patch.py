@@ -341,6 +341,23 @@ def test_harmonics_agree_with_the_frequency_domain_law_on_one_grid(law):
     assert abs(v.linear["p1"][0]) > 10.0
 
 
+@pytest.mark.slow
+def test_transient_harmonics_agree_at_high_zeta():
+    """The X2 case's high frequencies (zeta = 4 pi a0 / lambda = 4.4 and 5.6 at 2200 and 2780 Hz and
+    30 m/s) on the validation track, 0.1 um ripple: P1 and W1 of the transient pass within 3 % and 3 deg
+    of the frequency-domain law and of the law linearised on the pass's own grid (measured after the
+    energy leaving the patch was booked: W1 within 0.5 % and 0.7 deg; docs/timedomain.md)."""
+    system = jc.replace(SYSTEM, {"model.creep_grid": 16})
+    v = va.validation_table(
+        system, V, [2200.0, 2780.0], margin=5.0, settle_time=0.03, window_time=0.02, creep_law="transient_fastsim"
+    )
+    for key in ("p1", "w1"):
+        assert np.all(np.abs(np.abs(v.patch[key]) - 1) < 0.03), key
+        assert np.all(np.abs(np.degrees(np.angle(v.patch[key]))) < 3.0), key
+        assert np.all(np.abs(v.magnitude_error[key]) < 0.03), key
+        assert np.all(np.abs(v.phase_error_deg[key]) < 3.0), key
+
+
 def test_one_grid_gives_the_frequency_domain_laws_in_both_domains():
     """On n x n elements on the static patch (edges on its ends and centre lines), the time-domain laws
     linearised by AD give the frequency-domain laws of model.creep with model.creep_grid = n: the
@@ -357,7 +374,7 @@ def test_one_grid_gives_the_frequency_domain_laws_in_both_domains():
     n = 8
     system = jc.replace(SYSTEM, {"model.creep_grid": n})
     a0 = float(C.a0)
-    zeta = np.array([1.0, 3.0])  # table nodes (spacing 0.5)
+    zeta = np.array([1.0, 3.0, 5.0])  # table nodes (spacing 0.5), up to the X2 case's high frequencies
     omega = zeta * V / (2 * a0)
     steady_plan = ig.make_plan(system, V, 0.05, margin=5.0, creep_law="fastsim", patch_elements=(n, n))
     dt = 2 * a0 / (n * V)
