@@ -201,7 +201,11 @@ def test_transfer_is_linear(system, drive):
     kw = {"nx": 16, "ny": 6, "pressure_shape": "parabolic"}
     r1 = tf.rolling_transfer(system, lam, drive, amplitude=0.01, **kw)
     r2 = tf.rolling_transfer(system, lam, drive, amplitude=0.005, **kw)
-    for name in ("force", "dissipation", "wear"):
+    # the instantaneous dissipation books the energy leaving the patch at the step the trailing edge
+    # passes an element edge, a kink whose share of the first harmonic is of order e (7.5e-3 at e = 0.01,
+    # zeta = 1, on a ratio of 1.4): its linearity is checked at e = 0.001 against the linearised law
+    # (tests/test_linear_transient.py::test_matches_rolling_transfer, within 20 e^2)
+    for name in ("force", "wear"):
         # 16 elements: the patch boundary crossing element centres leaves 2e-3 (load drive, zeta = 1)
         assert np.abs(getattr(r1, name) - getattr(r2, name)).max() < 5e-3, name
     assert r1.creepage == pytest.approx(r2.creepage, rel=1e-12)
