@@ -50,7 +50,9 @@ def convergence(grids: list[int], freqs: np.ndarray, speed: float = 30.0) -> Non
         mag = " / ".join(f"{100 * (abs(x) / abs(y) - 1):+.1f}" for x, y in zip(wp, ref[0], strict=True))
         arg = " / ".join(f"{np.degrees(np.angle(x / y)):+.1f}" for x, y in zip(wp, ref[0], strict=True))
         om = " / ".join(f"{100 * (abs(x) / abs(y) - 1):+.2f}" for x, y in zip(wo, ref[1], strict=True))
-        print(f"n={n:4d} |W_P| {mag} %  arg {arg} deg | |W_O| {om} % | mean wear {100 * (m / ref[2] - 1):+.2f} %")
+        print(
+            f"n={n:4d} |W_P| {mag} %  arg {arg} deg | |W_O| {om} % | mean wear {100 * (m / ref[2] - 1):+.2f} %"
+        )
 
 
 def balance(grids: list[int]) -> None:
@@ -62,11 +64,15 @@ def balance(grids: list[int]) -> None:
                 grid = fitted._replace(x=jnp.concatenate([fitted.x, fitted.x[-1:] - fitted.dx]))
                 flex = fs.flexibilities(xi, 0.0, 0.0, a, b, g, nu)
                 out = [
-                    fs.fastsim_on_grid(xi, 0.0, 0.0, load, a, b, mu, flex, grid, pressure_shape=shape, release=r)
+                    fs.fastsim_on_grid(
+                        xi, 0.0, 0.0, load, a, b, mu, flex, grid, pressure_shape=shape, release=r
+                    )
                     for r in (False, True)
                 ]
                 ratios = [float(o.power / (xi * o.fx)) for o in out]
-                print(f"{shape:9s} xi {xi:.0e} n {n:4d}: slip only {ratios[0]:.3f}, slip + release {ratios[1]:.3f}")
+                print(
+                    f"{shape:9s} xi {xi:.0e} n {n:4d}: slip only {ratios[0]:.3f}, slip + release {ratios[1]:.3f}"
+                )
 
 
 if __name__ == "__main__":
