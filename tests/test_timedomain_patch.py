@@ -216,6 +216,33 @@ def test_transient_record_is_the_march_of_the_recorded_input():
 
 
 @pytest.mark.parametrize("law", pt.FASTSIM_LAWS)
+def test_the_profile_is_worn_by_the_received_wear_where_it_landed(law):
+    """iterate wears the scalar profile by wear.line_depth: fastsim its scalar wear under the contact;
+    transient_fastsim the strips' received wear over the width, put strip_offset behind the contact
+    (profile point 2k + shift for step k), the rail beyond the last landing point unworn."""
+    plan, _, rec = _pass(law)
+    b = float(fd.geometry(SYSTEM).b)
+    line = wear.line_depth(SYSTEM, plan, rec)
+    strips = jnp.sum(wear.strip_depth(SYSTEM, plan, rec), axis=-1) * plan.patch.dy / (2 * b)
+    if law == "fastsim":
+        np.testing.assert_allclose(line, wear.wear_depth(SYSTEM, plan, rec), rtol=1e-12)
+    else:
+        np.testing.assert_allclose(line, strips, rtol=1e-12)
+    change = np.asarray(wear.profile_change(plan, line, 1e5, plan.strip_offset))
+    x = plan.positions() + plan.strip_offset
+    wgt = np.asarray(wear.window_weights(plan, x))
+    expected = -1e5 * (np.asarray(line) - np.sum(np.asarray(line) * wgt) / np.sum(wgt)) * wgt
+    shift = round(2 * plan.strip_offset / plan.step_length)
+    k = np.arange(plan.n_steps)
+    k = k[2 * k + shift >= 0]
+    np.testing.assert_allclose(
+        change[2 * k + shift], expected[k], rtol=1e-12, atol=1e-12 * np.abs(expected).max()
+    )
+    if law == "transient_fastsim":  # the rail beyond the last landing point is not worn
+        assert np.abs(change[2 * k[-1] + shift + 1 :]).max() == 0.0
+
+
+@pytest.mark.parametrize("law", pt.FASTSIM_LAWS)
 def test_strip_wear_sums_to_the_wear_and_lands_under_the_contact(law):
     plan, _, rec = _pass(law)
     b = float(fd.geometry(SYSTEM).b)
@@ -349,7 +376,13 @@ def test_transient_harmonics_agree_at_high_zeta():
     energy leaving the patch was booked: W1 within 0.5 % and 0.7 deg; docs/timedomain.md)."""
     system = jc.replace(SYSTEM, {"model.creep_grid": 16})
     v = va.validation_table(
-        system, V, [2200.0, 2780.0], margin=5.0, settle_time=0.03, window_time=0.02, creep_law="transient_fastsim"
+        system,
+        V,
+        [2200.0, 2780.0],
+        margin=5.0,
+        settle_time=0.03,
+        window_time=0.02,
+        creep_law="transient_fastsim",
     )
     for key in ("p1", "w1"):
         assert np.all(np.abs(np.abs(v.patch[key]) - 1) < 0.03), key

@@ -32,7 +32,7 @@ from .validate import (
     steady_linear,
     validation_table,
 )
-from .wear import Iteration, iterate, multisine, rail_depth, spectrum, wear_depth
+from .wear import Iteration, iterate, line_depth, multisine, rail_depth, spectrum, wear_depth
 
 __all__ = [
     "CREEP_LAWS",
@@ -63,6 +63,7 @@ __all__ = [
     "validation_table",
     "Iteration",
     "iterate",
+    "line_depth",
     "multisine",
     "spectrum",
     "wear_depth",

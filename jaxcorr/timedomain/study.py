@@ -65,7 +65,7 @@ def run(
         lateral = None if it.lateral is None else np.asarray(it.lateral[-1])
     else:
         record, final = simulate(system, plan, profile), profile
-    depth = np.asarray(wear.wear_depth(system, plan, record, law))
+    depth = np.asarray(wear.line_depth(system, plan, record, law))
     out = {
         "x_m": plan.positions() - plan.x_start,
         "t_s": plan.dt * np.arange(plan.n_steps),
@@ -86,7 +86,7 @@ def run(
         )
     rail = plan.n_wheels > 1
     if rail:
-        out["rail_wear_depth_per_passage_m"] = np.asarray(wear.rail_depth(plan, depth))
+        out["rail_wear_depth_per_passage_m"] = np.asarray(wear.rail_depth(plan, depth, plan.strip_offset))
         out["wheel_offsets_m"] = np.asarray(plan.wheel_offsets)
     for name, values, at_profile in (
         ("normal_force", out["normal_force"], False),

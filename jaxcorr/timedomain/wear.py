@@ -28,9 +28,12 @@ the scalar depth of :func:`wear_depth` (both from the patch's frictional power, 
 record as the dissipation). ``transient_fastsim``: the friction work is carried with the rail material
 through the patch, and what each rail point received is put at that point as it leaves the grid
 (``plan.strip_offset`` behind the contact); over a pass it sums to the scalar wear, less what the patch
-holds at the end and plus what it held at the start. The wheel rolls on the scalar profile;
-:func:`iterate` also keeps the rail's lateral profile, the worn depth of every strip along the rail,
-uniform part included.
+holds at the end and plus what it held at the start. The wheel rolls on the scalar profile, which
+:func:`iterate` wears by :func:`line_depth`: for ``transient_fastsim`` the received work across the
+width, landed where it was received (not the patch's instantaneous power put at the contact point:
+in non-steady rolling the two differ in amplitude and phase, and the received work is the wear, which
+is also what the frequency-domain ``model.creep = "transient_fastsim"`` calls W1). :func:`iterate` also
+keeps the rail's lateral profile, the worn depth of every strip along the rail, uniform part included.
 """
 
 from typing import Any, NamedTuple
@@ -63,6 +66,18 @@ def strip_depth(system, plan, record, law=DEFAULT_LAW):
             "'transient_fastsim'"
         )
     return energy_coefficient(system, law) / law.density * record.strip_work
+
+
+def line_depth(system, plan, record, law=DEFAULT_LAW):
+    """Depth worn per passage on the line the wheel rolls on (m, shape of :func:`wear_depth`), at the
+    rail points ``plan.wheel_positions() + plan.strip_offset``. ``transient_fastsim``: the wear each rail
+    point received in its passage of the patch, averaged over the contact width, sum_j depth_j dy / (2b)
+    (:func:`strip_depth`; b the static half-width, as in :func:`wear_depth`); the other laws:
+    :func:`wear_depth` (strip_offset is 0 for them)."""
+    if plan.creep_law != "transient_fastsim":
+        return wear_depth(system, plan, record, law)
+    b = geometry(system).b
+    return jnp.sum(strip_depth(system, plan, record, law), axis=-1) * (plan.patch.dy / (2 * b))
 
 
 def lateral_depth(plan, depth):
@@ -106,13 +121,14 @@ def window_weights(plan, x):
     return 0.5 - 0.5 * jnp.cos(jnp.pi * jnp.clip(s / TAPER, 0.0, 1.0))
 
 
-def rail_depth(plan, depth):
+def rail_depth(plan, depth, offset=0.0):
     """Depth worn per passage by all wheels together, in rail coordinates at ``plan.profile_positions()``
-    (m): sum_j depth_j interpolated at x - s_j, zero where wheel j did not run. depth: (n_steps,
-    n_wheels) from :func:`wear_depth`; one wheel: (n_steps,)."""
+    (m): sum_j depth_j interpolated at x - s_j + offset, zero where wheel j did not run. depth:
+    (n_steps, n_wheels) from :func:`wear_depth` (offset 0) or :func:`line_depth` (offset
+    ``plan.strip_offset``); one wheel: (n_steps,)."""
     xp = jnp.asarray(plan.profile_positions())
     depth = jnp.reshape(jnp.asarray(depth), (plan.n_steps, -1))
-    xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1))
+    xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1)) + float(offset)
     return sum(
         jnp.interp(xp, jnp.asarray(xw[:, j]), depth[:, j], left=0.0, right=0.0) for j in range(depth.shape[1])
     )
@@ -132,31 +148,37 @@ def common_end(plan):
     return end
 
 
-def profile_change(plan, depth, passages):
+def profile_change(plan, depth, passages, offset=0.0):
     """Change of the rail profile (m, at ``plan.profile_positions()``) after ``passages`` passages that
-    each wear ``depth`` (at ``plan.positions()``, (n_steps, n_wheels) for several wheels): minus the
-    windowed, mean-free depth times passages (several wheels: of :func:`rail_depth`)."""
+    each wear ``depth`` (at ``plan.positions() + offset``, (n_steps, n_wheels) for several wheels):
+    minus the windowed, mean-free depth times passages (several wheels: of :func:`rail_depth`). offset:
+    where the depth lands relative to the contact point (m; ``plan.strip_offset`` for :func:`line_depth`);
+    with one wheel the rail beyond the last landing point is not worn."""
     if plan.n_wheels > 1:
         xp = plan.profile_positions()
         end = common_end(plan)
         wgt = window_weights(plan, xp) * (
             0.5 + 0.5 * jnp.cos(jnp.pi * jnp.clip((jnp.asarray(xp) - end + TAPER) / TAPER, 0.0, 1.0))
         )
-        total = rail_depth(plan, depth)
+        total = rail_depth(plan, depth, offset)
         mean = jnp.sum(total * wgt) / jnp.sum(wgt)
         return -passages * (total - mean) * wgt
-    x = plan.positions()
+    x = plan.positions() + float(offset)
     wgt = window_weights(plan, x)
     mean = jnp.sum(depth * wgt) / jnp.sum(wgt)
     fluct = (depth - mean) * wgt
-    xp = plan.profile_positions()
-    return -passages * jnp.interp(jnp.asarray(xp), jnp.asarray(x), fluct)
+    xp = jnp.asarray(plan.profile_positions())
+    change = -passages * jnp.interp(xp, jnp.asarray(x), fluct)
+    if offset == 0:
+        return change
+    # a landing point that is a profile point up to round-off counts as landed
+    return jnp.where(xp <= x[-1] + 1e-9 * plan.step_length, change, 0.0)
 
 
 class Iteration(NamedTuple):
     """Result of :func:`iterate`: profiles (iterations + 1, 2 n + 1) at ``plan.profile_positions()``
-    (m), the wear depth per passage of each iteration (iterations, n_steps) (m), and the last Record;
-    lateral: for the FASTSIM laws the rail's lateral profile, the height change of every strip
+    (m), the wear depth per passage of each iteration (iterations, n_steps) (m, :func:`line_depth`), and
+    the last Record; lateral: for the FASTSIM laws the rail's lateral profile, the height change of every strip
     (iterations + 1, 2 n + 1, ny) (m, :func:`lateral_change` accumulated; None for the scalar laws)."""
 
     profiles: Any
@@ -175,8 +197,8 @@ def iterate(system, plan, profile, iterations, passages_per_iteration, progress=
     record = None
     for i in range(iterations):
         record = simulate(system, plan, profiles[-1])
-        depth = wear_depth(system, plan, record, law)
-        profiles.append(profiles[-1] + profile_change(plan, depth, passages_per_iteration))
+        depth = line_depth(system, plan, record, law)
+        profiles.append(profiles[-1] + profile_change(plan, depth, passages_per_iteration, plan.strip_offset))
         depths.append(depth)
         if lateral is not None:
             strips = strip_depth(system, plan, record, law)
