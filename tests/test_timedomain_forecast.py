@@ -9,7 +9,7 @@ from timedomain_systems import validation_system
 from jaxcorr import evolution as ev
 from jaxcorr.roughness import band_index
 from jaxcorr.timedomain import validate as va
-from jaxcorr.timedomain.forecast import DB_PER_NEPER, measured_window, roughness_forecast
+from jaxcorr.timedomain.forecast import DB_PER_NEPER, linear_levels, measured_window, roughness_forecast
 from jaxcorr.timedomain.integrate import simulate
 from jaxcorr.wear import ArchardWear, wear_rate
 
@@ -101,6 +101,22 @@ def test_agrees_with_the_linear_forecast_within_the_band_averaging(runs):
     assert np.all(change > 0.25)  # dB: the case grows measurably in every band
 
 
+def test_linear_levels_are_the_euler_step_of_every_component(runs):
+    """forecast.linear_levels, the linear counterpart of the loop on its own Fourier components, is the
+    mean over the band's bins of |1 + N lambda_j|^(2 m), lambda_j from jaxcorr.wear.wear_rate (one wheel,
+    a continuous track: no bay average), and year 0 is the forecast's own initial spectrum."""
+    s, out, rates = runs
+    for ipy, f in out.items():
+        assert f.iterations_per_year == ipy
+        got = linear_levels(va.steady_linear(s, 1.0), f, LAW)
+        z = [PASSES / ipy * r for r in rates]
+        expected = np.array([10 * np.log10(np.mean(np.abs(1 + zk) ** (2 * ipy))) for zk in z])
+        np.testing.assert_allclose(got[0], f.levels[0], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got[1] - got[0], expected, rtol=1e-9, atol=1e-12)
+    with pytest.raises(ValueError, match="bay_positions"):
+        linear_levels(va.steady_linear(s, 1.0), out[1], LAW, bay_positions=0)
+
+
 def test_one_year_and_two_half_years_agree_in_the_linear_limit(runs):
     """One iteration of N passages against two of N / 2: ln|1 + z| - 2 ln|1 + z / 2| = -Re(z^2) / 4 +
     O(z^3) nepers, at most (20 / ln 10) |z|^2 / 4 dB per bin; plus the 3 % of the numerics."""
@@ -153,7 +169,13 @@ def test_x2_six_years_in_the_time_domain():
     passes = case.passes_per_year() * np.arange(case.YEARS + 1)
     slope = np.polyfit(passes, td.levels, 1)[0] / DB_PER_NEPER
     np.testing.assert_allclose(td.growth_per_pass, slope, rtol=1e-9, atol=1e-15)
-    scaling, _, force = statements
+    scaling, linear, force = statements
+    a = x2td.linear_agreement(
+        td.levels, extra["td_seed_levels_half_year"], extra["td_linear_component_levels"]
+    )
+    assert linear.reproduced == bool(np.all(np.abs(a["difference"]) <= a["allowance"]))
+    # year 0 of the linear counterpart is the time domain's own initial spectrum
+    np.testing.assert_allclose(extra["td_linear_component_levels"][0], td.levels[0], atol=1e-12)
     diff = np.max(np.abs(extra["td_levels_one_year"][-1] - extra["td_levels_half_year"][-1]))
     assert scaling.reproduced == bool(diff <= x2td.SIMILAR_DB)
     growth = extra["td_force_levels_db_re_1N"][x2td.FORCE_YEAR] - extra["td_force_levels_db_re_1N"][0]

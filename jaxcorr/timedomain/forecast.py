@@ -26,6 +26,7 @@ the initial levels exactly (every band energy on whole window harmonics) and the
 same stationary roughness before it enters the window.
 """
 
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
@@ -33,17 +34,19 @@ from typing import Any, NamedTuple
 import jax.numpy as jnp
 import numpy as np
 
+from ..bogie import bogie_response
 from ..evolution import DB_PER_NEPER
 from ..params import DiscreteTrack
 from ..roughness import (
     REFERENCE_RMS,
     band_edges,
+    band_index,
     band_levels,
     band_wavelengths,
     resolved_bands,
     synthetic_profile,
 )
-from ..wear import DEFAULT_LAW
+from ..wear import DEFAULT_LAW, wear_factor
 from .integrate import Plan, make_plan, simulate
 from .wear import TAPER, common_end, iterate
 
@@ -66,7 +69,8 @@ class TimeDomainForecast(NamedTuple):
     profiles (n_s, n_profile): each seed's final profile at ``plan.profile_positions()`` (m);
     window: (start, end) of the measured window (m, rail coordinates); passages_per_iteration:
     simulated passes each iteration stands for (passes of all wheels together); plan: the
-    :class:`~.integrate.Plan`. Not a pytree: concrete results of a loop of simulations."""
+    :class:`~.integrate.Plan`; iterations_per_year: simulated passes a year. Not a pytree: concrete
+    results of a loop of simulations."""
 
     bands: np.ndarray
     wavelengths: np.ndarray
@@ -80,6 +84,7 @@ class TimeDomainForecast(NamedTuple):
     window: tuple[float, float]
     passages_per_iteration: float
     plan: Any
+    iterations_per_year: int = 1
 
 
 def energy_mean(levels, axis=0):
@@ -107,7 +112,12 @@ def measured_window(plan: Plan) -> tuple[int, int]:
     a discrete track trimmed to the nearest whole number of sleeper bays below its length, so that the
     wear of the sleeper passing, periodic in the bay, falls on window harmonics and leaks into no band."""
     xp = plan.profile_positions()
-    end = xp[-1] + 0.5 * plan.step_length if plan.n_wheels == 1 else common_end(plan) - TAPER
+    # one wheel: up to the last rail point worn, strip_offset (<= 0) behind the last contact point
+    end = (
+        xp[-1] + 0.5 * plan.step_length + plan.strip_offset
+        if plan.n_wheels == 1
+        else common_end(plan) - TAPER
+    )
     inside = np.nonzero((xp >= plan.x_start + plan.settle) & (xp < end - 1e-12))[0]
     i0, n = int(inside[0]), inside.size
     if plan.n_supports is not None:
@@ -257,7 +267,68 @@ def roughness_forecast(
         window=(float(plan.profile_positions()[i0]), float(plan.profile_positions()[i1 - 1] + h)),
         passages_per_iteration=passages,
         plan=plan,
+        iterations_per_year=int(iterations_per_year),
     )
+
+
+def window_bins(plan: Plan, bands: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
+    """The Fourier components of the measured window that fall in ``bands``: their wavelengths (m) and
+    band indices, shape (n,) each. The window holds n_w profile points h = step_length / 2 apart; its
+    harmonics have wavelengths n_w h / j, j = 1 ... n_w / 2."""
+    i0, i1 = measured_window(plan)
+    n_w, h = i1 - i0, 0.5 * plan.step_length
+    lam = n_w * h / np.arange(1, n_w // 2 + 1)
+    band = np.asarray(band_index(lam))
+    keep = np.isin(band, np.asarray(bands))
+    return lam[keep], band[keep]
+
+
+def linear_levels(
+    linear_system, result: TimeDomainForecast, law=DEFAULT_LAW, bay_positions: int = 8
+) -> np.ndarray:
+    """The linear model's counterpart of a time-domain forecast, on the forecast's own Fourier components:
+    the band levels (dB re 1 um) after each year, shape (n_y + 1, n_b).
+
+    Each component j of the measured window (:func:`window_bins`) is multiplied per iteration by
+    1 + N lambda_j, the explicit Euler step the loop takes (see the module), with N =
+    ``result.passages_per_iteration`` simulated passes and lambda_j = -kappa W1_rail / Delta the complex
+    wear rate of one pass of the wheels at ``plan.wheel_offsets`` (:func:`jaxcorr.bogie.bogie_response`,
+    :func:`jaxcorr.wear.wear_factor`) at the plan's speed. The band's energy is shared equally among its
+    components (:func:`jaxcorr.roughness.synthetic_profile`), so after m iterations the band level has
+    changed by 10 log10 mean_j |1 + N lambda_j|^(2 m). On a discrete track the wheels meet every rail
+    point at another place in its bay, and the linear model holds them at one (``track.position``):
+    lambda_j is averaged over ``bay_positions`` equally spaced positions of the leading wheel in the bay
+    (the other wheels at theirs, ``position - s_j``). What this leaves out is what the time domain adds:
+    the coupling of components by the sleeper passing, the wear not proportional to the roughness and
+    any nonlinearity.
+
+    linear_system: the System the time-domain contact linearises to, with the forecast's FASTSIM grid
+    (:func:`.validate.steady_linear`, ``model.creep_grid`` the pass's elements along and across); law:
+    the wear law of the forecast; bay_positions: >= 1 (ignored on a continuous track)."""
+    if int(bay_positions) < 1:
+        raise ValueError(f"bay_positions = {bay_positions} must be >= 1")
+    plan = result.plan
+    lam, band = window_bins(plan, result.bands)
+    speed = float(plan.speed)
+    offsets = tuple(float(s) for s in plan.wheel_offsets)
+    if isinstance(linear_system.track, DiscreteTrack):
+        spacing = float(linear_system.track.spacing)
+        positions = spacing * np.arange(int(bay_positions)) / int(bay_positions)
+    else:
+        positions = (None,)
+    rate = np.zeros(lam.shape, complex)
+    for x in positions:
+        s = linear_system
+        if x is not None:
+            s = dataclasses.replace(s, track=dataclasses.replace(s.track, position=float(x)))
+        w1 = bogie_response(s, speed, jnp.asarray(lam), offsets).w1_rail
+        rate += -np.asarray(wear_factor(s, speed, law) * w1 / s.ripple.amplitude) / len(positions)
+    z = result.passages_per_iteration * rate
+    m = result.iterations_per_year * np.asarray(result.years)
+    change = np.array(
+        [[10 * np.log10(np.mean(np.abs(1 + z[band == k]) ** (2 * mi))) for k in result.bands] for mi in m]
+    )
+    return result.levels[0] + change
 
 
 __all__ = [
@@ -265,6 +336,8 @@ __all__ = [
     "default_f_max",
     "default_travel",
     "energy_mean",
+    "linear_levels",
     "measured_window",
     "roughness_forecast",
+    "window_bins",
 ]

@@ -11,9 +11,15 @@ study's linearised transient FASTSIM (``model.creep = "transient_fastsim"``): at
 material moves one element of the patch per step) costs about what steady ``fastsim`` costs (about 1.3 s
 a pass of 7.7 m on the development machine, both), so the cheaper law buys nothing.
 
-The linear reference of the statements is :func:`jaxcorr.evolution.forecast` of the same bogie, contact
-law and traffic in the form the time-domain contact linearises to (steady, no dissipation lag:
-:func:`jaxcorr.timedomain.validate.steady_linear` with the creep law ``transient_fastsim``).
+The linear reference is the model the time-domain contact linearises to (steady, no dissipation lag:
+:func:`jaxcorr.timedomain.validate.steady_linear` with the creep law ``transient_fastsim``) on the pass's
+own FASTSIM grid (:data:`GRID` x :data:`GRID` elements on the static patch in both domains), in two forms:
+:func:`jaxcorr.evolution.forecast` of the same bogie and traffic (each band at its centre wavelength, the
+wheel at ``track.position``), and :func:`jaxcorr.timedomain.forecast.linear_levels`, the same iteration
+applied to each Fourier component of the time domain's measured window, the wear rate averaged over the
+wheel's position in the sleeper bay. The second is what the time domain must reproduce at small
+amplitude; what it leaves out (the coupling of components by the sleeper passing, which depends on the
+random phases) shows as the scatter over the seeds.
 """
 
 from __future__ import annotations
@@ -23,8 +29,9 @@ from collections.abc import Callable
 import numpy as np
 
 from ..evolution import forecast
+from ..params import replace
 from ..roughness import band_wavelengths
-from ..timedomain.forecast import TimeDomainForecast, energy_mean, roughness_forecast
+from ..timedomain.forecast import TimeDomainForecast, energy_mean, linear_levels, roughness_forecast
 from ..timedomain.validate import steady_linear
 from . import x2_case as case
 from .common import BandLevels, Statement
@@ -35,8 +42,11 @@ FORCE_YEAR = 4  # the paper compares the contact forces after 4 years with the i
 PAPER_FORCE_HZ = (570.0, 830.0, 1100.0, 1410.0, 1750.0, 2200.0)  # Sec 5.2.2
 FORCE_GROWTH_DB = 1.0  # a band's contact force "grows" when its level rises by more than this
 SIMILAR_DB = 1.0  # "very similar" (Sec 5.2.2): one year and half a year per iteration within this, every band
-QUICK_PATCH = (8, 6)  # FASTSIM elements (along, across) of the quick version (default: 16 x 10)
+GRID = 16  # FASTSIM elements along and across the static patch, in the pass and in the linear reference
+QUICK_GRID = 8  # the same, quick version
 LINEAR_AMPLITUDE = 1e-6  # m, the linear model's ripple (it is linear in it; the growth exponent is not)
+BAY_POSITIONS = 8  # wheel positions in the sleeper bay averaged by the per-component linear reference
+NUMERICS = 0.03  # the pass against the linear model, of the largest change, on a continuous track
 
 
 def run(
@@ -52,12 +62,13 @@ def run(
     levels, per-seed levels, the contact-force levels by year, the linear levels).
 
     quick: one seed, the key bands (:data:`.x2_case.KEY_BANDS`; a shorter travel), a coarser FASTSIM grid
-    (:data:`QUICK_PATCH`), one year (default); years:
+    (:data:`QUICK_GRID`), one year (default); years:
     default :data:`.x2_case.YEARS` (1 when quick); bands: default :data:`.x2_case.BANDS` (the key bands
     when quick). progress: called as progress(message) after each iteration."""
     years = (1 if quick else case.YEARS) if years is None else int(years)
     bands = tuple(case.KEY_BANDS if quick else case.BANDS) if bands is None else tuple(bands)
     seeds = SEEDS[:1] if quick else SEEDS
+    grid = QUICK_GRID if quick else GRID
     system, law, n = case.system(), case.wear_law(), case.passes_per_year()
     levels0 = case.initial_levels(bands)
 
@@ -76,17 +87,17 @@ def run(
         law=law,
         wheel_offsets=case.SPACINGS,
         creep_law=CREEP_LAW,
+        patch_elements=(grid, grid),
     )
-    if quick:
-        common["patch_elements"] = QUICK_PATCH
     half = roughness_forecast(system, iterations_per_year=2, progress=report("half a year"), **common)
     one = roughness_forecast(
         system, iterations_per_year=1, progress=report("one year"), contact_force=False, **common
     )
-    linear_system = steady_linear(system, LINEAR_AMPLITUDE, CREEP_LAW)
+    linear_system = replace(steady_linear(system, LINEAR_AMPLITUDE, CREEP_LAW), {"model.creep_grid": grid})
     lin = forecast((case.vehicle_class(linear_system),), bands, levels0, years, law=law)
     lin_levels = np.asarray(lin.levels)
     lin_growth = np.asarray(lin.exponents[0])
+    bin_levels = linear_levels(linear_system, half, law, BAY_POSITIONS)
 
     spectra = (
         BandLevels(
@@ -100,7 +111,7 @@ def run(
     )
     statements = (
         scaling_statement(one, half),
-        linear_statement(half, lin_levels, lin_growth),
+        linear_statement(half, bin_levels, grid),
         force_statement(half),
     )
     extra = {
@@ -112,6 +123,7 @@ def run(
         "td_force_frequencies_hz": half.frequencies,
         "td_linear_levels": lin_levels,
         "td_linear_growth_per_pass": lin_growth,
+        "td_linear_component_levels": bin_levels,
     }
     return spectra, statements, extra
 
@@ -134,22 +146,50 @@ def scaling_statement(one: TimeDomainForecast, half: TimeDomainForecast) -> Stat
     )
 
 
-def linear_statement(half: TimeDomainForecast, lin_levels: np.ndarray, lin_growth: np.ndarray) -> Statement:
-    """The time domain against the linear forecast of the same contact, traffic and wear law."""
+def linear_agreement(levels: np.ndarray, seed_levels: np.ndarray, bin_levels: np.ndarray) -> dict:
+    """The time domain against its per-component linear counterpart after the last year, per band (dB).
+    levels (n_y + 1, n_b): the seed-averaged time-domain levels; seed_levels (n_s, n_y + 1, n_b): each
+    seed's; bin_levels (n_y + 1, n_b): :func:`jaxcorr.timedomain.forecast.linear_levels`. Returns the
+    difference of the levels, the largest linear change, the standard error over the seeds of the
+    per-seed difference of the changes (NaN with one seed) and the allowance :data:`NUMERICS` times the
+    largest change plus two standard errors."""
+    lin_change = bin_levels[-1] - bin_levels[0]
+    diff = levels[-1] - bin_levels[-1]
+    per_seed = seed_levels[:, -1] - seed_levels[:, 0] - lin_change
+    n = per_seed.shape[0]
+    error = per_seed.std(axis=0, ddof=1) / np.sqrt(n) if n > 1 else np.full(diff.shape, np.nan)
+    largest = float(np.max(np.abs(lin_change)))
+    return {
+        "difference": diff,
+        "largest_change": largest,
+        "seed_error": error,
+        "allowance": NUMERICS * largest + 2 * error,
+    }
+
+
+def linear_statement(half: TimeDomainForecast, bin_levels: np.ndarray, grid: int) -> Statement:
+    """The time domain against the linear model of the same contact, grid, traffic and wear law, on the
+    same Fourier components (:func:`jaxcorr.timedomain.forecast.linear_levels`)."""
+    a = linear_agreement(half.levels, half.seed_levels, bin_levels)
     td = half.levels[-1] - half.levels[0]
-    li = lin_levels[-1] - lin_levels[0]
-    k = int(np.argmax(np.abs(td - li)))
+    li = bin_levels[-1] - bin_levels[0]
+    k = int(np.argmax(np.abs(a["difference"])))
     years = len(half.years) - 1
+    several = half.seed_levels.shape[0] > 1
     return Statement(
-        statement="Time domain against the linear forecast (same bogie, transient FASTSIM, Archard, traffic), "
-        "ISO 3095 initial roughness (a small amplitude: microns against the static contact compression)",
+        statement="Time domain against the linear model (same bogie, transient FASTSIM on the same "
+        f"{grid} x {grid} grid, Archard, traffic, Fourier components), ISO 3095 initial roughness (a small "
+        "amplitude: microns against the static contact compression)",
         paper="",
-        ours=f"level change after {years} yr: time domain {np.round(td, 2).tolist()} dB, linear "
-        f"{np.round(li, 2).tolist()} dB; largest difference {td[k] - li[k]:+.2f} dB "
-        f"({1e3 * half.wavelengths[k]:.1f} mm band)",
-        reproduced=None,
-        note="a check of ours, not a statement of the paper; the time domain also holds the sleeper passing "
-        "and the wear not proportional to the roughness, which the linear model leaves out",
+        ours=f"level change after {years} yr: time domain {np.round(td, 3).tolist()} dB, linear "
+        f"{np.round(li, 3).tolist()} dB; largest difference {a['difference'][k]:+.3f} dB "
+        f"({1e3 * half.wavelengths[k]:.1f} mm band), "
+        + (f"allowance there {a['allowance'][k]:.3f} dB" if several else "one seed: no scatter, no verdict"),
+        reproduced=bool(np.all(np.abs(a["difference"]) <= a["allowance"])) if several else None,
+        note=f"a check of ours, not a statement of the paper: agreement when every band is within "
+        f"{NUMERICS:.0%} of the largest change (the numerics) plus twice the standard error over the seeds "
+        "(the sleeper passing couples neighbouring components, which the linear model leaves out, by an "
+        "amount that depends on the random phases); the linear rate averaged over the position in the bay",
     )
 
 
@@ -177,4 +217,4 @@ def force_statement(half: TimeDomainForecast) -> Statement:
     )
 
 
-__all__ = ["CREEP_LAW", "SEEDS", "run"]
+__all__ = ["CREEP_LAW", "GRID", "SEEDS", "linear_agreement", "run"]
