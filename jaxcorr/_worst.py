@@ -45,6 +45,31 @@ from .receptances.tabulate import N_TABLE
 
 N_NEWTON = 4  # Newton steps from the parabolic estimate (3 already reach round-off on smooth rows)
 
+# XLA options of the objective programs (locate, the located value and minimiser, their gradients) when
+# they are compiled on their own: the CPU compiler's loop emitter compiles these long chains of complex
+# elementwise operations in about half the time of its default fusion emitters and runs them as fast on
+# objective-sized grids; the map stages (grid, summarise) keep the defaults, under which a large map runs
+# ~3x faster. Other backends ignore the option.
+OBJECTIVE_COMPILER_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
+
+
+def objective_jit(fun):
+    """``jax.jit(fun)``, compiled with :data:`OBJECTIVE_COMPILER_OPTIONS` when called with concrete
+    arguments; inside another trace (a user's ``jit``, ``vmap``) the plain ``jit``, inlined into the
+    caller's program (JAX takes compiler options on top-level programs only)."""
+    nested = jax.jit(fun)
+    top = jax.jit(fun, compiler_options=OBJECTIVE_COMPILER_OPTIONS)
+
+    @functools.wraps(fun)
+    def call(*args):
+        if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(args)):
+            return nested(*args)
+        return top(*args)
+
+    call.trace = top.trace
+    call.lower = top.lower
+    return call
+
 
 def point_re_w1(system, speed, wavelength, table=None):
     """Re(W1) (W) at speed V (m/s) and wavelength lambda (m), broadcast together, no argument checks.
@@ -207,7 +232,7 @@ class Located(NamedTuple):
     speed_index: Any
 
 
-@jax.jit
+@objective_jit
 def locate(system, speeds, coeffs, wavelengths):
     """The worst point over speeds (n_s,) m/s and the band ``wavelengths`` (n_l,) m, parameters held fixed.
 
@@ -246,7 +271,7 @@ def locate(system, speeds, coeffs, wavelengths):
     return Located(coeffs=coeffs, wavelength=lam, value=value, interior=interior, speed_index=jnp.asarray(-1))
 
 
-@jax.jit
+@objective_jit
 def located_value(system, speeds, coeffs, wavelengths):
     """The worst growth, min over the band (and over speeds when ``coeffs`` is None) of f (W), with the
     envelope-theorem derivative in ``system`` and ``speeds`` (see :func:`locate` for the arguments)."""
@@ -254,7 +279,7 @@ def located_value(system, speeds, coeffs, wavelengths):
     return envelope_value(weighted_re_w1, (system, speeds, p.coeffs), p.wavelength, p.value)
 
 
-@jax.jit
+@objective_jit
 def located_minimiser(system, speeds, coeffs, wavelengths):
     """lambda* (m) of :func:`located_value`, with the implicit-function derivative (0 on a band edge)."""
     p = locate(system, speeds, coeffs, wavelengths)
@@ -286,10 +311,19 @@ def _with_compiled_derivative(fun, value_and_grad):
     return wrapped
 
 
-worst_value_and_grad = jax.jit(jax.value_and_grad(located_value, argnums=(0, 1)))
+def _located_value_and_grad(system, speeds, coeffs, wavelengths):
+    p = locate(system, speeds, coeffs, wavelengths)
+    # the envelope theorem, as in located_value's JVP rule, but in forward mode: one batched JVP of the
+    # points at lambda* (a tangent per parameter) compiles faster than the transposed program of reverse
+    # mode, and costs no more at run time for a few points and a few tens of parameters
+    gradients = jax.jacfwd(weighted_re_w1, argnums=(0, 1))(system, speeds, p.coeffs, p.wavelength)
+    return p.value, gradients
+
+
+worst_value_and_grad = objective_jit(_located_value_and_grad)
 worst_value_and_grad.__doc__ = """(:func:`worst_value`, (its gradient in ``system``, a System-shaped
-pytree, and in ``speeds``)) from one compiled program."""
-worst_minimiser_and_grad = jax.jit(jax.value_and_grad(located_minimiser, argnums=(0, 1)))
+pytree, and in ``speeds``)) from one compiled program (the envelope theorem in forward mode)."""
+worst_minimiser_and_grad = objective_jit(jax.value_and_grad(located_minimiser, argnums=(0, 1)))
 
 worst_value = _with_compiled_derivative(located_value, worst_value_and_grad)
 worst_value.__doc__ = """:func:`located_value`, differentiable in forward and reverse mode in ``system`` and
@@ -301,6 +335,7 @@ worst_minimiser.__doc__ = """:func:`located_minimiser`, differentiable in forwar
 
 __all__ = [
     "N_NEWTON",
+    "OBJECTIVE_COMPILER_OPTIONS",
     "Located",
     "bracket",
     "envelope_value",
@@ -310,6 +345,7 @@ __all__ = [
     "locate",
     "located_minimiser",
     "located_value",
+    "objective_jit",
     "parabola_vertex",
     "point_re_w1",
     "receptance_table",

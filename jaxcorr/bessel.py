@@ -81,15 +81,16 @@ def _split(x):
     return small, jnp.where(small, x, 0.0), jnp.where(small, 2 * _c.X_SPLIT, ax)
 
 
-def _d_j1_over_x(x):
+def _d_j1_over_x(x, j0, j1x):
     """d/dx (J1(x)/x) = -J2(x)/x: from the differentiated series near 0 (no cancellation), from
-    (J0 - 2 J1/x)/x beyond the split. Plain JAX, so it is itself differentiable."""
+    (J0 - 2 J1/x)/x beyond the split, with j0 = J0(x) and j1x = J1(x)/x as :func:`_bessel` returned them
+    (beyond the split they are the Hankel branch at |x|; below it the second branch is discarded and
+    only has to stay finite). Plain JAX, so it is itself differentiable."""
     small, x_s, a_l = _split(x)
     # d/dx S(t), t = 2 (x/8)^2 - 1: S'(t) * 4 x / 64
     t = 2 * (x_s / _c.X_SPLIT) ** 2 - 1
     ds = _clenshaw(_J1X_DERIV, t) * 4 * x_s / _c.X_SPLIT**2
-    j0_l, _, j1x_l = _bessel(a_l)
-    dl = jnp.sign(x) * (j0_l - 2 * j1x_l) / a_l
+    dl = jnp.sign(x) * (j0 - 2 * j1x) / a_l
     return jnp.where(small, ds, dl)
 
 
@@ -108,7 +109,7 @@ def _bessel(x):
 def _bessel_jvp(primals, tangents):
     (x,), (t,) = primals, tangents
     j0, j1, j1x = _bessel(x)
-    return (j0, j1, j1x), (-j1 * t, (j0 - j1x) * t, _d_j1_over_x(x) * t)
+    return (j0, j1, j1x), (-j1 * t, (j0 - j1x) * t, _d_j1_over_x(x, j0, j1x) * t)
 
 
 def j0(x):

@@ -120,13 +120,9 @@ def _check(system, conditions):
 
 
 def _arrays(conditions):
-    """(speeds, wavelengths, coeffs or None) of the conditions as device arrays."""
-    coeffs = conditions.speed_coefficients()
-    return (
-        jnp.asarray(conditions.speeds),
-        jnp.asarray(conditions.wavelengths),
-        None if coeffs is None else jnp.asarray(coeffs),
-    )
+    """(speeds, wavelengths, coeffs or None) of the conditions: host float64 arrays, passed as they are to
+    the compiled programs (``jnp.asarray`` would compile and run a copy program for each of them)."""
+    return conditions.speeds, conditions.wavelengths, conditions.speed_coefficients()
 
 
 def _systems(system, conditions):
