@@ -173,7 +173,9 @@ def stored_energy_lag(system, nx=16, ny=6):
             xi0, s.eta, s.phi, load, a, b, s.friction, flex, grid, pressure_shape="parabolic", release=True
         )
         area = r.fraction * grid.dx * grid.dy
-        return float(jnp.sum(area * (flex[0] * r.traction_x**2 + flex[1] * r.traction_y**2)) / 2), float(r.power)
+        return float(jnp.sum(area * (flex[0] * r.traction_x**2 + flex[1] * r.traction_y**2)) / 2), float(
+            r.power
+        )
 
     (e1, p1), (e0, p0) = energy_and_power(1e-4), energy_and_power(-1e-4)
     return (e1 - e0) / (p1 - p0) / (2 * s.a0)
@@ -293,7 +295,9 @@ def test_release_is_the_energy_leaving_the_steady_patch(shape):
     dy = float(grid.dy)
     assert float(run[1].power - run[0].power) == pytest.approx(speed * dy * gone.sum(), rel=1e-10)
     depth = fs.WEAR_COEFFICIENT * gone.sum(axis=1) / (MU * fs.HARDNESS)
-    np.testing.assert_allclose(np.asarray(run[1].wear - run[0].wear), depth, rtol=1e-10, atol=1e-12 * depth.max())
+    np.testing.assert_allclose(
+        np.asarray(run[1].wear - run[0].wear), depth, rtol=1e-10, atol=1e-12 * depth.max()
+    )
     for name in ("fx", "fy", "mz"):
         assert float(getattr(run[1], name)) == float(getattr(run[0], name))
 

@@ -13,8 +13,8 @@ What this module computes (docs/validation_cologne.md):
   the energy wear law of the paper's eq 5 (K = 1e-9 kg/J, :class:`jaxcorr.wear.EnergyWear`) and the
   linearised transient FASTSIM (``model.creep = "transient_fastsim"``: the only creep law of the library
   that carries the lateral creepage and the spin of a curving wheel into the transient contact, with the
-  wear deposited where the mechanics puts it), on Kalker's parabolic pressure
-  (:data:`.cologne_case.PRESSURE`: the one whose element friction work converges with the grid);
+  wear deposited where the mechanics puts it), on the Hertz (elliptic) pressure
+  (:data:`.cologne_case.PRESSURE`);
 - the one-third-octave band growth: the mean of r over the band (log-spaced wavelengths), and a
   forecast by year 0..6 of the band levels from the ISO 3095 limit spectrum under an assumed traffic
   (assumption (ours): the paper gives none), with the leading and the trailing wheelsets of each bogie
@@ -174,7 +174,7 @@ def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> S
             "",
         ),
         ("modes of Fig 16 off (the rigid wheelset on its suspension)", _no_modes(inner), ""),
-        ("Hertz (elliptic) pressure in FASTSIM", rail_system(c_in, grid=grid, pressure="elliptic"), ""),
+        ("Kalker's parabolic pressure in FASTSIM", rail_system(c_in, grid=grid, pressure="parabolic"), ""),
         ("trailing wheelset, inner rail", trail["inner"], ""),
     ]
     key_growth = [key(s) for _, s, _ in rows]

@@ -48,11 +48,11 @@ SPEED = METRO_SPEED  # m/s, 40 km/h (Sec 2, 5.1)
 INNER_RAIL_RADIUS = 0.300  # m, CN60 head crown radius (TB/T 2344); inner contact mid-head (Sec 5.2)
 OUTER_RAIL_RADIUS = 0.080  # m, CN60 shoulder arc (TB/T 2344); outer contact on the shoulder (Sec 5.2), ours
 RAILS = ("inner", "outer")
-# FASTSIM pressure of the study: Kalker's parabolic one. With the Hertz (elliptic) pressure the slip zone
-# grows like tau^2 and the element friction work, which the transient FASTSIM deposits as wear, is not
-# converged on any affordable grid (docs/contact.md); with the parabolic one the growth of the key bands
-# varies by +-18 % or less about its mean over grids 32, 48 and 64 (docs/validation_cologne.md)
-PRESSURE = "parabolic"
+# FASTSIM pressure of the study: Hertz's (elliptic) one, the pressure of the Hertz patch. With the energy
+# that material carries out of the patch booked as slip work, the transient FASTSIM's wear converges with
+# either pressure: the key-band growth varies by +-4 % (elliptic) and +-5 % (parabolic) over grids 32, 48
+# and 64 (docs/validation_cologne.md); Kalker's parabolic pressure is an ablation
+PRESSURE = "elliptic"
 
 
 @dataclasses.dataclass(frozen=True)
