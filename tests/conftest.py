@@ -7,6 +7,17 @@ compiling them again (entries are keyed by the program, so results are the same 
 user's own cache is not touched unless ``JAXCORR_CACHE_DIR`` points there (a CI job may point it at a
 directory it keeps between runs). ``JAXCORR_NO_CACHE=1`` runs the suite without it.
 
+Compiler: the tests' programs are small (a few speeds and wavelengths, grids of a few elements) and a test
+calls each of them a few times, so XLA's compilation is most of the suite's time. The session therefore
+adds ``--xla_cpu_use_fusion_emitters=false`` to ``XLA_FLAGS`` (inherited by the workers, the CLI
+subprocesses and the docs build): measured on the suite's modules it cuts the CPU time of a module by
+roughly 40 % (tests/test_fastsim_batch.py 91 s -> 49 s, tests/test_paper.py 56 s -> 34 s). It changes how
+XLA generates the CPU kernels, not the program, so every result is the same to round-off and every
+tolerance stays; large maps run slower with it (the library's users keep the default; the benchmarks in
+benchmarks/ are not run under pytest). It is added only after a subprocess has checked that this XLA
+knows the option (XLA aborts on an unknown flag), and ``JAXCORR_TEST_XLA_DEFAULT=1`` leaves ``XLA_FLAGS``
+as it is.
+
 Order: the modules listed in ``FIRST`` run first, then the others by decreasing number of tests (what
 pytest-xdist does by itself; the pytest options turn its own reordering off so that this order is the one
 it hands out). ``--dist loadfile`` gives a worker one whole module at a time, and the site build of
@@ -16,6 +27,8 @@ first the other worker goes through the short modules meanwhile.
 
 import os
 import shutil
+import subprocess
+import sys
 import tempfile
 from collections import Counter
 
@@ -26,14 +39,36 @@ from jaxcorr.compilation_cache import CACHE_DIR_ENV, cache_disabled, enable_comp
 jax.config.update("jax_enable_x64", True)
 
 _OWNED_CACHE_ENV = "JAXCORR_TEST_CACHE_OWNER"
+_FAST_COMPILE_FLAG = "--xla_cpu_use_fusion_emitters=false"
+_XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 
 # modules with one long step that no other worker can share (the docs build executes the notebooks)
 FIRST = ("test_docs.py",)
 
 
+def _add_fast_compile_flag():
+    """Append the faster-compiling XLA option to XLA_FLAGS if this XLA accepts it (see the module
+    docstring). Runs in the controller before JAX starts a backend; the workers inherit the variable."""
+    flags = os.environ.get("XLA_FLAGS", "")
+    if os.environ.get(_XLA_DEFAULT_ENV) or "xla_cpu_use_fusion_emitters" in flags:
+        return
+    trial = (flags + " " + _FAST_COMPILE_FLAG).strip()
+    probe = subprocess.run(
+        [sys.executable, "-c", "import jax.numpy as jnp; jnp.zeros(1).block_until_ready()"],
+        env=dict(os.environ, XLA_FLAGS=trial, JAX_PLATFORMS="cpu"),
+        capture_output=True,
+        check=False,
+        timeout=120,
+    )
+    if probe.returncode == 0:
+        os.environ["XLA_FLAGS"] = trial
+
+
 def pytest_configure(config):
-    """The controller (or a run without xdist) makes the session's cache directory; xdist workers and
-    subprocesses inherit it through the environment."""
+    """The controller (or a run without xdist) makes the session's cache directory and sets the compiler
+    option; xdist workers and subprocesses inherit both through the environment."""
+    if not hasattr(config, "workerinput"):
+        _add_fast_compile_flag()
     if not hasattr(config, "workerinput") and CACHE_DIR_ENV not in os.environ:
         os.environ[CACHE_DIR_ENV] = tempfile.mkdtemp(prefix="jaxcorr-test-cache-")
         os.environ[_OWNED_CACHE_ENV] = str(os.getpid())

@@ -84,7 +84,9 @@ SCRIPT = textwrap.dedent("""
 
 
 def run_on_four_devices(presets):
-    env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=4", JAX_PLATFORMS="cpu")
+    # added to the session's flags (tests/conftest.py sets a compiler option there), not in their place
+    flags = (os.environ.get("XLA_FLAGS", "") + " --xla_force_host_platform_device_count=4").strip()
+    env = dict(os.environ, XLA_FLAGS=flags, JAX_PLATFORMS="cpu")
     run = subprocess.run(
         [sys.executable, "-c", SCRIPT, ",".join(presets)],
         capture_output=True,
