@@ -18,11 +18,13 @@ benchmarks/ are not run under pytest). It is added only after a subprocess has c
 knows the option (XLA aborts on an unknown flag), and ``JAXCORR_TEST_XLA_DEFAULT=1`` leaves ``XLA_FLAGS``
 as it is.
 
-Order: the modules listed in ``FIRST`` run first, then the others by decreasing number of tests (what
-pytest-xdist does by itself; the pytest options turn its own reordering off so that this order is the one
-it hands out). ``--dist loadfile`` gives a worker one whole module at a time, and the site build of
-tests/test_docs.py is one subprocess of minutes: started last it would be the tail of the run, started
-first the other worker goes through the short modules meanwhile.
+Order: the modules listed in ``FIRST`` run first, in that order, then the others by decreasing number of
+tests (what pytest-xdist does by itself; the pytest options turn its own reordering off so that this order
+is the one it hands out). ``--dist loadfile`` gives a worker one whole module at a time, so a long module
+handed out last is the tail of the run: the site build of tests/test_docs.py (one subprocess of minutes)
+goes first, and after it the modules that a ``--durations=0`` run of the default suite found longest
+(longest first, so that the short modules fill the gaps at the end). A module missing from the list only
+runs later; the order changes no result.
 """
 
 import os
@@ -42,8 +44,21 @@ _OWNED_CACHE_ENV = "JAXCORR_TEST_CACHE_OWNER"
 _FAST_COMPILE_FLAG = "--xla_cpu_use_fusion_emitters=false"
 _XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 
-# modules with one long step that no other worker can share (the docs build executes the notebooks)
-FIRST = ("test_docs.py",)
+# the docs build (one long step no other worker can share: it executes the notebooks), then the longest
+# modules of a --durations=0 run of the default suite, longest first
+FIRST = (
+    "test_docs.py",
+    "test_objectives.py",
+    "test_fastsim_batch.py",
+    "test_paper.py",
+    "test_timedomain_patch.py",
+    "test_sweep.py",
+    "test_bogie.py",
+    "test_timedomain_integrate.py",
+    "test_timedomain_wheels.py",
+    "test_tabulate.py",
+    "test_cli_design.py",
+)
 
 
 def _add_fast_compile_flag():
@@ -83,8 +98,14 @@ def pytest_unconfigure(config):
 
 
 def pytest_collection_modifyitems(session, config, items):
-    """``FIRST`` modules first, then modules with more tests before those with fewer; the order of the
-    tests inside a module is kept (the sort is stable and a module's tests are contiguous)."""
+    """``FIRST`` modules first, in their order, then modules with more tests before those with fewer; the
+    order of the tests inside a module is kept (the sort is stable and a module's tests are contiguous)."""
     module = {id(item): item.nodeid.split("::")[0] for item in items}
     count = Counter(module.values())
-    items.sort(key=lambda item: (os.path.basename(module[id(item)]) not in FIRST, -count[module[id(item)]]))
+    rank = {name: k for k, name in enumerate(FIRST)}
+
+    def key(item):
+        name = module[id(item)]
+        return (rank.get(os.path.basename(name), len(FIRST)), -count[name])
+
+    items.sort(key=key)
