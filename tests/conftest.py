@@ -7,15 +7,30 @@ compiling them again (entries are keyed by the program, so results are the same 
 user's own cache is not touched unless ``JAXCORR_CACHE_DIR`` points there (a CI job may point it at a
 directory it keeps between runs). ``JAXCORR_NO_CACHE=1`` runs the suite without it.
 
-Order: the modules listed in ``FIRST`` run first, then the others by decreasing number of tests (what
-pytest-xdist does by itself; the pytest options turn its own reordering off so that this order is the one
-it hands out). ``--dist loadfile`` gives a worker one whole module at a time, and the site build of
-tests/test_docs.py is one subprocess of minutes: started last it would be the tail of the run, started
-first the other worker goes through the short modules meanwhile.
+Compiler: the tests' programs are small (a few speeds and wavelengths, grids of a few elements) and a test
+calls each of them a few times, so XLA's compilation is most of the suite's time. The session therefore
+adds ``--xla_cpu_use_fusion_emitters=false`` to ``XLA_FLAGS`` (inherited by the workers, the CLI
+subprocesses and the docs build): measured on the suite's modules it cuts the CPU time of a module by
+roughly 40 % (tests/test_fastsim_batch.py 91 s -> 49 s, tests/test_paper.py 56 s -> 34 s). It changes how
+XLA generates the CPU kernels, not the program, so every result is the same to round-off and every
+tolerance stays; large maps run slower with it (the library's users keep the default; the benchmarks in
+benchmarks/ are not run under pytest). It is added only after a subprocess has checked that this XLA
+knows the option (XLA aborts on an unknown flag), and ``JAXCORR_TEST_XLA_DEFAULT=1`` leaves ``XLA_FLAGS``
+as it is.
+
+Order: the modules listed in ``FIRST`` run first, in that order, then the others by decreasing number of
+tests (what pytest-xdist does by itself; the pytest options turn its own reordering off so that this order
+is the one it hands out). ``--dist loadfile`` gives a worker one whole module at a time, so a long module
+handed out last is the tail of the run: the site build of tests/test_docs.py (one subprocess of minutes)
+goes first, and after it the modules that a ``--durations=0`` run of the default suite found longest
+(longest first, so that the short modules fill the gaps at the end). A module missing from the list only
+runs later; the order changes no result.
 """
 
 import os
 import shutil
+import subprocess
+import sys
 import tempfile
 from collections import Counter
 
@@ -26,14 +41,49 @@ from jaxcorr.compilation_cache import CACHE_DIR_ENV, cache_disabled, enable_comp
 jax.config.update("jax_enable_x64", True)
 
 _OWNED_CACHE_ENV = "JAXCORR_TEST_CACHE_OWNER"
+_FAST_COMPILE_FLAG = "--xla_cpu_use_fusion_emitters=false"
+_XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 
-# modules with one long step that no other worker can share (the docs build executes the notebooks)
-FIRST = ("test_docs.py",)
+# the docs build (one long step no other worker can share: it executes the notebooks), then the longest
+# modules of a --durations=0 run of the default suite, longest first
+FIRST = (
+    "test_docs.py",
+    "test_objectives.py",
+    "test_fastsim_batch.py",
+    "test_paper.py",
+    "test_timedomain_patch.py",
+    "test_sweep.py",
+    "test_bogie.py",
+    "test_timedomain_integrate.py",
+    "test_timedomain_wheels.py",
+    "test_tabulate.py",
+    "test_cli_design.py",
+)
+
+
+def _add_fast_compile_flag():
+    """Append the faster-compiling XLA option to XLA_FLAGS if this XLA accepts it (see the module
+    docstring). Runs in the controller before JAX starts a backend; the workers inherit the variable."""
+    flags = os.environ.get("XLA_FLAGS", "")
+    if os.environ.get(_XLA_DEFAULT_ENV) or "xla_cpu_use_fusion_emitters" in flags:
+        return
+    trial = (flags + " " + _FAST_COMPILE_FLAG).strip()
+    probe = subprocess.run(
+        [sys.executable, "-c", "import jax.numpy as jnp; jnp.zeros(1).block_until_ready()"],
+        env=dict(os.environ, XLA_FLAGS=trial, JAX_PLATFORMS="cpu"),
+        capture_output=True,
+        check=False,
+        timeout=120,
+    )
+    if probe.returncode == 0:
+        os.environ["XLA_FLAGS"] = trial
 
 
 def pytest_configure(config):
-    """The controller (or a run without xdist) makes the session's cache directory; xdist workers and
-    subprocesses inherit it through the environment."""
+    """The controller (or a run without xdist) makes the session's cache directory and sets the compiler
+    option; xdist workers and subprocesses inherit both through the environment."""
+    if not hasattr(config, "workerinput"):
+        _add_fast_compile_flag()
     if not hasattr(config, "workerinput") and CACHE_DIR_ENV not in os.environ:
         os.environ[CACHE_DIR_ENV] = tempfile.mkdtemp(prefix="jaxcorr-test-cache-")
         os.environ[_OWNED_CACHE_ENV] = str(os.getpid())
@@ -48,8 +98,14 @@ def pytest_unconfigure(config):
 
 
 def pytest_collection_modifyitems(session, config, items):
-    """``FIRST`` modules first, then modules with more tests before those with fewer; the order of the
-    tests inside a module is kept (the sort is stable and a module's tests are contiguous)."""
+    """``FIRST`` modules first, in their order, then modules with more tests before those with fewer; the
+    order of the tests inside a module is kept (the sort is stable and a module's tests are contiguous)."""
     module = {id(item): item.nodeid.split("::")[0] for item in items}
     count = Counter(module.values())
-    items.sort(key=lambda item: (os.path.basename(module[id(item)]) not in FIRST, -count[module[id(item)]]))
+    rank = {name: k for k, name in enumerate(FIRST)}
+
+    def key(item):
+        name = module[id(item)]
+        return (rank.get(os.path.basename(name), len(FIRST)), -count[name])
+
+    items.sort(key=key)
