@@ -170,12 +170,25 @@ def test_promoted_band_scales_with_the_patch_length(br):
     np.testing.assert_allclose(r2 / r2[0], r1 / r1[0], rtol=1e-10)
 
 
+def filtered(system, angle, spread):
+    """``system`` with Müller's geometric filter on at angle of attack ``angle`` and spread ``spread``
+    (rad)."""
+    return jc.replace(
+        system,
+        {
+            "model.geometric_filter": "muller",
+            "contact.angle_of_attack": angle,
+            "contact.angle_of_attack_spread": spread,
+        },
+    )
+
+
 def test_option_off_and_zero_angles_leave_the_growth_unchanged(paper):
     lam = np.linspace(0.03, 0.12, 7)
     base = np.asarray(jc.w1(paper, 30.0, lam))
     on = jc.replace(paper, {"model.geometric_filter": "muller"})
     np.testing.assert_allclose(np.asarray(jc.w1(on, 30.0, lam)), base, rtol=1e-13)
-    tilted = jc.replace(on, {"contact.angle_of_attack": 0.1, "contact.angle_of_attack_spread": 0.1})
+    tilted = filtered(paper, 0.1, 0.1)
     changed = np.asarray(jc.w1(tilted, 30.0, lam))
     assert np.all(np.abs(changed - base) > 1e-6 * np.abs(base))
 
@@ -282,14 +295,7 @@ def test_gain_gradient_through_the_fastsim_shares(paper):
 
 @pytest.mark.slow
 def test_objective_gradient_with_the_filter_on(paper):
-    s = jc.replace(
-        paper,
-        {
-            "model.geometric_filter": "muller",
-            "contact.angle_of_attack": 0.06,
-            "contact.angle_of_attack_spread": 0.08,
-        },
-    )
+    s = filtered(paper, 0.06, 0.08)
     cond = Conditions(np.array([20.0, 35.0]), np.linspace(0.01, 0.06, 26))
     value, grad = worst_growth_and_grad(s, cond)
     assert float(value) == pytest.approx(float(worst_growth(s, cond)), rel=1e-12)
@@ -310,14 +316,7 @@ def test_objective_gradient_with_the_filter_on(paper):
 
 @pytest.mark.slow
 def test_objective_with_the_filter_on_is_the_refined_minimum_of_the_filtered_field(paper):
-    s = jc.replace(
-        paper,
-        {
-            "model.geometric_filter": "muller",
-            "contact.angle_of_attack": 0.1,
-            "contact.angle_of_attack_spread": 0.1,
-        },
-    )
+    s = filtered(paper, 0.1, 0.1)
     speeds, band = np.array([20.0, 35.0]), np.linspace(0.03, 0.12, 46)
     cond = Conditions(speeds, band)
     value = float(worst_growth(s, cond))
