@@ -39,6 +39,7 @@ from typing import Any, NamedTuple
 import jax
 import jax.numpy as jnp
 
+from ._compile import options_jit
 from .coupling import response
 from .receptances import grid_table, tabulated
 from .receptances.tabulate import N_TABLE
@@ -57,18 +58,7 @@ def objective_jit(fun):
     """``jax.jit(fun)``, compiled with :data:`OBJECTIVE_COMPILER_OPTIONS` when called with concrete
     arguments; inside another trace (a user's ``jit``, ``vmap``) the plain ``jit``, inlined into the
     caller's program (JAX takes compiler options on top-level programs only)."""
-    nested = jax.jit(fun)
-    top = jax.jit(fun, compiler_options=OBJECTIVE_COMPILER_OPTIONS)
-
-    @functools.wraps(fun)
-    def call(*args):
-        if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(args)):
-            return nested(*args)
-        return top(*args)
-
-    call.trace = top.trace
-    call.lower = top.lower
-    return call
+    return options_jit(fun, OBJECTIVE_COMPILER_OPTIONS)
 
 
 def point_re_w1(system, speed, wavelength, table=None):

@@ -79,3 +79,28 @@ def test_batch_no_nan_gradient_at_zero_creepage_and_full_saturation():
     for creep in ((0.0, 0.0, 0.0), (5.0, 5.0, 100.0)):
         g = jax.grad(total)(jnp.asarray(creep))
         assert np.all(np.isfinite(np.asarray(g)))
+
+
+def test_batch_compiled_with_reassociation_matches_the_plain_program_and_differentiates():
+    """The top-level batch is compiled with reassociation allowed (jaxcorr._compile); inside another
+    trace it is the plain program. Both give the same forces, and its gradient goes through the second."""
+    rng = np.random.default_rng(5)
+    n = 64
+    xi, eta = rng.uniform(-3e-3, 3e-3, n), rng.uniform(-2e-3, 2e-3, n)
+    phi, load = rng.uniform(-2.0, 2.0, n), rng.uniform(5e4, 1.5e5, n)
+    a, b = 6e-3 * (load / 1e5) ** (1 / 3), 4e-3 * (load / 1e5) ** (1 / 3)
+
+    def batch(xi):
+        return fs.fastsim_batch(xi, eta, phi, load, a, b, MU, G, NU, nx=8, ny=6)
+
+    top = batch(xi)
+    nested = jax.jit(batch)(xi)
+    for name in fs.Forces._fields:
+        np.testing.assert_allclose(getattr(top, name), getattr(nested, name), rtol=1e-13, atol=0)
+    g = jax.grad(lambda v: jnp.sum(batch(v).fx))(jnp.asarray(xi))
+    h = 1e-9
+    k = 3
+    e = np.zeros(n)
+    e[k] = h
+    fd = (float(jnp.sum(batch(xi + e).fx)) - float(jnp.sum(batch(xi - e).fx))) / (2 * h)
+    assert float(g[k]) == pytest.approx(fd, rel=1e-6)

@@ -35,6 +35,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .._compile import REASSOCIATE_OPTIONS, options_jit
 from .kalker import creepage_flexibilities
 
 FLEXIBILITY_OPTIONS = ("three", "weighted")
@@ -665,7 +666,7 @@ def _batch(nx: int, ny: int, flexibility: str, pressure_shape: str):
                 xi, eta, phi, normal_load, a, b, friction, flex, speed, tables, pressure_shape
             )
 
-        _BATCH_CACHE[key] = jax.jit(run)
+        _BATCH_CACHE[key] = options_jit(run, REASSOCIATE_OPTIONS)
     return _BATCH_CACHE[key]
 
 
