@@ -21,9 +21,12 @@ found in four steps:
    reverse mode and cost a few points, not a differentiated grid; nothing extra is computed unless the
    result is differentiated.
 
-Costly track models (:func:`jaxcorr.receptances.tabulated`) use a log-frequency receptance table for the
-Newton steps (cheap to compile) and, for grids much larger than the table, for the grid; the minimum
-itself is always evaluated with the exact receptance.
+Costly track models (:func:`jaxcorr.receptances.tabulated`) evaluate grids much larger than a
+log-frequency receptance table on that table and take the Newton derivatives from it; on smaller grids
+(the objectives) they build no table and take the Newton derivatives by central differences of the exact
+W1 (one evaluation at five points per step, compiled once inside the loop, instead of its second
+derivative by automatic differentiation). The minimum itself is always evaluated with the exact
+receptance.
 
 The jitted entry points take the System pytree and arrays as arguments (static model options are static
 fields of the pytree), so a call with new values, its gradient and its forward derivative reuse one
@@ -45,6 +48,12 @@ from .receptances import grid_table, tabulated
 from .receptances.tabulate import N_TABLE
 
 N_NEWTON = 4  # Newton steps from the parabolic estimate (3 already reach round-off on smooth rows)
+# step of refine's "difference" derivatives (five-point central differences), as a share of the two cells
+# around the grid minimum: it balances the truncation error of df/dlambda (step^4 times the fifth
+# derivative, over 30) against its rounding error (~eps |f| / step). On the discrete track the exact slope
+# at the lambda* found is then 1e-12 to 2e-10 of curvature x cell (1e-10 to 2e-9 with Newton on the
+# receptance table before; tests/test_tabulate.py)
+DIFFERENCE_STEP = 5e-3
 
 # XLA options of the objective programs (locate, the located value and minimiser, their gradients) when
 # they are compiled on their own: the CPU compiler's loop emitter compiles these long chains of complex
@@ -94,6 +103,15 @@ def use_table_for_grid(n_speeds, n_wavelengths):
     return n_speeds * n_wavelengths > 4 * N_TABLE
 
 
+def grid_receptance_table(track, speeds, wavelengths):
+    """The receptance table :func:`grid` uses on this track and grid, or None (exact receptance): only
+    for the costly track models (:func:`jaxcorr.receptances.tabulated`) on grids of many more points than
+    the table has nodes."""
+    if tabulated(track) and use_table_for_grid(jnp.shape(speeds)[0], jnp.shape(wavelengths)[0]):
+        return receptance_table(track, speeds, wavelengths)
+    return None
+
+
 def lambda_derivatives(fun, lam):
     """(df/dlambda, d2f/dlambda2) of a scalar function at lam (forward over forward mode)."""
 
@@ -125,26 +143,66 @@ def bracket(wavelengths, row):
     return i, lo, hi, x0
 
 
-def refine(fun, wavelengths, row, newton_fun=None):
+def difference_derivatives(fun, lam, step):
+    """(f(lam), df/dlambda, d2f/dlambda2) of a scalar function at lam from one evaluation of fun at the
+    five points lam + k step, k = -2..2 (fourth-order central differences)."""
+    f = fun(lam + step * jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=jnp.result_type(lam)))
+    d1 = (f[0] - f[4] + 8 * (f[3] - f[1])) / (12 * step)
+    d2 = (16 * (f[1] + f[3]) - (f[0] + f[4]) - 30 * f[2]) / (12 * step * step)
+    return f[2], d1, d2
+
+
+def _newton_step(x, d1, d2, lo, hi):
+    step = jnp.where(d2 > 0, -d1 / jnp.where(d2 > 0, d2, 1.0), 0.0)
+    return jnp.clip(x + step, lo, hi)
+
+
+def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
     """Refined minimiser of ``fun`` (scalar lambda -> scalar, parameters fixed) near the grid minimum of
-    ``row`` = fun on ``wavelengths``: parabola, then ``N_NEWTON`` Newton steps on ``newton_fun`` (default
-    ``fun``; e.g. the same function on a receptance table) clipped to the neighbouring cells, rejected
-    if fun there is not <= the grid minimum. Returns (lambda*, fun(lambda*), interior), interior = 1.0
-    where lambda* is strictly inside the neighbouring cells (not on the band edge), else 0.0."""
-    newton_fun = fun if newton_fun is None else newton_fun
+    ``row`` = fun on ``wavelengths``: parabola, then ``N_NEWTON`` Newton steps clipped to the neighbouring
+    cells, rejected if fun there is not <= the grid minimum. Returns (lambda*, fun(lambda*), interior),
+    interior = 1.0 where lambda* is strictly inside the neighbouring cells (not on the band edge), else 0.0.
+
+    derivatives: "exact", the Newton derivatives by automatic differentiation of ``newton_fun`` (default
+    fun; e.g. the same function on a receptance table that a large grid has built anyway); "difference", by
+    five-point central differences of step ``DIFFERENCE_STEP`` times the two cells' width, from one
+    evaluation of fun at five points per step inside the loop (so the costly track models compile one evaluation of fun,
+    not its second derivative; the last pass evaluates f(lambda*) and its step is discarded)."""
     i, lo, hi, x0 = bracket(wavelengths, row)
+    if derivatives == "exact":
+        newton_fun = fun if newton_fun is None else newton_fun
 
-    def newton(_, x):
-        d1, d2 = lambda_derivatives(newton_fun, x)
-        step = jnp.where(d2 > 0, -d1 / jnp.where(d2 > 0, d2, 1.0), 0.0)
-        return jnp.clip(x + step, lo, hi)
+        def newton(_, x):
+            d1, d2 = lambda_derivatives(newton_fun, x)
+            return _newton_step(x, d1, d2, lo, hi)
 
-    x = jax.lax.fori_loop(0, N_NEWTON, newton, x0)
-    fx = fun(x)
+        x = jax.lax.fori_loop(0, N_NEWTON, newton, x0)
+        fx = fun(x)
+    else:
+        h = DIFFERENCE_STEP * (hi - lo)
+
+        def newton(_, carry):
+            x = carry[0]
+            f, d1, d2 = difference_derivatives(fun, x, h)
+            return _newton_step(x, d1, d2, lo, hi), x, f
+
+        _, x, fx = jax.lax.fori_loop(0, N_NEWTON + 1, newton, (x0, x0, row[i]))
     better = fx <= row[i]
     x = jnp.where(better, x, wavelengths[i])
     fx = jnp.where(better, fx, row[i])
     return x, fx, ((x > lo) & (x < hi)).astype(x.dtype)
+
+
+def refine_point(system, fun, wavelengths, row, table=None):
+    """:func:`refine` of ``fun(system, lambda, table)`` (parameters fixed) with the Newton derivatives
+    this track needs: on a receptance table where the grid has one (a large map; the derivatives of the
+    interpolant, cheap to compile and to run), by central differences of the exact function on the costly
+    track models otherwise (their second derivative compiles slowly), exact derivatives on the others.
+    The minimum is always evaluated with the exact receptance."""
+    exact = lambda y: fun(system, y, None)
+    if table is not None:
+        return refine(exact, wavelengths, row, "exact", lambda y: fun(system, y, table))
+    return refine(exact, wavelengths, row, "difference" if tabulated(system.track) else "exact")
 
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(0,))
@@ -185,20 +243,16 @@ def _implicit_jvp(fun, primals, tangents):
 
 @jax.jit
 def summarise(system, speeds, wavelengths, re_t, table=None):
-    """Per-speed refined minima of a grid ``re_t`` (n_l, n_s) from :func:`grid`. Returns
-    (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, lambda* (n_s,) m, f* = V / lambda* (n_s,) Hz), the minimum
-    and lambda* differentiable (envelope and implicit-function theorems) in ``system`` and ``speeds``."""
+    """Per-speed refined minima of a grid ``re_t`` (n_l, n_s) from :func:`grid` (``table``: the one the
+    grid used, or None). Returns (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, lambda* (n_s,) m,
+    f* = V / lambda* (n_s,) Hz), the minimum and lambda* differentiable (envelope and implicit-function
+    theorems) in ``system`` and ``speeds``."""
     fixed = jax.lax.stop_gradient(system)
     table = None if table is None else jax.lax.stop_gradient(table)
 
     def one(v, row):
         v_f = jax.lax.stop_gradient(v)
-        found = refine(
-            lambda y: point_re_w1(fixed, v_f, y),
-            wavelengths,
-            row,
-            lambda y: point_re_w1(fixed, v_f, y, table),
-        )
+        found = refine_point(fixed, lambda s, y, t: point_re_w1(s, v_f, y, t), wavelengths, row, table)
         lam, value, interior = jax.lax.stop_gradient(found)
         return (
             envelope_value(point_re_w1, (system, v), lam, value),
@@ -230,18 +284,12 @@ def locate(system, speeds, coeffs, wavelengths):
     operating point); coeffs (n_s,): the refined minimum of f(lambda) = sum_s c_s Re(W1(V_s, lambda)).
     Returns a :class:`Located`."""
     system, speeds, coeffs = jax.lax.stop_gradient((system, speeds, coeffs))
-    table = receptance_table(system.track, speeds, wavelengths) if tabulated(system.track) else None
-    big = use_table_for_grid(speeds.shape[0], wavelengths.shape[0])
-    re_t = grid(system, speeds, wavelengths, table if big else None)
+    table = grid_receptance_table(system.track, speeds, wavelengths)
+    re_t = grid(system, speeds, wavelengths, table)
     if coeffs is None:
 
         def one(v, row):
-            return refine(
-                lambda y: point_re_w1(system, v, y),
-                wavelengths,
-                row,
-                lambda y: point_re_w1(system, v, y, table),
-            )
+            return refine_point(system, lambda s, y, t: point_re_w1(s, v, y, t), wavelengths, row, table)
 
         lam, value, interior = jax.vmap(one)(speeds, re_t.T)
         k = jnp.argmin(value)
@@ -252,11 +300,8 @@ def locate(system, speeds, coeffs, wavelengths):
             interior=interior[k],
             speed_index=k,
         )
-    lam, value, interior = refine(
-        lambda y: weighted_re_w1(system, speeds, coeffs, y),
-        wavelengths,
-        re_t @ coeffs,
-        lambda y: weighted_re_w1(system, speeds, coeffs, y, table),
+    lam, value, interior = refine_point(
+        system, lambda s, y, t: weighted_re_w1(s, speeds, coeffs, y, t), wavelengths, re_t @ coeffs, table
     )
     return Located(coeffs=coeffs, wavelength=lam, value=value, interior=interior, speed_index=jnp.asarray(-1))
 
@@ -277,7 +322,7 @@ def located_minimiser(system, speeds, coeffs, wavelengths):
 
 
 @jax.jit
-def _dot(gradients, tangents):
+def contract(gradients, tangents):
     """sum over the leaves of gradient * tangent (leaves without a float tangent contribute 0); one
     compiled contraction, linear in the tangents."""
     total = jnp.zeros(())
@@ -295,7 +340,7 @@ def _with_compiled_derivative(fun, value_and_grad):
 
     def rule(primals, tangents):
         value, gradients = value_and_grad(*primals)
-        return value, _dot(gradients, tangents[:2])
+        return value, contract(gradients, tangents[:2])
 
     wrapped.defjvp(rule)
     return wrapped
@@ -324,12 +369,16 @@ worst_minimiser.__doc__ = """:func:`located_minimiser`, differentiable in forwar
 
 
 __all__ = [
+    "DIFFERENCE_STEP",
     "N_NEWTON",
     "OBJECTIVE_COMPILER_OPTIONS",
     "Located",
     "bracket",
+    "contract",
+    "difference_derivatives",
     "envelope_value",
     "grid",
+    "grid_receptance_table",
     "implicit_minimiser",
     "lambda_derivatives",
     "locate",
@@ -340,6 +389,7 @@ __all__ = [
     "point_re_w1",
     "receptance_table",
     "refine",
+    "refine_point",
     "summarise",
     "use_table_for_grid",
     "weighted_re_w1",

@@ -15,9 +15,9 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._checks import check_grid, check_positive, grid_frequencies
-from ._worst import grid, receptance_table, summarise, use_table_for_grid, worst_value
+from ._worst import grid, grid_receptance_table, summarise, worst_value
 from .coupling import check_wavelengths, response
-from .receptances import check_frequencies, tabulated
+from .receptances import check_frequencies
 
 
 def w1(system, speed, wavelength):
@@ -81,9 +81,8 @@ def growth_map(system, speeds, wavelengths):
     speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
-    table = receptance_table(system.track, speeds, wavelengths) if tabulated(system.track) else None
-    big = use_table_for_grid(speeds.size, wavelengths.size)
-    re_t = grid(system, speeds, wavelengths, table if big else None)
+    table = grid_receptance_table(system.track, speeds, wavelengths)
+    re_t = grid(system, speeds, wavelengths, table)
     re, mins, lam_star, f_star = summarise(system, speeds, wavelengths, re_t, table)
     return GrowthMap(
         speeds=speeds,

@@ -33,7 +33,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._checks import check_grid, grid_frequencies
-from ._worst import grid, worst_minimiser, worst_value, worst_value_and_grad
+from ._worst import contract, grid, located_value, worst_minimiser, worst_value, worst_value_and_grad
 from ._worst import locate as locate_point
 from .coupling import check_wavelengths
 from .params import DiscreteTrack
@@ -154,8 +154,48 @@ def worst_growth(system, conditions):
     ``system`` (forward and reverse mode) with the envelope-theorem derivative. Over several positions,
     the worst one (and its gradient)."""
     speeds, wavelengths, coeffs = _arrays(conditions)
-    values = [worst_value(s, speeds, coeffs, wavelengths) for s in _systems(system, conditions)]
-    return values[0] if len(values) == 1 else jnp.min(jnp.stack(values))
+    systems = _systems(system, conditions)
+    if len(systems) == 1:
+        return worst_value(systems[0], speeds, coeffs, wavelengths)
+    return _worst_over_positions(conditions)(system)
+
+
+def _pick_worst(values, others):
+    """(min of values, the matching entry of others): by index on the host when the values are concrete
+    (no operation outside the compiled programs, each of which would compile a program of its own on a
+    first call), else inside the caller's trace."""
+    if not any(isinstance(v, jax.core.Tracer) for v in values):
+        j = int(np.argmin([float(v) for v in values]))
+        return values[j], others[j]
+    j = jnp.argmin(jnp.stack(values))
+    return jnp.stack(values)[j], jnp.stack(others)[j]
+
+
+def _worst_over_positions(conditions):
+    """The worst growth over the conditions' positions as a function of the system, differentiable by
+    the envelope theorem: its JVP rule runs each position's compiled value-and-gradient program and
+    contracts the worst one's gradient (the track position's own component 0: every position is set by
+    the conditions) with the tangent."""
+    speeds, wavelengths, coeffs = _arrays(conditions)
+
+    @jax.custom_jvp
+    def worst(system):
+        values = [
+            located_value(s, speeds, coeffs, wavelengths) for s in systems_at_positions(system, conditions)
+        ]
+        return _pick_worst(values, values)[0]
+
+    @worst.defjvp
+    def rule(primals, tangents):
+        results = [
+            worst_value_and_grad(s, speeds, coeffs, wavelengths)
+            for s in systems_at_positions(primals[0], conditions)
+        ]
+        values = [v for v, _ in results]
+        slopes = [contract(_without_position(g[0], conditions), tangents[0]) for _, g in results]
+        return _pick_worst(values, slopes)
+
+    return worst
 
 
 def _without_position(grad, conditions):

@@ -20,12 +20,12 @@ import numpy as np
 from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
 from ._checks import check_grid, grid_frequencies
-from ._worst import grid, locate, receptance_table, summarise, use_table_for_grid
+from ._worst import grid, grid_receptance_table, locate, summarise
 from .coupling import check_wavelengths
 from .growth import GrowthMap
 from .params import get, replace, resolve_path, set_names
 from .progress import Progress
-from .receptances import check_frequencies, tabulated
+from .receptances import check_frequencies
 
 CHUNK_POINTS = 2**20
 
@@ -80,8 +80,7 @@ def map_chunked(
     rows = _chunk_size(lam.size, v.size, len(devs), chunk_points)
     lam_j = jnp.asarray(lam)
     # the same table and the same table rule as growth_map, so both agree to round-off
-    table = receptance_table(system.track, jnp.asarray(v), lam_j) if tabulated(system.track) else None
-    grid_table = table if use_table_for_grid(v.size, lam.size) else None
+    grid_table = grid_receptance_table(system.track, jnp.asarray(v), lam_j)
     out = {k: [] for k in ("min", "lam", "map")}
     n_chunks = -(-v.size // rows)
     bar = Progress(n_chunks, "map", enabled=progress)
@@ -89,7 +88,7 @@ def map_chunked(
         part = v[c * rows : (c + 1) * rows]
         chunk = jax.device_put(jnp.asarray(_pad(part, rows)), sharding)
         re_t = grid(system, chunk, lam_j, grid_table)
-        re, mins, lam_star, _ = summarise(system, chunk, lam_j, re_t, table)
+        re, mins, lam_star, _ = summarise(system, chunk, lam_j, re_t, grid_table)
         n = part.size
         out["min"].append(np.asarray(mins)[:n])
         out["lam"].append(np.asarray(lam_star)[:n])

@@ -106,6 +106,28 @@ def test_minimum_on_grid_edge_stays_on_edge(system):
     )
 
 
+def test_difference_derivatives_and_both_refinements_agree():
+    """The five-point central differences of the costly tracks' Newton steps against the exact
+    derivatives of a quartic (their error terms, h^4 f^(5)/30 and h^4 f^(6)/90, vanish: what is left is
+    rounding), and the refined minimiser of a smooth row by both rules against the closed form."""
+    f = lambda x: 3.0 + 2.0 * (x - 0.3) ** 2 + 5.0 * (x - 0.3) ** 3 - 7.0 * (x - 0.3) ** 4
+    x, h = jnp.asarray(0.31), jnp.asarray(1e-3)
+    value, d1, d2 = _worst.difference_derivatives(f, x, h)
+    exact = _worst.lambda_derivatives(f, x)
+    assert float(value) == float(f(x))
+    assert float(d1) == pytest.approx(float(exact[0]), rel=1e-9)
+    assert float(d2) == pytest.approx(float(exact[1]), rel=1e-7)
+    g = lambda x: -jnp.cos(40.0 * (x - 0.1234)) + 0.3 * x
+    grid = jnp.linspace(0.0, 0.25, 26)
+    exact_min = _worst.refine(g, grid, g(grid), "exact")
+    difference_min = _worst.refine(g, grid, g(grid), "difference")
+    true = 0.1234 + float(np.arcsin(-0.3 / 40.0)) / 40.0  # g' = 40 sin(40 (x - x0)) + 0.3 = 0
+    assert float(exact_min[0]) == pytest.approx(true, abs=1e-12)
+    assert float(difference_min[0]) == pytest.approx(true, abs=1e-11)
+    assert float(difference_min[1]) == pytest.approx(float(g(true)), abs=1e-14)
+    assert float(difference_min[2]) == 1.0
+
+
 def test_map_compiles_once_per_shape(system):
     def size():
         return _worst.grid._cache_size() + _worst.summarise._cache_size()

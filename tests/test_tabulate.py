@@ -50,14 +50,16 @@ def test_discrete_map_through_the_table_is_differentiable():
     assert g == pytest.approx(float(fd), rel=1e-6)
 
 
-def test_refinement_on_the_table_finds_the_exact_minimiser():
-    """Newton runs on the tabulated receptance; the minimum is then evaluated exactly. Both agree with a
-    bounded scalar minimisation of the exact W1."""
+def test_refinement_finds_the_exact_minimiser():
+    """On the discrete track Newton runs on central differences of the exact W1 (the grid, below the
+    table's size, is exact too). The minimiser agrees with a bounded scalar minimisation of the exact W1,
+    and the exact slope there (automatic differentiation) vanishes to round-off of the curvature."""
     from scipy.optimize import minimize_scalar
 
     s = jc.load_preset("grassie_br_concrete")
     speeds, waves = np.array([15.0, 30.0, 45.0]), np.linspace(0.02, 0.2, 181)
     m = jc.growth_map(s, speeds, waves)
+    cell = waves[1] - waves[0]
     for k, v in enumerate(speeds):
         i = int(np.argmin(np.asarray(m.re_w1[k])))
         if i in (0, len(waves) - 1):
@@ -68,5 +70,11 @@ def test_refinement_on_the_table_finds_the_exact_minimiser():
             method="bounded",
             options=dict(xatol=1e-12),
         )
-        assert float(m.dominant_wavelength[k]) == pytest.approx(res.x, rel=1e-6)
+        lam_star = float(m.dominant_wavelength[k])
+        assert lam_star == pytest.approx(res.x, rel=1e-6)
         assert float(m.min_re_w1[k]) == pytest.approx(res.fun, rel=1e-10)
+        f = lambda lam, v=v: jc.w1(s, v, lam).real
+        slope = float(jax.grad(f)(lam_star))
+        curvature = float(jax.grad(jax.grad(f))(lam_star))
+        assert curvature > 0
+        assert abs(slope) < 1e-8 * curvature * cell  # measured 1e-12 to 2e-10
