@@ -9,14 +9,18 @@ directory it keeps between runs). ``JAXCORR_NO_CACHE=1`` runs the suite without 
 
 Compiler: the tests' programs are small (a few speeds and wavelengths, grids of a few elements) and a test
 calls each of them a few times, so XLA's compilation is most of the suite's time. The session therefore
-adds ``--xla_cpu_use_fusion_emitters=false`` to ``XLA_FLAGS`` (inherited by the workers, the CLI
-subprocesses and the docs build): measured on the suite's modules it cuts the CPU time of a module by
-roughly 40 % (tests/test_fastsim_batch.py 91 s -> 49 s, tests/test_paper.py 56 s -> 34 s). It changes how
-XLA generates the CPU kernels, not the program, so every result is the same to round-off and every
-tolerance stays; large maps run slower with it (the library's users keep the default; the benchmarks in
-benchmarks/ are not run under pytest). It is added only after a subprocess has checked that this XLA
-knows the option (XLA aborts on an unknown flag), and ``JAXCORR_TEST_XLA_DEFAULT=1`` leaves ``XLA_FLAGS``
-as it is.
+adds ``--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0`` to ``XLA_FLAGS``
+(inherited by the workers, the CLI subprocesses and the docs build): the loop emitter instead of the
+fusion emitters, and no LLVM optimisation passes on the generated kernels. Measured on the suite's
+modules, the first cut the CPU time of a module by roughly 40 % (tests/test_fastsim_batch.py 91 s ->
+49 s, tests/test_paper.py 56 s -> 34 s), the second by another 30 to 45 % (user CPU s, one process, no
+cache: test_objectives 60 -> 41, test_timedomain_patch 84 -> 50, test_paper 24 -> 13, test_fastsim_batch
+39 -> 27); the default suite went from 9:11 to 7:07 on the idle 2-core machine. Both change how XLA
+generates the CPU kernels, not the program or its IEEE arithmetic, so every result is the same to
+round-off and every tolerance stays; the kernels run slower with them (the library's users keep the
+default; the benchmarks in benchmarks/ are not run under pytest). They are added only after a subprocess
+has checked that this XLA knows them (XLA aborts on an unknown flag), and ``JAXCORR_TEST_XLA_DEFAULT=1``
+leaves ``XLA_FLAGS`` as it is (the suite passes both ways).
 
 Order: the modules listed in ``FIRST`` run first, in that order, then the others by decreasing number of
 tests (what pytest-xdist does by itself; the pytest options turn its own reordering off so that this order
@@ -41,7 +45,7 @@ from jaxcorr.compilation_cache import CACHE_DIR_ENV, cache_disabled, enable_comp
 jax.config.update("jax_enable_x64", True)
 
 _OWNED_CACHE_ENV = "JAXCORR_TEST_CACHE_OWNER"
-_FAST_COMPILE_FLAG = "--xla_cpu_use_fusion_emitters=false"
+_FAST_COMPILE_FLAG = "--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0"
 _XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 
 # the docs build (one long step no other worker can share: it executes the notebooks), then the longest
@@ -62,10 +66,14 @@ FIRST = (
 
 
 def _add_fast_compile_flag():
-    """Append the faster-compiling XLA option to XLA_FLAGS if this XLA accepts it (see the module
+    """Append the faster-compiling XLA options to XLA_FLAGS if this XLA accepts them (see the module
     docstring). Runs in the controller before JAX starts a backend; the workers inherit the variable."""
     flags = os.environ.get("XLA_FLAGS", "")
-    if os.environ.get(_XLA_DEFAULT_ENV) or "xla_cpu_use_fusion_emitters" in flags:
+    if (
+        os.environ.get(_XLA_DEFAULT_ENV)
+        or "xla_cpu_use_fusion_emitters" in flags
+        or "optimization_level" in flags
+    ):
         return
     trial = (flags + " " + _FAST_COMPILE_FLAG).strip()
     probe = subprocess.run(

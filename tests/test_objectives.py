@@ -172,6 +172,7 @@ def test_calls_with_new_values_and_their_gradients_reuse_one_trace(paper, monkey
         assert float(worst_growth(s, cond)) != value
         assert float(jax.grad(worst_growth)(s, cond).wheel.mass) != float(grad.wheel.mass)
     assert len(traces) == after_first
-    # the value alone and the value inside the gradient come from the same trace
-    assert float(jax.value_and_grad(worst_growth)(paper, cond)[0]) == value
+    # the value alone and the value inside the gradient come from the same trace (and from two compiled
+    # programs, the located value and the value-and-gradient: equal to round-off)
+    assert float(jax.value_and_grad(worst_growth)(paper, cond)[0]) == pytest.approx(value, rel=1e-14, abs=0)
     assert len(traces) == after_first
