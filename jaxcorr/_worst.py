@@ -17,9 +17,10 @@ found in four steps:
 4. derivatives, with the parameters theta held fixed during 1-3: the envelope theorem for the minimum
    value, d min f / d theta = partial f / partial theta at lambda* (:func:`envelope_value`), and the
    implicit-function theorem for the minimiser, d lambda* / d theta = -f_lambda,theta / f_lambda,lambda
-   (0 on a band edge; :func:`implicit_minimiser`). Both are custom JVP rules, so they hold in forward and
-   reverse mode and cost a few points, not a differentiated grid; nothing extra is computed unless the
-   result is differentiated.
+   (0 on a band edge; :func:`implicit_minimiser`; on the costly track models its lambda-derivatives are
+   five-point central differences of f and of its exact parameter derivative). Both are custom JVP
+   rules, so they hold in forward and reverse mode and cost a few points, not a differentiated grid;
+   nothing extra is computed unless the result is differentiated.
 
 Costly track models (:func:`jaxcorr.receptances.tabulated`) evaluate grids much larger than a
 log-frequency receptance table on that table and take the Newton derivatives from it; on smaller grids
@@ -160,14 +161,16 @@ def _newton_step(x, d1, d2, lo, hi):
 def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
     """Refined minimiser of ``fun`` (scalar lambda -> scalar, parameters fixed) near the grid minimum of
     ``row`` = fun on ``wavelengths``: parabola, then ``N_NEWTON`` Newton steps clipped to the neighbouring
-    cells, rejected if fun there is not <= the grid minimum. Returns (lambda*, fun(lambda*), interior),
-    interior = 1.0 where lambda* is strictly inside the neighbouring cells (not on the band edge), else 0.0.
+    cells, rejected if fun there is not <= the grid minimum. Returns (lambda*, fun(lambda*), interior,
+    width): interior = 1.0 where lambda* is strictly inside the neighbouring cells (not on the band edge),
+    else 0.0; width, the two cells' width (m).
 
     derivatives: "exact", the Newton derivatives by automatic differentiation of ``newton_fun`` (default
     fun; e.g. the same function on a receptance table that a large grid has built anyway); "difference", by
     five-point central differences of step ``DIFFERENCE_STEP`` times the two cells' width, from one
-    evaluation of fun at five points per step inside the loop (so the costly track models compile one evaluation of fun,
-    not its second derivative; the last pass evaluates f(lambda*) and its step is discarded)."""
+    evaluation of fun at five points per step inside the loop (so the costly track models compile one
+    evaluation of fun, not its second derivative; the last pass evaluates f(lambda*) and its step is
+    discarded)."""
     i, lo, hi, x0 = bracket(wavelengths, row)
     if derivatives == "exact":
         newton_fun = fun if newton_fun is None else newton_fun
@@ -190,7 +193,7 @@ def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
     better = fx <= row[i]
     x = jnp.where(better, x, wavelengths[i])
     fx = jnp.where(better, fx, row[i])
-    return x, fx, ((x > lo) & (x < hi)).astype(x.dtype)
+    return x, fx, ((x > lo) & (x < hi)).astype(x.dtype), hi - lo
 
 
 def refine_point(system, fun, wavelengths, row, table=None):
@@ -220,23 +223,36 @@ def _envelope_jvp(fun, primals, tangents):
     return value, d_value
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(0,))
-def implicit_minimiser(fun, args, lam, interior):
+@functools.partial(jax.custom_jvp, nondiff_argnums=(0, 1))
+def implicit_minimiser(fun, by_differences, args, lam, interior, width):
     """``lam``, the minimiser of fun(*args, .); its derivative is the implicit-function theorem,
     d lam = -(d f_lambda / d args . d args) / f_lambda,lambda where ``interior`` > 0 and the curvature is
-    positive, 0 on a band edge."""
+    positive, 0 on a band edge.
+
+    by_differences (static): False, f_lambda and f_lambda,lambda by automatic differentiation; True (the
+    costly track models, whose mixed second derivative compiles slowly), by the five-point central
+    differences of :func:`difference_derivatives` with step ``DIFFERENCE_STEP`` x ``width`` (the two grid
+    cells around the minimum, m), applied to f and to its exact first derivative in the parameters (one
+    forward-mode derivative of fun at five points)."""
     return lam
 
 
 @implicit_minimiser.defjvp
-def _implicit_jvp(fun, primals, tangents):
-    args, lam, interior = primals
+def _implicit_jvp(fun, by_differences, primals, tangents):
+    args, lam, interior, width = primals
+    if by_differences:
+        h = DIFFERENCE_STEP * width
+        points = lam + h * jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=jnp.result_type(lam))
+        f, df = jax.jvp(lambda *a: fun(*a, points), tuple(args), tuple(tangents[0]))
+        d_slope = (df[0] - df[4] + 8 * (df[3] - df[1])) / (12 * h)
+        curvature = (16 * (f[1] + f[3]) - (f[0] + f[4]) - 30 * f[2]) / (12 * h * h)
+    else:
 
-    def slope(*a):
-        return jax.jvp(lambda y: fun(*a, y), (lam,), (jnp.ones_like(lam),))[1]
+        def slope(*a):
+            return jax.jvp(lambda y: fun(*a, y), (lam,), (jnp.ones_like(lam),))[1]
 
-    _, d_slope = jax.jvp(slope, tuple(args), tuple(tangents[0]))
-    curvature = lambda_derivatives(lambda y: fun(*args, y), lam)[1]
+        _, d_slope = jax.jvp(slope, tuple(args), tuple(tangents[0]))
+        curvature = lambda_derivatives(lambda y: fun(*args, y), lam)[1]
     ok = (interior > 0) & (curvature > 0)
     return lam, jnp.where(ok, -d_slope / jnp.where(ok, curvature, 1.0), 0.0)
 
@@ -253,10 +269,10 @@ def summarise(system, speeds, wavelengths, re_t, table=None):
     def one(v, row):
         v_f = jax.lax.stop_gradient(v)
         found = refine_point(fixed, lambda s, y, t: point_re_w1(s, v_f, y, t), wavelengths, row, table)
-        lam, value, interior = jax.lax.stop_gradient(found)
+        lam, value, interior, width = jax.lax.stop_gradient(found)
         return (
             envelope_value(point_re_w1, (system, v), lam, value),
-            implicit_minimiser(point_re_w1, (system, v), lam, interior),
+            implicit_minimiser(point_re_w1, tabulated(system.track), (system, v), lam, interior, width),
         )
 
     mins, lam_star = jax.vmap(one)(speeds, re_t.T)
@@ -267,13 +283,14 @@ class Located(NamedTuple):
     """The minimum of f over the band, found with the parameters fixed (no derivatives): coeffs (n_s,)
     the c_s of f there (the unit vector of the worst speed when the speeds are not weighted); wavelength
     lambda* (m); value f(lambda*) (W); interior (1.0 inside the band, 0.0 on its edge); speed_index (the
-    worst speed, -1 for weighted speeds)."""
+    worst speed, -1 for weighted speeds); width: the two grid cells around the grid minimum (m)."""
 
     coeffs: Any
     wavelength: Any
     value: Any
     interior: Any
     speed_index: Any
+    width: Any
 
 
 @objective_jit
@@ -291,7 +308,7 @@ def locate(system, speeds, coeffs, wavelengths):
         def one(v, row):
             return refine_point(system, lambda s, y, t: point_re_w1(s, v, y, t), wavelengths, row, table)
 
-        lam, value, interior = jax.vmap(one)(speeds, re_t.T)
+        lam, value, interior, width = jax.vmap(one)(speeds, re_t.T)
         k = jnp.argmin(value)
         return Located(
             coeffs=jax.nn.one_hot(k, speeds.shape[0], dtype=lam.dtype),
@@ -299,11 +316,19 @@ def locate(system, speeds, coeffs, wavelengths):
             value=value[k],
             interior=interior[k],
             speed_index=k,
+            width=width[k],
         )
-    lam, value, interior = refine_point(
+    lam, value, interior, width = refine_point(
         system, lambda s, y, t: weighted_re_w1(s, speeds, coeffs, y, t), wavelengths, re_t @ coeffs, table
     )
-    return Located(coeffs=coeffs, wavelength=lam, value=value, interior=interior, speed_index=jnp.asarray(-1))
+    return Located(
+        coeffs=coeffs,
+        wavelength=lam,
+        value=value,
+        interior=interior,
+        speed_index=jnp.asarray(-1),
+        width=width,
+    )
 
 
 @objective_jit
@@ -318,7 +343,9 @@ def located_value(system, speeds, coeffs, wavelengths):
 def located_minimiser(system, speeds, coeffs, wavelengths):
     """lambda* (m) of :func:`located_value`, with the implicit-function derivative (0 on a band edge)."""
     p = locate(system, speeds, coeffs, wavelengths)
-    return implicit_minimiser(weighted_re_w1, (system, speeds, p.coeffs), p.wavelength, p.interior)
+    return implicit_minimiser(
+        weighted_re_w1, tabulated(system.track), (system, speeds, p.coeffs), p.wavelength, p.interior, p.width
+    )
 
 
 @jax.jit

@@ -94,6 +94,47 @@ def test_wavelength_gradient_is_the_implicit_function_derivative(paper, weights)
     assert float(worst_wavelength(paper, cond)) == pytest.approx(locate(paper, cond).wavelength, rel=1e-12)
 
 
+def test_wavelength_gradient_on_a_discrete_track_by_central_differences_in_lambda():
+    """On the costly track models the implicit-function derivative takes its lambda-derivatives by
+    five-point central differences (of f and of its exact parameter derivative): it agrees with central
+    differences of the located wavelength (the shapes of notebooks 02 and 03, whose programs the docs
+    build has compiled in a full run)."""
+    s = jc.load_preset("grassie_br_concrete")
+    cond = Conditions(np.linspace(15.0, 40.0, 6), np.linspace(0.03, 0.30, 91))
+    grad = jax.grad(lambda x: worst_wavelength(x, cond))(s)
+    for path in ("track.pad_stiffness", "contact.tractive_ratio"):
+        fd = central(lambda x: locate(x, cond).wavelength, s, path, rel=1e-4)
+        assert float(jc.get(grad, path)) == pytest.approx(fd, rel=1e-6)
+        assert float(jc.get(grad, path)) != 0.0
+
+
+@pytest.mark.slow  # the exact rule compiles the discrete track's mixed second derivative (~15 s)
+def test_implicit_derivative_by_differences_matches_automatic_differentiation():
+    from jaxcorr import _worst
+
+    s = jc.load_preset("grassie_br_concrete")
+    speeds, band = np.linspace(15.0, 40.0, 6), np.linspace(0.03, 0.30, 91)
+    p = _worst.locate(s, speeds, None, band)
+
+    def minimiser(by_differences):
+        return jax.jit(
+            jax.grad(
+                lambda x: _worst.implicit_minimiser(
+                    _worst.weighted_re_w1,
+                    by_differences,
+                    (x, speeds, p.coeffs),
+                    p.wavelength,
+                    p.interior,
+                    p.width,
+                )
+            )
+        )(s)
+
+    by_differences, exact = minimiser(True), minimiser(False)
+    for path in ("track.pad_stiffness", "track.pad_damping", "contact.tractive_ratio", "wheel.mass"):
+        assert float(jc.get(by_differences, path)) == pytest.approx(float(jc.get(exact, path)), rel=1e-7)
+
+
 def test_positions_take_the_worst_and_its_gradient():
     s = jc.load_preset("grassie_br_concrete")
     # the conditions of notebooks 02 and 03: in a full run the docs build, which starts first, has compiled
