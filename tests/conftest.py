@@ -52,16 +52,25 @@ _XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 # modules of a --durations=0 run of the default suite, longest first
 FIRST = (
     "test_docs.py",
-    "test_objectives.py",
-    "test_fastsim_batch.py",
-    "test_paper.py",
     "test_timedomain_patch.py",
+    "test_growth.py",
+    "test_objectives.py",
+    "test_rail_discrete.py",
+    "test_creep_option.py",
+    "test_fastsim_batch.py",
+    "test_bessel.py",
+    "test_transient_rolling.py",
+    "test_linear_transient.py",
+    "test_evolution.py",
+    "test_stability.py",
     "test_sweep.py",
-    "test_bogie.py",
-    "test_timedomain_integrate.py",
     "test_timedomain_wheels.py",
+    "test_timedomain_integrate.py",
+    "test_fastsim.py",
+    "test_timedomain_track.py",
+    "test_selfexcited.py",
+    "test_bogie.py",
     "test_tabulate.py",
-    "test_cli_design.py",
 )
 
 

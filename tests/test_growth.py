@@ -98,12 +98,14 @@ def test_growth_map_fields_and_refinement(system):
 
 def test_minimum_on_grid_edge_stays_on_edge(system):
     s = jc.replace(system, {"contact.tractive_ratio": 0.5})
-    waves = np.linspace(0.05, 0.06, 5)  # the true minimum at 10 m/s lies below this band
-    m = jc.growth_map(s, np.array([10.0]), waves)
+    # the true minimum at 10 m/s (the first speed) lies below this band; the grid has the shape of the
+    # module's maps, so the map's programs and their derivative are shared with the tests below
+    waves = np.linspace(0.05, 0.06, WAVES.size)
+    m = jc.growth_map(s, SPEEDS, waves)
+    assert float(SPEEDS[0]) == 10.0
     assert float(m.dominant_wavelength[0]) == pytest.approx(0.05)
-    assert np.isfinite(
-        jax.grad(lambda s: jc.growth_map(s, np.array([10.0]), waves).min_re_w1[0])(s).contact.normal_load
-    )
+    jac = jax.jacrev(lambda s: jc.growth_map(s, SPEEDS, waves).min_re_w1)(s)
+    assert np.isfinite(float(jac.contact.normal_load[0]))
 
 
 def test_difference_derivatives_and_both_refinements_agree():
@@ -251,10 +253,16 @@ def test_no_nan_in_the_valid_domain(system, tau, n, p0, iw, mu, lag, transient):
     )
     v = np.array([[0.5], [10.0], [120.0]])
     lam = np.array([[1e-3, 0.02, 0.3, 10.0]])
-    w = np.asarray(jc.w1(s, v, lam))
-    assert np.all(np.isfinite(w))
-    g = jax.grad(lambda s: jnp.sum(jnp.real(jc.w1(s, v, lam))))(s)
+    w, g = _w1_and_gradient(s, v, lam)
+    assert np.all(np.isfinite(np.asarray(w)))
     assert all(np.all(np.isfinite(np.asarray(x))) for x in jax.tree_util.tree_leaves(g))
+
+
+@jax.jit
+def _w1_and_gradient(s, v, lam):
+    """W1 on the grid and the gradient of the sum of its real part: one program per model option (the
+    examples above differ in values and in the static options only)."""
+    return jc.w1(s, v, lam), jax.grad(lambda s: jnp.sum(jnp.real(jc.w1(s, v, lam))))(s)
 
 
 def test_linear_in_ripple_amplitude(system):

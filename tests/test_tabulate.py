@@ -50,6 +50,12 @@ def test_discrete_map_through_the_table_is_differentiable():
     assert g == pytest.approx(float(fd), rel=1e-6)
 
 
+@jax.jit
+def exact_slope(system, speed, wavelength):
+    """d Re(W1) / d lambda (W/m) of the exact W1, one compiled program for every speed."""
+    return jax.grad(lambda lam: jc.w1(system, speed, lam).real)(wavelength)
+
+
 def test_refinement_finds_the_exact_minimiser():
     """On the discrete track Newton runs on central differences of the exact W1 (the grid, below the
     table's size, is exact too). The minimiser agrees with a bounded scalar minimisation of the exact W1,
@@ -73,8 +79,12 @@ def test_refinement_finds_the_exact_minimiser():
         lam_star = float(m.dominant_wavelength[k])
         assert lam_star == pytest.approx(res.x, rel=1e-6)
         assert float(m.min_re_w1[k]) == pytest.approx(res.fun, rel=1e-10)
-        f = lambda lam, v=v: jc.w1(s, v, lam).real
-        slope = float(jax.grad(f)(lam_star))
-        curvature = float(jax.grad(jax.grad(f))(lam_star))
+        slope = float(exact_slope(s, v, lam_star))
+        # the curvature from the exact slope's central difference: its second derivative would compile
+        # a program of its own for nothing the check needs
+        delta = 1e-3 * cell
+        curvature = float(exact_slope(s, v, lam_star + delta) - exact_slope(s, v, lam_star - delta)) / (
+            2 * delta
+        )
         assert curvature > 0
         assert abs(slope) < 1e-8 * curvature * cell  # measured 1e-12 to 2e-10
