@@ -26,8 +26,9 @@ Costly track models (:func:`jaxcorr.receptances.tabulated`) evaluate grids much 
 log-frequency receptance table on that table and take the Newton derivatives from it; on smaller grids
 (the objectives) they build no table and take the Newton derivatives by central differences of the exact
 W1 (one evaluation at five points per step, compiled once inside the loop, instead of its second
-derivative by automatic differentiation). The minimum itself is always evaluated with the exact
-receptance.
+derivative by automatic differentiation); :func:`locate` evaluates their grid in chunks inside the same
+loop, so an objective's program holds one evaluation of W1. The minimum itself is always evaluated with
+the exact receptance.
 
 The jitted entry points take the System pytree and arrays as arguments (static model options are static
 fields of the pytree), so a call with new values, its gradient and its forward derivative reuse one
@@ -293,6 +294,73 @@ class Located(NamedTuple):
     width: Any
 
 
+def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
+    """:func:`locate` on the costly track models for grids smaller than the receptance table: the grid,
+    in chunks of five wavelengths, and the Newton passes of :func:`refine`'s "difference" rule evaluate
+    the exact W1 on (n_s, 5) points in one loop, so the program holds one evaluation of W1 instead of
+    two (the grid's and the loop's). The same points, the same steps and the same acceptance rule as
+    ``grid`` followed by :func:`refine_point`, so the same result to round-off."""
+    n_s, n_l = speeds.shape[0], wavelengths.shape[0]
+    dtype = jnp.result_type(wavelengths, speeds, float)
+    offsets = jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=dtype)
+    k = offsets.shape[0]
+    chunks = -(-n_l // k)
+    padded = jnp.concatenate([wavelengths, jnp.full(chunks * k - n_l, wavelengths[-1], wavelengths.dtype)])
+    weighted = coeffs is not None
+
+    def brackets(buffer):
+        rows = buffer[:, :n_l]
+        if weighted:
+            row = coeffs @ rows
+            return (*bracket(wavelengths, row), row)
+        return jax.vmap(lambda r: (*bracket(wavelengths, r), r))(rows)
+
+    def passes(step, carry):
+        buffer, x = carry[:2]
+        on_grid = step < chunks
+        start = jnp.minimum(step, chunks - 1) * k
+        grid_points = jnp.broadcast_to(jax.lax.dynamic_slice(padded, (start,), (k,)), (n_s, k))
+        _, lo, hi, x0, _ = brackets(buffer)  # used from the first Newton pass on, the grid complete
+        x = jnp.where(step == chunks, x0, x)
+        h = DIFFERENCE_STEP * (hi - lo)
+        newton_points = jnp.broadcast_to(x[..., None] + h[..., None] * offsets, (n_s, k))
+        f = point_re_w1(system, speeds[:, None], jnp.where(on_grid, grid_points, newton_points))
+        buffer = jnp.where(on_grid, jax.lax.dynamic_update_slice(buffer, f, (0, start)), buffer)
+        g = coeffs @ f if weighted else f
+        d1 = (g[..., 0] - g[..., 4] + 8 * (g[..., 3] - g[..., 1])) / (12 * h)
+        d2 = (16 * (g[..., 1] + g[..., 3]) - (g[..., 0] + g[..., 4]) - 30 * g[..., 2]) / (12 * h * h)
+        return buffer, _newton_step(x, d1, d2, lo, hi), x, g[..., 2]
+
+    shape = () if weighted else (n_s,)
+    zero = jnp.zeros(shape, dtype)
+    start = (jnp.zeros((n_s, chunks * k), dtype), zero, zero, zero)
+    buffer, _, x, fx = jax.lax.fori_loop(0, chunks + N_NEWTON + 1, passes, start)
+    i, lo, hi, _, row = brackets(buffer)
+    at_grid = row[i] if weighted else jnp.take_along_axis(row, i[:, None], axis=1)[:, 0]
+    better = fx <= at_grid
+    x = jnp.where(better, x, wavelengths[i])
+    fx = jnp.where(better, fx, at_grid)
+    interior = ((x > lo) & (x < hi)).astype(x.dtype)
+    if weighted:
+        return Located(
+            coeffs=coeffs,
+            wavelength=x,
+            value=fx,
+            interior=interior,
+            speed_index=jnp.asarray(-1),
+            width=hi - lo,
+        )
+    j = jnp.argmin(fx)
+    return Located(
+        coeffs=jax.nn.one_hot(j, n_s, dtype=x.dtype),
+        wavelength=x[j],
+        value=fx[j],
+        interior=interior[j],
+        speed_index=j,
+        width=(hi - lo)[j],
+    )
+
+
 @objective_jit
 def locate(system, speeds, coeffs, wavelengths):
     """The worst point over speeds (n_s,) m/s and the band ``wavelengths`` (n_l,) m, parameters held fixed.
@@ -302,6 +370,8 @@ def locate(system, speeds, coeffs, wavelengths):
     Returns a :class:`Located`."""
     system, speeds, coeffs = jax.lax.stop_gradient((system, speeds, coeffs))
     table = grid_receptance_table(system.track, speeds, wavelengths)
+    if table is None and tabulated(system.track):
+        return _locate_in_one_loop(system, speeds, coeffs, wavelengths)
     re_t = grid(system, speeds, wavelengths, table)
     if coeffs is None:
 

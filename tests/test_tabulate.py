@@ -1,4 +1,5 @@
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
@@ -88,3 +89,34 @@ def test_refinement_finds_the_exact_minimiser():
         )
         assert curvature > 0
         assert abs(slope) < 1e-8 * curvature * cell  # measured 1e-12 to 2e-10
+
+
+@pytest.mark.parametrize("weighted", [False, True])
+def test_objective_grid_and_newton_in_one_loop_equal_the_two_stages(weighted):
+    """On grids smaller than the table the objectives evaluate the grid (in chunks) and the Newton passes
+    with one W1 inside one loop; that is the grid followed by the refinement, to round-off."""
+    from jaxcorr import _worst
+
+    s = jc.load_preset("grassie_br_concrete")
+    speeds, band = np.linspace(15.0, 40.0, 6), np.linspace(0.03, 0.30, 91)  # the notebooks' shapes
+    coeffs = np.array([1.0, 1.0, 2.0, 4.0, 8.0, 4.0]) / 20.0 if weighted else None
+    found = _worst.locate(s, speeds, coeffs, band)
+
+    @jax.jit
+    def two_stages(s, band):
+        re_t = _worst.grid(s, speeds, band)
+        if weighted:
+            fun = lambda x, y, t: _worst.weighted_re_w1(x, speeds, coeffs, y, t)
+            return _worst.refine_point(s, fun, band, re_t @ coeffs)
+        one = lambda v, row: _worst.refine_point(s, lambda x, y, t: _worst.point_re_w1(x, v, y, t), band, row)
+        return jax.vmap(one)(speeds, re_t.T)
+
+    lam, value, interior, width = (np.asarray(v) for v in two_stages(s, jnp.asarray(band)))
+    if not weighted:
+        k = int(np.argmin(value))
+        assert int(found.speed_index) == k
+        lam, value, interior, width = lam[k], value[k], interior[k], width[k]
+    assert float(found.wavelength) == pytest.approx(float(lam), rel=1e-11)
+    assert float(found.value) == pytest.approx(float(value), rel=1e-13)
+    assert float(found.interior) == float(interior) == 1.0
+    assert float(found.width) == pytest.approx(float(width), rel=1e-14)
