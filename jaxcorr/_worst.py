@@ -341,24 +341,17 @@ def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
     x = jnp.where(better, x, wavelengths[i])
     fx = jnp.where(better, fx, at_grid)
     interior = ((x > lo) & (x < hi)).astype(x.dtype)
-    if weighted:
-        return Located(
-            coeffs=coeffs,
-            wavelength=x,
-            value=fx,
-            interior=interior,
-            speed_index=jnp.asarray(-1),
-            width=hi - lo,
-        )
-    j = jnp.argmin(fx)
-    return Located(
-        coeffs=jax.nn.one_hot(j, n_s, dtype=x.dtype),
-        wavelength=x[j],
-        value=fx[j],
-        interior=interior[j],
-        speed_index=j,
-        width=(hi - lo)[j],
-    )
+    return _located(coeffs, x, fx, interior, hi - lo)
+
+
+def _located(coeffs, lam, value, interior, width):
+    """The :class:`Located` of refined minima: of f itself where ``coeffs`` (n_s,) weigh the speeds
+    (scalar fields), else the worst of the per-speed minima (fields (n_s,))."""
+    if coeffs is not None:
+        return Located(coeffs, lam, value, interior, speed_index=jnp.asarray(-1), width=width)
+    k = jnp.argmin(value)
+    one_hot = jax.nn.one_hot(k, value.shape[0], dtype=lam.dtype)
+    return Located(one_hot, lam[k], value[k], interior[k], speed_index=k, width=width[k])
 
 
 @objective_jit
@@ -378,27 +371,11 @@ def locate(system, speeds, coeffs, wavelengths):
         def one(v, row):
             return refine_point(system, lambda s, y, t: point_re_w1(s, v, y, t), wavelengths, row, table)
 
-        lam, value, interior, width = jax.vmap(one)(speeds, re_t.T)
-        k = jnp.argmin(value)
-        return Located(
-            coeffs=jax.nn.one_hot(k, speeds.shape[0], dtype=lam.dtype),
-            wavelength=lam[k],
-            value=value[k],
-            interior=interior[k],
-            speed_index=k,
-            width=width[k],
-        )
-    lam, value, interior, width = refine_point(
+        return _located(None, *jax.vmap(one)(speeds, re_t.T))
+    found = refine_point(
         system, lambda s, y, t: weighted_re_w1(s, speeds, coeffs, y, t), wavelengths, re_t @ coeffs, table
     )
-    return Located(
-        coeffs=coeffs,
-        wavelength=lam,
-        value=value,
-        interior=interior,
-        speed_index=jnp.asarray(-1),
-        width=width,
-    )
+    return _located(coeffs, *found)
 
 
 @objective_jit
