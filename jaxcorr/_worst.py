@@ -148,10 +148,21 @@ def bracket(wavelengths, row):
 def difference_derivatives(fun, lam, step):
     """(f(lam), df/dlambda, d2f/dlambda2) of a scalar function at lam from one evaluation of fun at the
     five points lam + k step, k = -2..2 (fourth-order central differences)."""
-    f = fun(lam + step * jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=jnp.result_type(lam)))
-    d1 = (f[0] - f[4] + 8 * (f[3] - f[1])) / (12 * step)
-    d2 = (16 * (f[1] + f[3]) - (f[0] + f[4]) - 30 * f[2]) / (12 * step * step)
-    return f[2], d1, d2
+    return five_point(fun(lam + step * stencil(lam)), step)
+
+
+def stencil(lam):
+    """The offsets -2..2 of the five-point rule, in steps, in lam's dtype."""
+    return jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=jnp.result_type(lam, float))
+
+
+def five_point(f, step):
+    """(f0, f', f'') at the centre from f at the five points of :func:`stencil` (last axis): the
+    fourth-order central differences (f-2 - f2 + 8 (f1 - f-1)) / 12h and
+    (16 (f-1 + f1) - (f-2 + f2) - 30 f0) / 12h^2, errors h^4 f^(5)/30 and h^4 f^(6)/90."""
+    d1 = (f[..., 0] - f[..., 4] + 8 * (f[..., 3] - f[..., 1])) / (12 * step)
+    d2 = (16 * (f[..., 1] + f[..., 3]) - (f[..., 0] + f[..., 4]) - 30 * f[..., 2]) / (12 * step * step)
+    return f[..., 2], d1, d2
 
 
 def _newton_step(x, d1, d2, lo, hi):
@@ -243,10 +254,10 @@ def _implicit_jvp(fun, by_differences, primals, tangents):
     args, lam, interior, width = primals
     if by_differences:
         h = DIFFERENCE_STEP * width
-        points = lam + h * jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=jnp.result_type(lam))
+        points = lam + h * stencil(lam)
         f, df = jax.jvp(lambda *a: fun(*a, points), tuple(args), tuple(tangents[0]))
-        d_slope = (df[0] - df[4] + 8 * (df[3] - df[1])) / (12 * h)
-        curvature = (16 * (f[1] + f[3]) - (f[0] + f[4]) - 30 * f[2]) / (12 * h * h)
+        d_slope = five_point(df, h)[1]
+        curvature = five_point(f, h)[2]
     else:
 
         def slope(*a):
@@ -302,7 +313,7 @@ def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
     ``grid`` followed by :func:`refine_point`, so the same result to round-off."""
     n_s, n_l = speeds.shape[0], wavelengths.shape[0]
     dtype = jnp.result_type(wavelengths, speeds, float)
-    offsets = jnp.array([-2.0, -1.0, 0.0, 1.0, 2.0], dtype=dtype)
+    offsets = stencil(jnp.zeros((), dtype))
     k = offsets.shape[0]
     chunks = -(-n_l // k)
     padded = jnp.concatenate([wavelengths, jnp.full(chunks * k - n_l, wavelengths[-1], wavelengths.dtype)])
@@ -326,10 +337,8 @@ def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
         newton_points = jnp.broadcast_to(x[..., None] + h[..., None] * offsets, (n_s, k))
         f = point_re_w1(system, speeds[:, None], jnp.where(on_grid, grid_points, newton_points))
         buffer = jnp.where(on_grid, jax.lax.dynamic_update_slice(buffer, f, (0, start)), buffer)
-        g = coeffs @ f if weighted else f
-        d1 = (g[..., 0] - g[..., 4] + 8 * (g[..., 3] - g[..., 1])) / (12 * h)
-        d2 = (16 * (g[..., 1] + g[..., 3]) - (g[..., 0] + g[..., 4]) - 30 * g[..., 2]) / (12 * h * h)
-        return buffer, _newton_step(x, d1, d2, lo, hi), x, g[..., 2]
+        value, d1, d2 = five_point(coeffs @ f if weighted else f, h)
+        return buffer, _newton_step(x, d1, d2, lo, hi), x, value
 
     shape = () if weighted else (n_s,)
     zero = jnp.zeros(shape, dtype)
@@ -450,6 +459,7 @@ __all__ = [
     "bracket",
     "contract",
     "difference_derivatives",
+    "five_point",
     "envelope_value",
     "grid",
     "grid_receptance_table",
@@ -464,6 +474,7 @@ __all__ = [
     "receptance_table",
     "refine",
     "refine_point",
+    "stencil",
     "summarise",
     "use_table_for_grid",
     "weighted_re_w1",
