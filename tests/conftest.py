@@ -9,13 +9,17 @@ directory it keeps between runs). ``JAXCORR_NO_CACHE=1`` runs the suite without 
 
 Compiler: the tests' programs are small (a few speeds and wavelengths, grids of a few elements) and a test
 calls each of them a few times, so XLA's compilation is most of the suite's time. The session therefore
-adds ``--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0`` to ``XLA_FLAGS``
-(inherited by the workers, the CLI subprocesses and the docs build): the loop emitter instead of the
-fusion emitters, and no LLVM optimisation passes on the generated kernels. Measured on the suite's
+adds ``--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0
+--xla_cpu_parallel_codegen_split_count=1`` to ``XLA_FLAGS`` (inherited by the workers, the CLI
+subprocesses and the docs build): the loop emitter instead of the fusion emitters, no LLVM optimisation
+passes on the generated kernels, and each program's code generated in one piece (the workers already
+keep both cores busy, so splitting it for parallel code generation only adds work: user CPU 6 to 12 %
+lower per module, test_growth 53.9 -> 47.7 s, test_objectives 41.2 -> 36.4 s, test_creep_option 26.7 ->
+24.1 s; the suite 6:41 -> 6:29). Measured on the suite's
 modules, the first cut the CPU time of a module by roughly 40 % (tests/test_fastsim_batch.py 91 s ->
 49 s, tests/test_paper.py 56 s -> 34 s), the second by another 30 to 45 % (user CPU s, one process, no
 cache: test_objectives 60 -> 41, test_timedomain_patch 84 -> 50, test_paper 24 -> 13, test_fastsim_batch
-39 -> 27); the default suite went from 9:11 to 7:07 on the idle 2-core machine. Both change how XLA
+39 -> 27); the default suite went from 9:11 to 7:07 on the idle 2-core machine. All three change how XLA
 generates the CPU kernels, not the program or its IEEE arithmetic, so every result is the same to
 round-off and every tolerance stays; the kernels run slower with them (the library's users keep the
 default; the benchmarks in benchmarks/ are not run under pytest). They are added only after a subprocess
@@ -45,7 +49,13 @@ from jaxcorr.compilation_cache import CACHE_DIR_ENV, cache_disabled, enable_comp
 jax.config.update("jax_enable_x64", True)
 
 _OWNED_CACHE_ENV = "JAXCORR_TEST_CACHE_OWNER"
-_FAST_COMPILE_FLAG = "--xla_cpu_use_fusion_emitters=false --xla_backend_optimization_level=0"
+_FAST_COMPILE_FLAG = " ".join(
+    [
+        "--xla_cpu_use_fusion_emitters=false",
+        "--xla_backend_optimization_level=0",
+        "--xla_cpu_parallel_codegen_split_count=1",
+    ]
+)
 _XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 
 # the docs build (one long step no other worker can share: it executes the notebooks), then the longest
