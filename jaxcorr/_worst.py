@@ -202,9 +202,16 @@ def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
             return _newton_step(x, d1, d2, lo, hi), x, f
 
         _, x, fx = jax.lax.fori_loop(0, N_NEWTON + 1, newton, (x0, x0, row[i]))
-    better = fx <= row[i]
-    x = jnp.where(better, x, wavelengths[i])
-    fx = jnp.where(better, fx, row[i])
+    return accepted(x, fx, wavelengths[i], row[i], lo, hi)
+
+
+def accepted(x, fx, grid_lambda, grid_value, lo, hi):
+    """(lambda*, f(lambda*), interior, width) of a refinement x, f(x) from the grid minimum (grid_lambda,
+    grid_value) within the cells [lo, hi]: the grid point where the refinement does not lower f, interior
+    = 1.0 strictly inside the cells, width = hi - lo (m)."""
+    better = fx <= grid_value
+    x = jnp.where(better, x, grid_lambda)
+    fx = jnp.where(better, fx, grid_value)
     return x, fx, ((x > lo) & (x < hi)).astype(x.dtype), hi - lo
 
 
@@ -346,11 +353,7 @@ def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
     buffer, _, x, fx = jax.lax.fori_loop(0, chunks + N_NEWTON + 1, passes, start)
     i, lo, hi, _, row = brackets(buffer)
     at_grid = row[i] if weighted else jnp.take_along_axis(row, i[:, None], axis=1)[:, 0]
-    better = fx <= at_grid
-    x = jnp.where(better, x, wavelengths[i])
-    fx = jnp.where(better, fx, at_grid)
-    interior = ((x > lo) & (x < hi)).astype(x.dtype)
-    return _located(coeffs, x, fx, interior, hi - lo)
+    return _located(coeffs, *accepted(x, fx, wavelengths[i], at_grid, lo, hi))
 
 
 def _located(coeffs, lam, value, interior, width):
@@ -456,6 +459,7 @@ __all__ = [
     "N_NEWTON",
     "OBJECTIVE_COMPILER_OPTIONS",
     "Located",
+    "accepted",
     "bracket",
     "contract",
     "difference_derivatives",
