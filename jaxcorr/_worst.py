@@ -53,8 +53,7 @@ N_NEWTON = 4  # Newton steps from the parabolic estimate (3 already reach round-
 # step of refine's "difference" derivatives (five-point central differences), as a share of the two cells
 # around the grid minimum: it balances the truncation error of df/dlambda (step^4 times the fifth
 # derivative, over 30) against its rounding error (~eps |f| / step). On the discrete track the exact slope
-# at the lambda* found is then 1e-12 to 2e-10 of curvature x cell (1e-10 to 2e-9 with Newton on the
-# receptance table before; tests/test_tabulate.py)
+# at the lambda* found is then below 1e-8 of curvature x cell (asserted in tests/test_tabulate.py)
 DIFFERENCE_STEP = 5e-3
 
 # XLA options of the objective programs (locate, the located value and minimiser, their gradients) when
