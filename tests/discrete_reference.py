@@ -52,17 +52,28 @@ def support(track, omega):
 def finite_track(track, omega, x, d, n_side):
     """H(x, d) of a rail with 2 n_side + 1 supports at n L, n = -n_side..n_side (dense solve per frequency).
     omega: (n_f,) rad/s. Returns (n_f,) complex."""
+    return finite_track_points(track, omega, [(x, d)], n_side)[:, 0]
+
+
+def finite_track_points(track, omega, points, n_side):
+    """H(x, d) of the same finite track for several (x, d) pairs: one dense matrix per frequency, solved for
+    the force at every distinct d at once. omega: (n_f,) rad/s; points: sequence of (x, d) in m.
+    Returns (n_f, n_points) complex."""
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     (k1, k2), (a1, a2) = free_waves(track.rail, track.beam, omega)
-    G = lambda dist: (
-        a1[:, None] * np.exp(-1j * k1[:, None] * np.abs(dist))
-        + a2[:, None] * np.exp(-1j * k2[:, None] * np.abs(dist))
-    )
+
+    def G(dist):  # (n_f, *dist.shape)
+        dist = np.abs(np.asarray(dist, dtype=float))
+        shape = (len(omega),) + (1,) * dist.ndim
+        return a1.reshape(shape) * np.exp(-1j * k1.reshape(shape) * dist) + a2.reshape(shape) * np.exp(
+            -1j * k2.reshape(shape) * dist
+        )
+
     n = np.arange(-n_side, n_side + 1)
     xs = n * track.spacing
     K = support(track, omega)
-    dist = xs[:, None] - xs[None, :]
-    A = np.eye(len(n))[None] + K[:, None, None] * G(dist.ravel()).reshape(len(omega), len(n), len(n))
-    rhs = G(xs - d)
-    w = np.linalg.solve(A, rhs[..., None])[..., 0]
-    return G(np.array([x - d]))[:, 0] - K * np.sum(G(x - xs) * w, axis=1)
+    A = np.eye(len(n))[None] + K[:, None, None] * G(xs[:, None] - xs[None, :])
+    x, d = (np.array([p[i] for p in points], dtype=float) for i in (0, 1))
+    loads, column = np.unique(d, return_inverse=True)
+    w = np.linalg.solve(A, G(xs[:, None] - loads[None, :]))[:, :, column]  # (n_f, n_supports, n_points)
+    return G(x - d) - K[:, None] * np.sum(G(x[None, :] - xs[:, None]) * w, axis=1)

@@ -1,3 +1,5 @@
+import functools
+
 import discrete_reference as ref
 import jax
 import jax.numpy as jnp
@@ -34,17 +36,28 @@ def _track(beam="timoshenko", **kw):
 F_HZ = np.array([30.0, 110.0, 300.0, 700.0, 940.0, 1500.0, 2500.0])
 
 
+POINTS = ((0.0, 0.0), (0.325, 0.325), (0.5, 0.1), (1.7, 0.2), (0.1, 0.5), (-2.3, 0.6))
+
+
+@functools.cache
+def _dense(beam, layers):
+    """The converged finite track's H at every (x, d) of POINTS: one factorisation per frequency for all of
+    them. (n_f, n_points) complex."""
+    return ref.finite_track_points(
+        _track(beam, layers=layers, loss_factor=0.01), 2 * np.pi * F_HZ, POINTS, 400
+    )
+
+
 @pytest.mark.parametrize("beam", ["euler", "timoshenko"])
 @pytest.mark.parametrize("layers", [1, 2])
-@pytest.mark.parametrize("x,d", [(0.0, 0.0), (0.325, 0.325), (0.5, 0.1), (1.7, 0.2), (0.1, 0.5), (-2.3, 0.6)])
-def test_infinite_track_equals_converged_finite_track(beam, layers, x, d):
+@pytest.mark.parametrize("point", range(len(POINTS)))
+def test_infinite_track_equals_converged_finite_track(beam, layers, point):
     """The closed form agrees with a dense solve of 801 supports (converged: at 940 Hz, 401 supports
     differ from the closed form by 1.4e-7, 801 by 5e-14)."""
     t = _track(beam, layers=layers, loss_factor=0.01)
-    w = 2 * np.pi * F_HZ
-    ours = np.asarray(cross_receptance(t, w, x, d))
-    dense = ref.finite_track(t, w, x, d, 400)
-    np.testing.assert_allclose(ours, dense, rtol=1e-8)
+    x, d = POINTS[point]
+    ours = np.asarray(cross_receptance(t, 2 * np.pi * F_HZ, x, d))
+    np.testing.assert_allclose(ours, _dense(beam, layers)[:, point], rtol=1e-8)
 
 
 def test_finite_track_converges_to_the_closed_form():
