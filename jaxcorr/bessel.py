@@ -112,6 +112,7 @@ def _bessel_jvp(primals, tangents):
     return (j0, j1, j1x), (-j1 * t, (j0 - j1x) * t, _d_j1_over_x(x, j0, j1x) * t)
 
 
+@jax.jit
 def j0(x):
     """Bessel function of the first kind of order 0, elementwise. Even in x; ``J0(0) = 1``.
 
@@ -120,6 +121,7 @@ def j0(x):
     return _bessel(_as_float(x))[0]
 
 
+@jax.jit
 def j1(x):
     """Bessel function of the first kind of order 1, elementwise. Odd in x; ``J1(0) = 0``, ``J1'(0) = 1/2``.
 
@@ -128,11 +130,13 @@ def j1(x):
     return _bessel(_as_float(x))[1]
 
 
+@jax.jit
 def j1_over_x(x):
     """``J1(x)/x``, equal to 1/2 at x = 0; smooth and differentiable to every order everywhere."""
     return _bessel(_as_float(x))[2]
 
 
+@jax.jit
 def j0_j1(x):
     """``(J0(x), J1(x))`` from one evaluation (cheaper than calling both)."""
     out = _bessel(_as_float(x))

@@ -9,6 +9,7 @@ and differentiable in every argument.
 
 from typing import Any, NamedTuple
 
+import jax
 import jax.numpy as jnp
 
 from .bessel import j0_j1
@@ -35,6 +36,7 @@ class Geometry(NamedTuple):
     eps0: Any
 
 
+@jax.jit
 def geometry(system):
     """Steady contact of ``system`` (eqs 12–14, 30; the geometry convention of docs/model.md).
 
@@ -116,6 +118,7 @@ class Coefficients(NamedTuple):
     w_omega: Any
 
 
+@jax.jit
 def zeroth_order(system, speed):
     """Zeroth-order (zeta = 0) coefficients of the 3D partial-slip law, eqs 16–19, at speed V (m/s).
 
@@ -163,6 +166,7 @@ def d_function(zeta, alpha):
     return _d_from_bessel(zeta, jnp.log(alpha), j0p, jnp.pi * (j0p + 1j * j1p))
 
 
+@jax.jit
 def transient_functions(zeta, alpha):
     """Normalised transient functions (Q^_P, Q^_Omega, W^_P, W^_Omega), eqs 21–22; each -> 1 as zeta -> 0.
 
@@ -180,6 +184,7 @@ def transient_functions(zeta, alpha):
     return hq_p, hq_omega, hw_p, hw_omega
 
 
+@jax.jit
 def coefficients(system, speed, wavelength, zeroth=None):
     """Dimensional Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), broadcast together (complex).
 

@@ -1,6 +1,10 @@
 """Track and wheel receptances: pure functions omega -> H (m/N, complex, exp(+i omega t) convention,
 positive downward under a downward force). ``receptance(track, omega, x)`` dispatches on the track type."""
 
+import functools
+
+import jax
+
 from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack
 from .measured_data import check_range, measured
 from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
@@ -23,6 +27,20 @@ def receptance(track, omega, x=0.0):
         fun = _TRACK_RECEPTANCES[type(track)]
     except KeyError:
         raise TypeError(f"no receptance model for track type {type(track).__name__}") from None
+    if isinstance(x, (int, float)) and x == 0:  # a track model may have a cheaper point receptance
+        return _point(fun, track, omega)
+    return _transfer(fun, track, omega, x)
+
+
+# compiled once per track type and argument shapes: called outside a trace, the model runs as one program
+# rather than as dozens of separately compiled operations
+@functools.partial(jax.jit, static_argnums=0)
+def _point(fun, track, omega):
+    return fun(track, omega, 0.0)
+
+
+@functools.partial(jax.jit, static_argnums=0)
+def _transfer(fun, track, omega, x):
     return fun(track, omega, x)
 
 

@@ -1,5 +1,6 @@
 """Vertical receptances of the wheel at the contact point (m/N, exp(+i omega t))."""
 
+import jax
 import jax.numpy as jnp
 
 from .._numerics import safe_div
@@ -30,6 +31,7 @@ def modal_receptance(wheel, omega):
     return jnp.sum(1 / (mass * (wn**2 - w**2 + 2j * zeta * wn * w)), axis=-1)
 
 
+@jax.jit
 def wheel_receptance(wheel, omega):
     """Vertical receptance of the wheel: rigid mass on its primary suspension, plus its flexible modes.
     Without suspension and modes it is exactly the rigid mass of eq 30."""

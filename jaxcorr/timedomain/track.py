@@ -24,6 +24,7 @@ Mass-normalisation is not used: the modal mass of a sine mode is m L / 2.
 import functools
 from typing import Any, NamedTuple
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -108,6 +109,13 @@ def modal_track(track, length, n_modes, n_supports=None):
     """The :class:`ModalTrack` of ``track`` on a rail of ``length`` (m) with ``n_modes`` modes and, for a
     discrete track, ``n_supports`` sleepers (default: length / spacing, which needs a concrete
     spacing); the sizes are static, and it is differentiable in every parameter of ``track``."""
+    if isinstance(track, DiscreteTrack) and n_supports is None:
+        n_supports = int(round(length / float(track.spacing)))
+    return _modal_track(track, length, n_modes, n_supports)
+
+
+@functools.partial(jax.jit, static_argnames=("n_modes", "n_supports"))
+def _modal_track(track, length, n_modes, n_supports):
     rail = track.rail
     half = length / 2
     k = jnp.arange(1, n_modes + 1) * jnp.pi / length
@@ -128,7 +136,7 @@ def modal_track(track, length, n_modes, n_supports=None):
         cpp = norm * m_psi * (a22 + root_det)
     fold = None
     if isinstance(track, DiscreteTrack):
-        n_sup = int(round(length / float(track.spacing))) if n_supports is None else n_supports
+        n_sup = n_supports
         # the rail spans n_sup whole bays: the sleeper positions are fixed by the plan (a gradient with
         # respect to track.spacing is zero here)
         x_sup = (np.arange(n_sup) + 0.5) * (length / n_sup)
@@ -285,6 +293,7 @@ def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
     return f_w, f_psi, f_z
 
 
+@jax.jit
 def dense_matrices(tm):
     """Dense mass (diagonal, as a vector), stiffness and damping matrices of the track alone, ordered
     [W, Psi (Timoshenko), Z (two layers)]. The same model as :func:`track_forces` (tested)."""
@@ -310,11 +319,13 @@ def dense_matrices(tm):
     return jnp.concatenate(masses), jnp.block(blocks_k), jnp.block(blocks_c)
 
 
+@jax.jit
 def mode_shapes(tm, x):
     """sin(k_n x) at rail position(s) x (m): shape (..., N)."""
     return jnp.sin(jnp.asarray(x)[..., None] * tm.k)
 
 
+@jax.jit
 def frf(tm, omega, x):
     """Point receptance of the finite track at position x (m), angular frequencies omega (rad/s, 1-D):
     complex (len(omega),), m/N, exp(+i omega t), positive downward; from the dense matrices."""
@@ -329,6 +340,7 @@ def frf(tm, omega, x):
     return sol[:, :n] @ phi
 
 
+@jax.jit
 def static_deflection(tm, force, x):
     """Static track state under a downward force (N) at x (m): the full DOF vector ordered as
     :func:`dense_matrices`. x may be an array of positions (several wheels), each loaded by ``force``."""
@@ -349,6 +361,7 @@ def n_modes_for(track, length, f_top_hz):
         n *= 2
 
 
+@jax.jit
 def residual_compliance(track, tm, length, x, phi=None):
     """Static compliance of the modes left out, at the contact point x (m), m/N (>= 0).
 
