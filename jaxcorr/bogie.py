@@ -23,8 +23,10 @@ wheels' positions in their bays follow from the spacing (the track is periodic);
 them fixed there, as it holds one wheel at ``track.position``.
 """
 
+import functools
 from typing import Any, NamedTuple
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -55,6 +57,11 @@ def receptance_matrix(track, omega, spacings):
     Continuous track and Euler tail: the transfer receptance at distance |s_j - s_l| (translation
     invariant). A measured track has no transfer receptance and is refused.
     """
+    return _receptance_matrix(track, omega, tuple(float(v) for v in spacings))
+
+
+@functools.partial(jax.jit, static_argnames="spacings")
+def _receptance_matrix(track, omega, spacings):
     if isinstance(track, MeasuredTrack):
         raise ValueError(
             "a measured track receptance has no cross-receptance between wheels: several "
@@ -93,7 +100,11 @@ def contact_force_matrix(system, omega, spacings):
     omega.shape + (n, n): the force at wheel j for a unit roughness amplitude under wheel l alone,
     M = [H_r + (H_w + 1/k_H) I]^{-1}. Its peaks are the resonances of the coupled wheels and rail,
     among them the local rail bending modes between the wheelsets. omega (rad/s)."""
-    spacings = check_spacings(spacings)
+    return _contact_force_matrix(system, omega, check_spacings(spacings))
+
+
+@functools.partial(jax.jit, static_argnames="spacings")
+def _contact_force_matrix(system, omega, spacings):
     omega = jnp.asarray(omega)
     k_hertz = contact.geometry(system).k_hertz
     # normalised by the contact compliance 1/k_H, so the inverse works on O(1) numbers
@@ -112,7 +123,7 @@ def bogie_response(system, speed, wavelength, spacings):
     t = transfer(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    m = contact_force_matrix(system, t.omega, spacings)
+    m = _contact_force_matrix(system, t.omega, spacings)
     p1 = system.ripple.amplitude * jnp.einsum("...jl,...l->...j", m, jnp.exp(-1j * k * s))
     w1 = t.w1[..., None] * p1
     return BogieResponse(
