@@ -90,7 +90,14 @@ def check_traffic(traffic, wavelengths):
 
 def class_exponents(traffic, wavelengths, law=DEFAULT_LAW):
     """Growth exponent per wheelset passage of each class, averaged over its speed distribution,
-    shape (n_classes, n_wavelengths) (-; > 0 grows). wavelengths (m), 1-D."""
+    shape (n_classes, n_wavelengths) (-; > 0 grows). wavelengths (m), 1-D. Checked (concrete values,
+    :func:`check_traffic`), then compiled as one program."""
+    if not isinstance(wavelengths, jax.core.Tracer):
+        check_traffic(traffic, wavelengths)
+    return _class_exponents_jit(tuple(traffic), jnp.asarray(wavelengths), law)
+
+
+def _class_exponents(traffic, wavelengths, law):
     lam = jnp.asarray(wavelengths)
     rows = []
     for c in traffic:
@@ -104,6 +111,9 @@ def class_exponents(traffic, wavelengths, law=DEFAULT_LAW):
     return jnp.stack(rows)
 
 
+_class_exponents_jit = jax.jit(_class_exponents)
+
+
 def _passes(traffic):
     return jnp.stack([jnp.asarray(c.passes_per_year, dtype=float) for c in traffic])
 
@@ -113,6 +123,7 @@ def annual_exponent(traffic, wavelengths, law=DEFAULT_LAW):
     return _passes(traffic) @ class_exponents(traffic, wavelengths, law)
 
 
+@jax.jit
 def _years(rate, initial_level, threshold):
     """Years for a band of level ``initial_level`` (dB) growing at ``rate`` (1/year) to reach the
     threshold peak amplitude (m); 0 if above it already, inf if it does not grow."""
@@ -159,7 +170,7 @@ jax.tree_util.register_dataclass(
 
 @jax.jit
 def _forecast_arrays(traffic, wavelengths, initial_levels, years, threshold, law):
-    exponents = class_exponents(traffic, wavelengths, law)
+    exponents = _class_exponents(traffic, wavelengths, law)
     n = _passes(traffic)
     annual = n @ exponents
     levels = initial_levels[None, :] + DB_PER_NEPER * annual[None, :] * years[:, None]
