@@ -48,6 +48,7 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -133,6 +134,11 @@ def filter_gain(p, w, dy, wavelength, angle, spread):
     mean angle of attack psi0 (rad) and its standard deviation s (rad, >= 0)."""
     check_positive("wavelength", wavelength, "m")
     _check_angles(angle, spread)
+    return _filter_gain(p, w, dy, wavelength, angle, spread)
+
+
+@jax.jit
+def _filter_gain(p, w, dy, wavelength, angle, spread):
     p = p / jnp.sum(p)
     w = w / jnp.sum(w)
     n = p.shape[-1]

@@ -28,6 +28,7 @@ Kalker's slip and with our sign the traction is parallel to it in the slip zone.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, NamedTuple
 
@@ -344,6 +345,41 @@ def fastsim_on_grid(
     this then is in every output.
     """
     _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)
+    return _fastsim_on_grid(
+        xi,
+        eta,
+        phi,
+        normal_load,
+        a,
+        b,
+        friction,
+        flex,
+        grid,
+        speed,
+        wear_coefficient,
+        hardness,
+        pressure_shape,
+        release,
+    )
+
+
+@functools.partial(jax.jit, static_argnames=("pressure_shape", "release"))
+def _fastsim_on_grid(
+    xi,
+    eta,
+    phi,
+    normal_load,
+    a,
+    b,
+    friction,
+    flex,
+    grid,
+    speed,
+    wear_coefficient,
+    hardness,
+    pressure_shape,
+    release,
+):
     l1, l2, l3 = flex
     y = grid.y
     half = strip_half_length(a, b, y)
