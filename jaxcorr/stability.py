@@ -41,6 +41,7 @@ Margin: :func:`margin` = -max Re(s) (1/s), the decay rate of the least-stable ro
 It is differentiable in every parameter (simple eigenvalues).
 """
 
+import functools
 from typing import Any, NamedTuple
 
 import jax
@@ -132,12 +133,16 @@ def state_matrix(system, d) -> Any:
     (Omega, phi) of one wheel (the other's is the same). Torsion with a drive inertia: (5, 5) on
     (Omega_1, Omega_2, Omega_d, phi_1, phi_2).
     """
+    return _state_matrix(system, d, _is_inf(system.wheel.drive_inertia))
+
+
+def _state_matrix(system, d, infinite_drive: bool):
     w = system.wheel
     i_w = w.inertia
     if not torsion(system):
         return jnp.reshape(d / i_w, (1, 1))
     k, c = w.axle_torsional_stiffness, w.axle_torsional_damping
-    if _is_inf(w.drive_inertia):
+    if infinite_drive:
         return jnp.array([[(d - c) / i_w, -k / i_w], [1.0 + 0 * d, 0.0 * d]])
     i_d = w.drive_inertia
     z = 0.0 * d
@@ -169,15 +174,22 @@ def _least_stable(s):
 
 
 def roots(system, speed) -> Roots:
-    """:class:`Roots` of the rotational loop at speed V (m/s). See the module docstring."""
+    """:class:`Roots` of the rotational loop at speed V (m/s). See the module docstring. The inputs are
+    checked here; the loop then runs as one compiled program (the drive's kind static)."""
     _check_inertia(system)
+    torsion(system)  # its concrete check, before the trace
+    return _roots(system, speed, _is_inf(system.wheel.drive_inertia))
+
+
+@functools.partial(jax.jit, static_argnames="infinite_drive")
+def _roots(system, speed, infinite_drive: bool) -> Roots:
     d = contact_damping(system, speed)
-    s = jnp.linalg.eigvals(state_matrix(system, jnp.real(d)))
+    s = jnp.linalg.eigvals(_state_matrix(system, jnp.real(d), infinite_drive))
     if system.model.transient:
 
         def iterate(_, s):
             d = contact_damping(system, speed, jnp.abs(jnp.imag(_least_stable(s))))
-            return jnp.linalg.eigvals(state_matrix(system, d))
+            return jnp.linalg.eigvals(_state_matrix(system, d, infinite_drive))
 
         s = jax.lax.fori_loop(0, ITERATIONS, iterate, s)
     star = _least_stable(s)
