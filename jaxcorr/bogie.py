@@ -23,7 +23,6 @@ wheels' positions in their bays follow from the spacing (the track is periodic);
 them fixed there, as it holds one wheel at ``track.position``.
 """
 
-import functools
 from typing import Any, NamedTuple
 
 import jax
@@ -57,23 +56,22 @@ def receptance_matrix(track, omega, spacings):
     Continuous track and Euler tail: the transfer receptance at distance |s_j - s_l| (translation
     invariant). A measured track has no transfer receptance and is refused.
     """
-    return _receptance_matrix(track, omega, tuple(float(v) for v in spacings))
+    return _receptance_matrix(track, omega, jnp.asarray(spacings, dtype=float))
 
 
-@functools.partial(jax.jit, static_argnames="spacings")
-def _receptance_matrix(track, omega, spacings):
+@jax.jit
+def _receptance_matrix(track, omega, s):
     if isinstance(track, MeasuredTrack):
         raise ValueError(
             "a measured track receptance has no cross-receptance between wheels: several "
             "wheels on one rail need a track model (euler_tail, continuous or discrete)"
         )
-    s = jnp.asarray(spacings)
     omega = jnp.asarray(omega)[..., None, None]
     if isinstance(track, DiscreteTrack):
         x = track.position - s
         return cross_receptance(track, omega, x[:, None], x[None, :])
     distance = jnp.abs(s[:, None] - s[None, :])
-    diagonal = jnp.eye(len(spacings), dtype=bool)
+    diagonal = jnp.eye(s.shape[0], dtype=bool)
     # the point receptance on the diagonal (x = 0 exactly), transfer receptances off it
     return jnp.where(diagonal, receptance(track, omega), receptance(track, omega, distance))
 
@@ -100,16 +98,16 @@ def contact_force_matrix(system, omega, spacings):
     omega.shape + (n, n): the force at wheel j for a unit roughness amplitude under wheel l alone,
     M = [H_r + (H_w + 1/k_H) I]^{-1}. Its peaks are the resonances of the coupled wheels and rail,
     among them the local rail bending modes between the wheelsets. omega (rad/s)."""
-    return _contact_force_matrix(system, omega, check_spacings(spacings))
+    return _contact_force_matrix(system, omega, jnp.asarray(check_spacings(spacings), dtype=float))
 
 
-@functools.partial(jax.jit, static_argnames="spacings")
-def _contact_force_matrix(system, omega, spacings):
+@jax.jit
+def _contact_force_matrix(system, omega, s):
     omega = jnp.asarray(omega)
     k_hertz = contact.geometry(system).k_hertz
     # normalised by the contact compliance 1/k_H, so the inverse works on O(1) numbers
     h_own = (wheel_receptance(system.wheel, omega) + 1 / k_hertz)[..., None, None]
-    a = (receptance_matrix(system.track, omega, spacings) + jnp.eye(len(spacings)) * h_own) * k_hertz
+    a = (_receptance_matrix(system.track, omega, s) + jnp.eye(s.shape[0]) * h_own) * k_hertz
     return k_hertz * jnp.linalg.inv(a)
 
 
@@ -123,7 +121,7 @@ def bogie_response(system, speed, wavelength, spacings):
     t = transfer(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    m = _contact_force_matrix(system, t.omega, spacings)
+    m = _contact_force_matrix(system, t.omega, s)
     p1 = system.ripple.amplitude * jnp.einsum("...jl,...l->...j", m, jnp.exp(-1j * k * s))
     w1 = t.w1[..., None] * p1
     return BogieResponse(
