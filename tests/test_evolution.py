@@ -216,6 +216,26 @@ def test_class_with_its_own_preset_keeps_the_line_track(tmp_path, base):
     assert float(c.system.wheel.mass) == 710.0 and float(c.system.contact.tractive_ratio) == 0.2
 
 
+def test_exponents_check_the_mix_before_their_compiled_program(base):
+    """class_exponents (and years_to_threshold through it) check the concrete mix first: inside the
+    compiled program a negative speed would give numbers, not an error."""
+    mix = _mix(base)
+    lam = ro.band_wavelengths(BANDS)
+    bad = (dataclasses.replace(mix[0], speeds=(30.0, -1.0)),)
+    with pytest.raises(ValueError, match="speeds"):
+        ev.class_exponents(bad, lam)
+    with pytest.raises(ValueError, match="weights"):
+        ev.years_to_threshold((dataclasses.replace(mix[0], weights=(0.0, 0.0)),), lam, np.zeros(lam.size))
+    with pytest.raises(ValueError, match="wavelengths"):
+        ev.class_exponents(mix, -lam)
+    # the checked mix gives what the forecast's own compiled program gives
+    np.testing.assert_allclose(
+        np.asarray(ev.class_exponents(mix, lam)),
+        np.asarray(ev.forecast(mix, BANDS, np.zeros(lam.size), 1).exponents),
+        rtol=1e-13,
+    )
+
+
 def test_measured_track_frequencies_are_checked(base):
     """Speeds x band-centre wavelengths must lie inside a measured receptance table (check_frequencies)."""
     track = jc.MeasuredTrack(
