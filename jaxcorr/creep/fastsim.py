@@ -319,6 +319,7 @@ def wear_depth(work, fraction, dx, friction, wear_coefficient, hardness):
     return wear_coefficient * work / friction * fraction * dx / hardness
 
 
+@functools.partial(jax.jit, static_argnames=("pressure_shape", "release"))
 def fastsim_on_grid(
     xi,
     eta,
@@ -344,42 +345,7 @@ def fastsim_on_grid(
     (:func:`exit_release`; power, centroid and wear), as the transient march does, whose steady state
     this then is in every output.
     """
-    _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)
-    return _fastsim_on_grid(
-        xi,
-        eta,
-        phi,
-        normal_load,
-        a,
-        b,
-        friction,
-        flex,
-        grid,
-        speed,
-        wear_coefficient,
-        hardness,
-        pressure_shape,
-        release,
-    )
-
-
-@functools.partial(jax.jit, static_argnames=("pressure_shape", "release"))
-def _fastsim_on_grid(
-    xi,
-    eta,
-    phi,
-    normal_load,
-    a,
-    b,
-    friction,
-    flex,
-    grid,
-    speed,
-    wear_coefficient,
-    hardness,
-    pressure_shape,
-    release,
-):
+    _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)  # static: checked when traced
     l1, l2, l3 = flex
     y = grid.y
     half = strip_half_length(a, b, y)

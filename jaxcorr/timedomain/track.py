@@ -136,12 +136,11 @@ def _modal_track(track, length, n_modes, n_supports):
         cpp = norm * m_psi * (a22 + root_det)
     fold = None
     if isinstance(track, DiscreteTrack):
-        n_sup = n_supports
-        # the rail spans n_sup whole bays: the sleeper positions are fixed by the plan (a gradient with
-        # respect to track.spacing is zero here)
-        x_sup = (np.arange(n_sup) + 0.5) * (length / n_sup)
+        # the rail spans n_supports whole bays: the sleeper positions are fixed by the plan (a gradient
+        # with respect to track.spacing is zero here)
+        x_sup = (np.arange(n_supports) + 0.5) * (length / n_supports)
         proj = jnp.sin(k[:, None] * x_sup[None, :])
-        fold = _sine_block(n_sup)
+        fold = _sine_block(n_supports)
         scale = 1.0
     else:
         proj = None
