@@ -23,7 +23,8 @@ cache: test_objectives 60 -> 41, test_timedomain_patch 84 -> 50, test_paper 24 -
 generates the CPU kernels, not the program or its IEEE arithmetic, so every result is the same to
 round-off and every tolerance stays; the kernels run slower with them (the library's users keep the
 default; the benchmarks in benchmarks/ are not run under pytest). They are added only after a subprocess
-has checked that this XLA knows them (XLA aborts on an unknown flag), and ``JAXCORR_TEST_XLA_DEFAULT=1``
+has checked that this XLA knows them (XLA aborts on an unknown flag; one that a newer XLA no longer knows
+is left out and the others kept), and ``JAXCORR_TEST_XLA_DEFAULT=1``
 leaves ``XLA_FLAGS`` as it is (the suite passes both ways).
 
 Order: the modules listed in ``FIRST`` run first, in that order, then the others by decreasing number of
@@ -94,9 +95,33 @@ FIRST = (
 )
 
 
+def _known_flags(flags: str, candidates: list) -> list:
+    """The `candidates` (XLA_FLAGS entries) that this XLA knows: XLA aborts at start-up on an unknown flag
+    and names every unknown one on its last line, so one subprocess finds them all (a second confirms)."""
+    for _ in range(2):
+        trial = " ".join([flags, *candidates]).strip()
+        probe = subprocess.run(
+            [sys.executable, "-c", "import jax.numpy as jnp; jnp.zeros(1).block_until_ready()"],
+            env=dict(os.environ, XLA_FLAGS=trial, JAX_PLATFORMS="cpu"),
+            capture_output=True,
+            text=True,
+            check=False,
+            timeout=120,
+        )
+        if probe.returncode == 0:
+            return candidates
+        unknown = probe.stderr.rpartition("Unknown flags in XLA_FLAGS:")[2].split()
+        kept = [flag for flag in candidates if flag not in unknown]
+        if not unknown or kept == candidates:
+            return []
+        candidates = kept
+    return []
+
+
 def _add_fast_compile_flag():
-    """Append the faster-compiling XLA options to XLA_FLAGS if this XLA accepts them (see the module
-    docstring). Runs in the controller before JAX starts a backend; the workers inherit the variable."""
+    """Append those of the faster-compiling XLA options that this XLA accepts to XLA_FLAGS (see the module
+    docstring); an option a newer XLA dropped is left out, the others stay. Runs in the controller before
+    JAX starts a backend; the workers inherit the variable."""
     flags = os.environ.get("XLA_FLAGS", "")
     if (
         os.environ.get(_XLA_DEFAULT_ENV)
@@ -104,16 +129,9 @@ def _add_fast_compile_flag():
         or "optimization_level" in flags
     ):
         return
-    trial = (flags + " " + _FAST_COMPILE_FLAG).strip()
-    probe = subprocess.run(
-        [sys.executable, "-c", "import jax.numpy as jnp; jnp.zeros(1).block_until_ready()"],
-        env=dict(os.environ, XLA_FLAGS=trial, JAX_PLATFORMS="cpu"),
-        capture_output=True,
-        check=False,
-        timeout=120,
-    )
-    if probe.returncode == 0:
-        os.environ["XLA_FLAGS"] = trial
+    known = _known_flags(flags, _FAST_COMPILE_FLAG.split())
+    if known:
+        os.environ["XLA_FLAGS"] = " ".join([flags, *known]).strip()
 
 
 def pytest_configure(config):
