@@ -60,7 +60,7 @@ DIFFERENCE_STEP = 5e-3
 # they are compiled on their own: the CPU compiler's loop emitter compiles these long chains of complex
 # elementwise operations in about half the time of its default fusion emitters and runs them as fast on
 # objective-sized grids; the map stages (grid, summarise) keep the defaults, under which a large map runs
-# ~3x faster. Other backends ignore the option.
+# ~3x faster. An XLA that does not know the option (recent releases) compiles without it (_compile).
 OBJECTIVE_COMPILER_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
 
 
