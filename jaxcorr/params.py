@@ -31,7 +31,11 @@ Values: TypeAlias = tuple[float, ...] | np.ndarray | jax.Array
 """A dynamic leaf holding one value per item (wheel modes, measured frequencies)."""
 
 LAG_OPTIONS = ("paper", "none", "trailing_edge")
+"""The values of `model.lag`, the lag correction of W1: `paper` exp(-iφ), `none` or `trailing_edge`
+exp(+iφ), φ = (ζ/2)(1 - τ/2) (see [`lag_factor`][jaxcorr.coupling.lag_factor])."""
 CREEP_OPTIONS = ("carter", "fastsim", "transient_fastsim")
+"""The values of `model.creep`, the creep law of the contact coefficients: `carter` (the 3D Carter law),
+`fastsim` (steady FASTSIM linearised by AD) or `transient_fastsim` (linearised transient FASTSIM)."""
 CREEP_GRID_OPTIONS = (8, 16, 24, 32, 48, 64)
 CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
 CREEP_PATCH_OPTIONS = ("hertz", "fixed")

@@ -32,6 +32,7 @@ state per chunk and recompute inside a chunk, so memory grows as sqrt(steps), no
 """
 
 import dataclasses
+import functools
 import math
 from typing import Any, NamedTuple
 
@@ -653,20 +654,21 @@ def _sleepers(state, transform):
     return state._replace(z=transform(state.z), zd=transform(state.zd))
 
 
-def _simulate(system, plan, profile):
+@functools.partial(jax.jit, static_argnums=1)
+def simulate(system, plan, profile):
+    """One pass of the wheel over the rail profile from static equilibrium: a :class:`Record`.
+
+    system: the System pytree (differentiable in every leaf); plan: a :class:`Plan` from :func:`make_plan`
+    (static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
+    force), sampled at ``plan.profile_positions()`` (2 n_steps + 1 values). Compiles once per plan.
+    """
     return _pass(system, plan, profile)[1]
 
 
-simulate = jax.jit(_simulate, static_argnums=1)
-simulate.__doc__ = """One pass of the wheel over the rail profile from static equilibrium: a :class:`Record`.
-
-system: the System pytree (differentiable in every leaf); plan: a :class:`Plan` from :func:`make_plan`
-(static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
-force), sampled at ``plan.profile_positions()`` (2 n_steps + 1 values). Compiles once per plan.
-"""
-
-run_from = jax.jit(_pass, static_argnums=1)
-run_from.__doc__ = """Like :func:`simulate` from a given :class:`State`; returns (final State, Record)."""
+@functools.partial(jax.jit, static_argnums=1)
+def run_from(system, plan, profile, state0):
+    """Like :func:`simulate` from a given :class:`State` ``state0``; returns (final State, Record)."""
+    return _pass(system, plan, profile, state0)
 
 
 def mechanical_energy(system, plan, state, profile_height=0.0, x=None):
