@@ -6,9 +6,9 @@ jittable functions of a parameter pytree. Around it: receptance models, design o
 and optimisation, chunked and sharded sweeps, long-term growth forecasts, and a time-domain simulator.
 See README.md and the documentation.
 
-Public names are loaded on first use (PEP 562 module ``__getattr__``): ``import jaxcorr`` costs JAX and
+Public names are loaded on first use (PEP 562 module `__getattr__`): `import jaxcorr` costs JAX and
 NumPy, not matplotlib, the time-domain simulator or the long-term growth modules until one of
-their names is used. Every name of ``__all__`` is listed once in ``_LAZY`` below (name -> module).
+their names is used. Every name of `__all__` is listed once in `_LAZY` below (name -> module).
 """
 
 import importlib

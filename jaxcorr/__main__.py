@@ -1,4 +1,4 @@
-"""``python -m jaxcorr ...``: the same as ``jaxcorr ...``."""
+"""`python -m jaxcorr ...`: the same as `jaxcorr ...`."""
 
 import sys
 

@@ -6,7 +6,7 @@ import numpy as np
 
 
 def check_positive(name, value, unit):
-    """Refuse a concrete ``value`` (any shape) that is not finite and > 0; tracers pass."""
+    """Refuse a concrete `value` (any shape) that is not finite and > 0; tracers pass."""
     if isinstance(value, jax.core.Tracer):
         return
     arr = np.asarray(value, dtype=float)

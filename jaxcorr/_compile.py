@@ -1,8 +1,8 @@
-"""``jax.jit`` with XLA compiler options for the programs that run faster under them.
+"""`jax.jit` with XLA compiler options for the programs that run faster under them.
 
 JAX accepts compiler options on top-level programs only: a jitted function given options cannot be
-called inside another trace (``jit``, ``grad``, ``vmap``). :func:`options_jit` therefore compiles with the
-options when it is called with concrete arguments and falls back to the plain ``jit`` (inlined into the
+called inside another trace (`jit`, `grad`, `vmap`). `options_jit` therefore compiles with the
+options when it is called with concrete arguments and falls back to the plain `jit` (inlined into the
 caller's program, which uses the caller's options) inside a trace. Options a backend does not know are
 ignored by it. The options are part of JAX's compilation-cache key, so a cached program compiled under
 other options is never reused.
@@ -27,8 +27,8 @@ REASSOCIATE_OPTIONS = {
 
 
 def options_jit(fun, options):
-    """``jax.jit(fun)``, compiled with the XLA ``options`` (dict) when called with concrete arguments;
-    inside another trace the plain ``jit``."""
+    """`jax.jit(fun)`, compiled with the XLA `options` (dict) when called with concrete arguments;
+    inside another trace the plain `jit`."""
     nested = jax.jit(fun)
     top = jax.jit(fun, compiler_options=options)
 

@@ -7,7 +7,7 @@ import numpy as np
 
 
 def read_rows(path, n_columns, count_word, columns_help, what):
-    """Rows of ``n_columns`` numbers from ``path`` as a float array (n_rows, n_columns).
+    """Rows of `n_columns` numbers from `path` as a float array (n_rows, n_columns).
 
     count_word: the number in words for messages ("three"); columns_help: what the columns are;
     what: what the file is, for the error when it cannot be opened.

@@ -1,17 +1,17 @@
 """Numerical helpers shared by every module: a gradient-safe division and a fast complex reciprocal.
 
-A plain ``jnp.where(c, f(x), g(x))`` evaluates both branches, and the gradient of the branch that is not
-selected still flows back multiplied by zero: ``0 * nan = nan``. The remedy (optax ``safe_norm``, jax-md
-``safe_mask``) is to mask the *input* of each branch as well as its output, so both branches are always
-evaluated at a harmless point; :func:`safe_div` does that for division, and the branch splits in
-:mod:`jaxcorr.bessel` and :mod:`jaxcorr.coupling` do it by hand.
+A plain `jnp.where(c, f(x), g(x))` evaluates both branches, and the gradient of the branch that is not
+selected still flows back multiplied by zero: `0 * nan = nan`. The remedy (optax `safe_norm`, jax-md
+`safe_mask`) is to mask the *input* of each branch as well as its output, so both branches are always
+evaluated at a harmless point; `safe_div` does that for division, and the branch splits in
+[`jaxcorr.bessel`][jaxcorr.bessel] and [`jaxcorr.coupling`][jaxcorr.coupling] do it by hand.
 """
 
 import jax.numpy as jnp
 
 
 def safe_div(num, den, fill=0.0):
-    """``num / den`` where ``den != 0``, ``fill`` elsewhere; gradients finite in both regions."""
+    """`num / den` where `den != 0`, `fill` elsewhere; gradients finite in both regions."""
     nonzero = den != 0
     den_safe = jnp.where(nonzero, den, jnp.ones_like(den))
     return jnp.where(nonzero, num / den_safe, fill)

@@ -5,36 +5,36 @@ Every quantity minimised is a function of the wavelength lambda,
     f(lambda) = sum_s c_s Re(W1(V_s, lambda))
 
 (one speed per map row: c = the unit vector of that speed; a traffic mix: the coefficients c_s of
-:meth:`jaxcorr.objectives.Conditions.speed_coefficients`), and its minimum over a wavelength band is
-found in four steps:
+[`jaxcorr.objectives.Conditions.speed_coefficients`][jaxcorr.objectives.Conditions.speed_coefficients]), and
+its minimum over a wavelength band is found in four steps:
 
-1. grid: Re(W1) on the speeds x wavelengths grid (:func:`grid`);
-2. bracket: the grid minimum and its two neighbouring cells (:func:`bracket`);
+1. grid: Re(W1) on the speeds x wavelengths grid (`grid`);
+2. bracket: the grid minimum and its two neighbouring cells (`bracket`);
 3. refine: the vertex of the parabola through the three grid points nearest the minimum, then
-   ``N_NEWTON`` Newton steps on df/dlambda = 0 kept within the neighbouring cells; a result that does not
+   `N_NEWTON` Newton steps on df/dlambda = 0 kept within the neighbouring cells; a result that does not
    lower f is rejected (the grid point is kept), and a minimum on the band edge stays there
-   (:func:`refine`). Newton converges quadratically from the parabola's vertex;
+   (`refine`). Newton converges quadratically from the parabola's vertex;
 4. derivatives, with the parameters theta held fixed during 1-3: the envelope theorem for the minimum
-   value, d min f / d theta = partial f / partial theta at lambda* (:func:`envelope_value`), and the
+   value, d min f / d theta = partial f / partial theta at lambda* (`envelope_value`), and the
    implicit-function theorem for the minimiser, d lambda* / d theta = -f_lambda,theta / f_lambda,lambda
-   (0 on a band edge; :func:`implicit_minimiser`; on the costly track models its lambda-derivatives are
+   (0 on a band edge; `implicit_minimiser`; on the costly track models its lambda-derivatives are
    five-point central differences of f and of its exact parameter derivative). Both are custom JVP
    rules, so they hold in forward and reverse mode and cost a few points, not a differentiated grid;
    nothing extra is computed unless the result is differentiated.
 
-Costly track models (:func:`jaxcorr.receptances.tabulated`) evaluate grids much larger than a
-log-frequency receptance table on that table and take the Newton derivatives from it; on smaller grids
-(the objectives) they build no table and take the Newton derivatives by central differences of the exact
+Costly track models ([`jaxcorr.receptances.tabulated`][jaxcorr.receptances.tabulated]) evaluate grids much
+larger than a log-frequency receptance table on that table and take the Newton derivatives from it; on smaller
+grids (the objectives) they build no table and take the Newton derivatives by central differences of the exact
 W1 (one evaluation at five points per step, compiled once inside the loop, instead of its second
-derivative by automatic differentiation); :func:`locate` evaluates their grid in chunks inside the same
+derivative by automatic differentiation); `locate` evaluates their grid in chunks inside the same
 loop, so an objective's program holds one evaluation of W1. The minimum itself is always evaluated with
 the exact receptance.
 
 The jitted entry points take the System pytree and arrays as arguments (static model options are static
 fields of the pytree), so a call with new values, its gradient and its forward derivative reuse one
-trace and the compiled programs. :func:`worst_value` and :func:`worst_minimiser` go one step further:
+trace and the compiled programs. `worst_value` and `worst_minimiser` go one step further:
 their JVP rule runs the compiled value-and-gradient program at the primal point and contracts it with
-the tangents, so ``jax.grad`` of a function that calls them does not transform the engine again at
+the tangents, so `jax.grad` of a function that calls them does not transform the engine again at
 every call.
 """
 
@@ -65,15 +65,15 @@ OBJECTIVE_COMPILER_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
 
 
 def objective_jit(fun):
-    """``jax.jit(fun)``, compiled with :data:`OBJECTIVE_COMPILER_OPTIONS` when called with concrete
-    arguments; inside another trace (a user's ``jit``, ``vmap``) the plain ``jit``, inlined into the
+    """`jax.jit(fun)`, compiled with `OBJECTIVE_COMPILER_OPTIONS` when called with concrete
+    arguments; inside another trace (a user's `jit`, `vmap`) the plain `jit`, inlined into the
     caller's program (JAX takes compiler options on top-level programs only)."""
     return options_jit(fun, OBJECTIVE_COMPILER_OPTIONS)
 
 
 def point_re_w1(system, speed, wavelength, table=None):
     """Re(W1) (W) at speed V (m/s) and wavelength lambda (m), broadcast together, no argument checks.
-    table: optional receptance table (:func:`receptance_table`)."""
+    table: optional receptance table (`receptance_table`)."""
     return jnp.real(response(system, speed, wavelength, table).w1)
 
 
@@ -105,9 +105,9 @@ def use_table_for_grid(n_speeds, n_wavelengths):
 
 
 def grid_receptance_table(track, speeds, wavelengths):
-    """The receptance table :func:`grid` uses on this track and grid, or None (exact receptance): only
-    for the costly track models (:func:`jaxcorr.receptances.tabulated`) on grids of many more points than
-    the table has nodes."""
+    """The receptance table `grid` uses on this track and grid, or None (exact receptance): only
+    for the costly track models ([`jaxcorr.receptances.tabulated`][jaxcorr.receptances.tabulated]) on grids of
+    many more points than the table has nodes."""
     if tabulated(track) and use_table_for_grid(jnp.shape(speeds)[0], jnp.shape(wavelengths)[0]):
         return receptance_table(track, speeds, wavelengths)
     return None
@@ -132,7 +132,7 @@ def parabola_vertex(x, f, i):
 
 
 def bracket(wavelengths, row):
-    """Grid minimum i of ``row`` (n_l,), its neighbouring cells [lo, hi] and the parabolic estimate x0
+    """Grid minimum i of `row` (n_l,), its neighbouring cells [lo, hi] and the parabolic estimate x0
     of the minimiser there (the grid point itself on an edge)."""
     n = wavelengths.shape[0]
     i = jnp.argmin(row)
@@ -156,7 +156,7 @@ def stencil(lam):
 
 
 def five_point(f, step):
-    """(f0, f', f'') at the centre from f at the five points of :func:`stencil` (last axis): the
+    """(f0, f', f'') at the centre from f at the five points of `stencil` (last axis): the
     fourth-order central differences (f-2 - f2 + 8 (f1 - f-1)) / 12h and
     (16 (f-1 + f1) - (f-2 + f2) - 30 f0) / 12h^2, errors h^4 f^(5)/30 and h^4 f^(6)/90."""
     d1 = (f[..., 0] - f[..., 4] + 8 * (f[..., 3] - f[..., 1])) / (12 * step)
@@ -170,15 +170,15 @@ def _newton_step(x, d1, d2, lo, hi):
 
 
 def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
-    """Refined minimiser of ``fun`` (scalar lambda -> scalar, parameters fixed) near the grid minimum of
-    ``row`` = fun on ``wavelengths``: parabola, then ``N_NEWTON`` Newton steps clipped to the neighbouring
+    """Refined minimiser of `fun` (scalar lambda -> scalar, parameters fixed) near the grid minimum of
+    `row` = fun on `wavelengths`: parabola, then `N_NEWTON` Newton steps clipped to the neighbouring
     cells, rejected if fun there is not <= the grid minimum. Returns (lambda*, fun(lambda*), interior,
     width): interior = 1.0 where lambda* is strictly inside the neighbouring cells (not on the band edge),
     else 0.0; width, the two cells' width (m).
 
-    derivatives: "exact", the Newton derivatives by automatic differentiation of ``newton_fun`` (default
+    derivatives: "exact", the Newton derivatives by automatic differentiation of `newton_fun` (default
     fun; e.g. the same function on a receptance table that a large grid has built anyway); "difference", by
-    five-point central differences of step ``DIFFERENCE_STEP`` times the two cells' width, from one
+    five-point central differences of step `DIFFERENCE_STEP` times the two cells' width, from one
     evaluation of fun at five points per step inside the loop (so the costly track models compile one
     evaluation of fun, not its second derivative; the last pass evaluates f(lambda*) and its step is
     discarded)."""
@@ -215,7 +215,7 @@ def accepted(x, fx, grid_lambda, grid_value, lo, hi):
 
 
 def refine_point(system, fun, wavelengths, row, table=None):
-    """:func:`refine` of ``fun(system, lambda, table)`` (parameters fixed) with the Newton derivatives
+    """`refine` of `fun(system, lambda, table)` (parameters fixed) with the Newton derivatives
     this track needs: on a receptance table where the grid has one (a large map; the derivatives of the
     interpolant, cheap to compile and to run), by central differences of the exact function on the costly
     track models otherwise (their second derivative compiles slowly), exact derivatives on the others.
@@ -228,7 +228,7 @@ def refine_point(system, fun, wavelengths, row, table=None):
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(0,))
 def envelope_value(fun, args, lam, value):
-    """``value`` = fun(*args, lam) at the minimiser lam; its derivative is the envelope theorem,
+    """`value` = fun(*args, lam) at the minimiser lam; its derivative is the envelope theorem,
     d value = partial fun / partial args . d args at fixed lam (the tangents of lam and value are not
     used: both were found with the parameters fixed)."""
     return value
@@ -243,13 +243,13 @@ def _envelope_jvp(fun, primals, tangents):
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(0, 1))
 def implicit_minimiser(fun, by_differences, args, lam, interior, width):
-    """``lam``, the minimiser of fun(*args, .); its derivative is the implicit-function theorem,
-    d lam = -(d f_lambda / d args . d args) / f_lambda,lambda where ``interior`` > 0 and the curvature is
+    """`lam`, the minimiser of fun(*args, .); its derivative is the implicit-function theorem,
+    d lam = -(d f_lambda / d args . d args) / f_lambda,lambda where `interior` > 0 and the curvature is
     positive, 0 on a band edge.
 
     by_differences (static): False, f_lambda and f_lambda,lambda by automatic differentiation; True (the
     costly track models, whose mixed second derivative compiles slowly), by the five-point central
-    differences of :func:`difference_derivatives` with step ``DIFFERENCE_STEP`` x ``width`` (the two grid
+    differences of `difference_derivatives` with step `DIFFERENCE_STEP` x `width` (the two grid
     cells around the minimum, m), applied to f and to its exact first derivative in the parameters (one
     forward-mode derivative of fun at five points)."""
     return lam
@@ -277,10 +277,10 @@ def _implicit_jvp(fun, by_differences, primals, tangents):
 
 @jax.jit
 def summarise(system, speeds, wavelengths, re_t, table=None):
-    """Per-speed refined minima of a grid ``re_t`` (n_l, n_s) from :func:`grid` (``table``: the one the
+    """Per-speed refined minima of a grid `re_t` (n_l, n_s) from `grid` (`table`: the one the
     grid used, or None). Returns (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, lambda* (n_s,) m,
     f* = V / lambda* (n_s,) Hz), the minimum and lambda* differentiable (envelope and implicit-function
-    theorems) in ``system`` and ``speeds``."""
+    theorems) in `system` and `speeds`."""
     fixed = jax.lax.stop_gradient(system)
     table = None if table is None else jax.lax.stop_gradient(table)
 
@@ -312,11 +312,11 @@ class Located(NamedTuple):
 
 
 def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
-    """:func:`locate` on the costly track models for grids smaller than the receptance table: the grid,
-    in chunks of five wavelengths, and the Newton passes of :func:`refine`'s "difference" rule evaluate
+    """`locate` on the costly track models for grids smaller than the receptance table: the grid,
+    in chunks of five wavelengths, and the Newton passes of `refine`'s "difference" rule evaluate
     the exact W1 on (n_s, 5) points in one loop, so the program holds one evaluation of W1 instead of
     two (the grid's and the loop's). The same points, the same steps and the same acceptance rule as
-    ``grid`` followed by :func:`refine_point`, so the same result to round-off."""
+    `grid` followed by `refine_point`, so the same result to round-off."""
     n_s, n_l = speeds.shape[0], wavelengths.shape[0]
     dtype = jnp.result_type(wavelengths, speeds, float)
     offsets = stencil(jnp.zeros((), dtype))
@@ -356,7 +356,7 @@ def _locate_in_one_loop(system, speeds, coeffs, wavelengths):
 
 
 def _located(coeffs, lam, value, interior, width):
-    """The :class:`Located` of refined minima: of f itself where ``coeffs`` (n_s,) weigh the speeds
+    """The `Located` of refined minima: of f itself where `coeffs` (n_s,) weigh the speeds
     (scalar fields), else the worst of the per-speed minima (fields (n_s,))."""
     if coeffs is not None:
         return Located(coeffs, lam, value, interior, speed_index=jnp.asarray(-1), width=width)
@@ -367,11 +367,11 @@ def _located(coeffs, lam, value, interior, width):
 
 @objective_jit
 def locate(system, speeds, coeffs, wavelengths):
-    """The worst point over speeds (n_s,) m/s and the band ``wavelengths`` (n_l,) m, parameters held fixed.
+    """The worst point over speeds (n_s,) m/s and the band `wavelengths` (n_l,) m, parameters held fixed.
 
     coeffs None: the minimum over speeds of each speed's refined minimum over the band (the worst
     operating point); coeffs (n_s,): the refined minimum of f(lambda) = sum_s c_s Re(W1(V_s, lambda)).
-    Returns a :class:`Located`."""
+    Returns a `Located`."""
     system, speeds, coeffs = jax.lax.stop_gradient((system, speeds, coeffs))
     table = grid_receptance_table(system.track, speeds, wavelengths)
     if table is None and tabulated(system.track):
@@ -391,15 +391,15 @@ def locate(system, speeds, coeffs, wavelengths):
 
 @objective_jit
 def located_value(system, speeds, coeffs, wavelengths):
-    """The worst growth, min over the band (and over speeds when ``coeffs`` is None) of f (W), with the
-    envelope-theorem derivative in ``system`` and ``speeds`` (see :func:`locate` for the arguments)."""
+    """The worst growth, min over the band (and over speeds when `coeffs` is None) of f (W), with the
+    envelope-theorem derivative in `system` and `speeds` (see `locate` for the arguments)."""
     p = locate(system, speeds, coeffs, wavelengths)
     return envelope_value(weighted_re_w1, (system, speeds, p.coeffs), p.wavelength, p.value)
 
 
 @objective_jit
 def located_minimiser(system, speeds, coeffs, wavelengths):
-    """lambda* (m) of :func:`located_value`, with the implicit-function derivative (0 on a band edge)."""
+    """lambda* (m) of `located_value`, with the implicit-function derivative (0 on a band edge)."""
     p = locate(system, speeds, coeffs, wavelengths)
     return implicit_minimiser(
         weighted_re_w1, tabulated(system.track), (system, speeds, p.coeffs), p.wavelength, p.interior, p.width
@@ -418,8 +418,8 @@ def contract(gradients, tangents):
 
 
 def _with_compiled_derivative(fun, value_and_grad):
-    """``fun`` with a JVP rule that runs ``value_and_grad`` (compiled, cached) at the primal point and
-    contracts its gradient in (system, speeds) with the tangents: under ``jax.grad`` or ``jax.jacfwd`` the
+    """`fun` with a JVP rule that runs `value_and_grad` (compiled, cached) at the primal point and
+    contracts its gradient in (system, speeds) with the tangents: under `jax.grad` or `jax.jacfwd` the
     compiled program runs as it is, instead of being transformed again at every call."""
     wrapped = jax.custom_jvp(fun)
 
@@ -441,16 +441,16 @@ def _located_value_and_grad(system, speeds, coeffs, wavelengths):
 
 
 worst_value_and_grad = objective_jit(_located_value_and_grad)
-worst_value_and_grad.__doc__ = """(:func:`worst_value`, (its gradient in ``system``, a System-shaped
-pytree, and in ``speeds``)) from one compiled program (the envelope theorem in forward mode)."""
+worst_value_and_grad.__doc__ = """(`worst_value`, (its gradient in `system`, a System-shaped
+pytree, and in `speeds`)) from one compiled program (the envelope theorem in forward mode)."""
 worst_minimiser_and_grad = objective_jit(jax.value_and_grad(located_minimiser, argnums=(0, 1)))
 
 worst_value = _with_compiled_derivative(located_value, worst_value_and_grad)
-worst_value.__doc__ = """:func:`located_value`, differentiable in forward and reverse mode in ``system`` and
-``speeds`` through :data:`worst_value_and_grad` (envelope theorem)."""
+worst_value.__doc__ = """`located_value`, differentiable in forward and reverse mode in `system` and
+`speeds` through `worst_value_and_grad` (envelope theorem)."""
 worst_minimiser = _with_compiled_derivative(located_minimiser, worst_minimiser_and_grad)
-worst_minimiser.__doc__ = """:func:`located_minimiser`, differentiable in forward and reverse mode in
-``system`` and ``speeds`` through its compiled gradient (implicit-function theorem)."""
+worst_minimiser.__doc__ = """`located_minimiser`, differentiable in forward and reverse mode in
+`system` and `speeds` through its compiled gradient (implicit-function theorem)."""
 
 
 __all__ = [

@@ -1,20 +1,21 @@
-"""Bessel functions of the first kind J0 and J1 in pure JAX, with ``jax.custom_jvp`` derivative rules.
+"""Bessel functions of the first kind J0 and J1 in pure JAX, with `jax.custom_jvp` derivative rules.
 
-``jax.scipy.special`` has no J0/J1 (its ``bessel_jn`` is deprecated and unstable), and the transient
+`jax.scipy.special` has no J0/J1 (its `bessel_jn` is deprecated and unstable), and the transient
 contact functions of Afferrante & Ciavarella (2009, eqs 9, 11, 21, 22) need them, differentiable, on the
-whole positive axis. The implementation is our own (coefficients from ``tools/bessel_fit.py`` in the repository):
+whole positive axis. The implementation is our own (coefficients from `tools/bessel_fit.py` in the
+repository):
 
-* ``|x| <= 8``: Chebyshev series in ``(x/8)**2`` for ``J0(x)`` and ``J1(x)/x`` (both even and entire,
+* `|x| <= 8`: Chebyshev series in `(x/8)**2` for `J0(x)` and `J1(x)/x` (both even and entire,
   so the series converge geometrically and their coefficients stay below 0.4, which keeps float32
   rounding small; J1 = x (J1/x) is exactly odd). At x = 0 the values 1 and 1/2 of the two series are
   set exactly, so J0(0) = 1, J1(0) = 0, J1'(0) = 1/2 hold to the bit;
-* ``|x| > 8``: the Hankel form ``J_nu = sqrt(2/(pi x)) (P_nu cos chi - Q_nu sin chi)`` with ``P_nu`` and
-  ``x Q_nu`` as Chebyshev series in ``(8/x)**2``. ``cos chi`` and ``sin chi`` are formed from ``cos x``
-  and ``sin x`` so that no rounding of ``x - pi/4`` enters.
+* `|x| > 8`: the Hankel form `J_nu = sqrt(2/(pi x)) (P_nu cos chi - Q_nu sin chi)` with `P_nu` and
+  `x Q_nu` as Chebyshev series in `(8/x)**2`. `cos chi` and `sin chi` are formed from `cos x`
+  and `sin x` so that no rounding of `x - pi/4` enters.
 
 Accuracy (tests/test_bessel.py against SciPy): absolute error below 1e-15 in float64 on [0, 60] and
-beyond, below 1e-6 in float32. Derivatives: ``J0' = -J1``, ``J1' = J0 - J1/x`` with ``J1/x`` taken from
-the even series near 0, so ``J1'(0) = 1/2`` exactly and every order of derivative is finite at 0.
+beyond, below 1e-6 in float32. Derivatives: `J0' = -J1`, `J1' = J0 - J1/x` with `J1/x` taken from
+the even series near 0, so `J1'(0) = 1/2` exactly and every order of derivative is finite at 0.
 """
 
 import jax
@@ -28,7 +29,7 @@ _INV_SQRT2 = 0.7071067811865476
 
 
 def _clenshaw(coeffs, t):
-    """Evaluate ``sum_k coeffs[k] T_k(t)`` (Chebyshev, first kind) for ``t`` in [-1, 1]."""
+    """Evaluate `sum_k coeffs[k] T_k(t)` (Chebyshev, first kind) for `t` in [-1, 1]."""
     b1 = jnp.zeros_like(t)
     b2 = jnp.zeros_like(t)
     t2 = 2 * t
@@ -38,7 +39,7 @@ def _clenshaw(coeffs, t):
 
 
 def _hankel(p_coeffs, q_coeffs, ax, cos_chi, sin_chi):
-    """``sqrt(2/(pi x)) (P cos chi - Q sin chi)`` for ``x > 8`` from the fitted P and x Q / 8."""
+    """`sqrt(2/(pi x)) (P cos chi - Q sin chi)` for `x > 8` from the fitted P and x Q / 8."""
     t = 2 * (_c.X_SPLIT / ax) ** 2 - 1
     p = _clenshaw(p_coeffs, t)
     q = _clenshaw(q_coeffs, t) * (_c.X_SPLIT / ax)
@@ -83,7 +84,7 @@ def _split(x):
 
 def _d_j1_over_x(x, j0, j1x):
     """d/dx (J1(x)/x) = -J2(x)/x: from the differentiated series near 0 (no cancellation), from
-    (J0 - 2 J1/x)/x beyond the split, with j0 = J0(x) and j1x = J1(x)/x as :func:`_bessel` returned them
+    (J0 - 2 J1/x)/x beyond the split, with j0 = J0(x) and j1x = J1(x)/x as `_bessel` returned them
     (beyond the split they are the Hankel branch at |x|; below it the second branch is discarded and
     only has to stay finite). Plain JAX, so it is itself differentiable."""
     small, x_s, a_l = _split(x)
@@ -114,7 +115,7 @@ def _bessel_jvp(primals, tangents):
 
 @jax.jit
 def j0(x):
-    """Bessel function of the first kind of order 0, elementwise. Even in x; ``J0(0) = 1``.
+    """Bessel function of the first kind of order 0, elementwise. Even in x; `J0(0) = 1`.
 
     x: real array (any shape); the result has its shape and floating dtype.
     """
@@ -123,7 +124,7 @@ def j0(x):
 
 @jax.jit
 def j1(x):
-    """Bessel function of the first kind of order 1, elementwise. Odd in x; ``J1(0) = 0``, ``J1'(0) = 1/2``.
+    """Bessel function of the first kind of order 1, elementwise. Odd in x; `J1(0) = 0`, `J1'(0) = 1/2`.
 
     x: real array (any shape); the result has its shape and floating dtype.
     """
@@ -132,12 +133,12 @@ def j1(x):
 
 @jax.jit
 def j1_over_x(x):
-    """``J1(x)/x``, equal to 1/2 at x = 0; smooth and differentiable to every order everywhere."""
+    """`J1(x)/x`, equal to 1/2 at x = 0; smooth and differentiable to every order everywhere."""
     return _bessel(_as_float(x))[2]
 
 
 @jax.jit
 def j0_j1(x):
-    """``(J0(x), J1(x))`` from one evaluation (cheaper than calling both)."""
+    """`(J0(x), J1(x))` from one evaluation (cheaper than calling both)."""
     out = _bessel(_as_float(x))
     return out[0], out[1]

@@ -9,9 +9,10 @@ each wheel (eq 31 of Afferrante & Ciavarella 2009 for one wheel) becomes the sma
 
 with H_r(x_j, x_l) the rail deflection at wheel j per unit force at wheel l (stationary loads: the
 convection of the track's response by V is neglected, as in the one-wheel model). Each wheel's W1_j then
-follows from its P_j through the same chain as one wheel (:func:`jaxcorr.coupling.transfer`). Wheel j
-passes rail point x at t = (x + s_j)/V, so its wear there is proportional to Re(W1_j exp(i k s_j)
-exp(i k x)): the bogie's dissipation fluctuation in the rail's frame, with the phase of the ripple, is
+follows from its P_j through the same chain as one wheel
+([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]). Wheel j passes rail point x at t = (x + s_j)/V, so
+its wear there is proportional to Re(W1_j exp(i k s_j) exp(i k x)): the bogie's dissipation fluctuation in the
+rail's frame, with the phase of the ripple, is
 
     W1_rail = sum_j W1_j exp(+i k s_j),
 
@@ -20,7 +21,7 @@ lone wheel's W1 at its own position (n W1 when the wheels stand alike in their b
 
 On a discrete track the wheels stand at x_j = track.position - s_j measured from a support, so the
 wheels' positions in their bays follow from the spacing (the track is periodic); the linear model holds
-them fixed there, as it holds one wheel at ``track.position``.
+them fixed there, as it holds one wheel at `track.position`.
 """
 
 from typing import Any, NamedTuple
@@ -52,8 +53,8 @@ def receptance_matrix(track, omega, spacings):
     """Rail receptances between the contact points, H[..., j, l] = deflection at wheel j per unit force
     at wheel l (m/N, complex), shape omega.shape + (n, n). spacings: s_j (m), a tuple of floats.
 
-    Discrete track: :func:`~jaxcorr.receptances.rail_discrete.cross_receptance` at x_j = position - s_j.
-    Continuous track and Euler tail: the transfer receptance at distance |s_j - s_l| (translation
+    Discrete track: [`cross_receptance`][jaxcorr.receptances.rail_discrete.cross_receptance] at x_j = position
+    - s_j. Continuous track and Euler tail: the transfer receptance at distance |s_j - s_l| (translation
     invariant). A measured track has no transfer receptance and is refused.
     """
     return _receptance_matrix(track, omega, jnp.asarray(spacings, dtype=float))
@@ -112,7 +113,7 @@ def _contact_force_matrix(system, omega, s):
 
 
 def bogie_response(system, speed, wavelength, spacings):
-    """Response of wheels s_j (m) behind the leading one, all identical to ``system``'s wheel, at
+    """Response of wheels s_j (m) behind the leading one, all identical to `system`'s wheel, at
     (speed V in m/s, wavelength lambda in m) broadcast together. See the module docstring."""
     spacings = check_spacings(spacings)
     check_positive("speed", speed, "m/s")

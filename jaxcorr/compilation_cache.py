@@ -7,9 +7,9 @@ compiling it again. The cache key is a SHA-256 over the StableHLO program, the c
 jaxlib version, the backend (platform and its version), the XLA flags and the devices, so a stale entry
 is never used for a different program: it is simply not found again (see docs/performance_cache.md).
 
-Where: ``$JAXCORR_CACHE_DIR`` if set, else by platform convention ``$XDG_CACHE_HOME/jaxcorr``
-(``~/.cache/jaxcorr``) on Linux, ``~/Library/Caches/jaxcorr`` on macOS, ``%LOCALAPPDATA%\\jaxcorr\\Cache``
-on Windows. ``JAXCORR_NO_CACHE=1`` turns it off. To clear it, delete the directory.
+Where: `$JAXCORR_CACHE_DIR` if set, else by platform convention `$XDG_CACHE_HOME/jaxcorr`
+(`~/.cache/jaxcorr`) on Linux, `~/Library/Caches/jaxcorr` on macOS, `%LOCALAPPDATA%\\jaxcorr\\Cache`
+on Windows. `JAXCORR_NO_CACHE=1` turns it off. To clear it, delete the directory.
 """
 
 from __future__ import annotations
@@ -38,13 +38,14 @@ def default_cache_dir() -> Path:
 
 
 def cache_disabled() -> bool:
-    """True when ``JAXCORR_NO_CACHE`` is set to a true value (1, true, yes, on)."""
+    """True when `JAXCORR_NO_CACHE` is set to a true value (1, true, yes, on)."""
     return os.environ.get(NO_CACHE_ENV, "").strip().lower() in ("1", "true", "yes", "on")
 
 
 def cache_dir(path: str | os.PathLike | None = None) -> Path:
-    """The directory :func:`enable_compilation_cache` uses: ``path``, else ``$JAXCORR_CACHE_DIR``,
-    else :func:`default_cache_dir`."""
+    """The directory [`enable_compilation_cache`][jaxcorr.compilation_cache.enable_compilation_cache] uses:
+    `path`, else `$JAXCORR_CACHE_DIR`, else
+    [`default_cache_dir`][jaxcorr.compilation_cache.default_cache_dir]."""
     if path is not None:
         return Path(path)
     env = os.environ.get(CACHE_DIR_ENV)
@@ -54,8 +55,9 @@ def cache_dir(path: str | os.PathLike | None = None) -> Path:
 def enable_compilation_cache(
     path: str | os.PathLike | None = None, min_compile_time: float = MIN_COMPILE_TIME_S
 ) -> Path | None:
-    """Turn on JAX's persistent compilation cache for this process, in ``path`` (default
-    :func:`cache_dir`). Returns the directory, or None when ``JAXCORR_NO_CACHE`` is set (nothing changed).
+    """Turn on JAX's persistent compilation cache for this process, in `path` (default
+    [`cache_dir`][jaxcorr.compilation_cache.cache_dir]). Returns the directory, or None when
+    `JAXCORR_NO_CACHE` is set (nothing changed).
 
     min_compile_time: programs compiled faster than this (s) are not written. Call it before the first
     computation; calling it again with another directory moves the cache (JAX's in-memory handle on the

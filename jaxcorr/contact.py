@@ -38,7 +38,7 @@ class Geometry(NamedTuple):
 
 @jax.jit
 def geometry(system):
-    """Steady contact of ``system`` (eqs 12–14, 30; the geometry convention of docs/model.md).
+    """Steady contact of `system` (eqs 12–14, 30; the geometry convention of docs/model.md).
 
     The shape n = d/a0 with d = 2b fixes b/a0 = n/2; eq 14's a/b = (R/R_r)^(2/3) gives the rail's
     transverse radius R_r = R (b/a0)^(3/2); Hertz with R_e = sqrt(R R_r) gives c = sqrt(a0 b).
@@ -188,9 +188,10 @@ def transient_functions(zeta, alpha):
 def coefficients(system, speed, wavelength, zeroth=None):
     """Dimensional Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), broadcast together (complex).
 
-    ``model.transient = False`` gives the steady model (all four normalised functions = 1, the paper's
+    `model.transient = False` gives the steady model (all four normalised functions = 1, the paper's
     Fig 10). The transient factors depend on the wavelength only, so on a speed x wavelength grid they
-    are computed once per wavelength. zeroth: :func:`zeroth_order` at ``speed``, if already computed.
+    are computed once per wavelength. zeroth: [`zeroth_order`][jaxcorr.contact.zeroth_order] at `speed`, if
+    already computed.
     """
     c0 = zeroth_order(system, speed) if zeroth is None else zeroth
     if not system.model.transient:

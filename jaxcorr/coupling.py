@@ -49,8 +49,8 @@ def lag_phase(zeta, tractive_ratio):
 
 
 def lag_factor(lag, zeta, tractive_ratio):
-    """Multiplier of W1 for the ``model.lag`` option: ``"paper"`` exp(-i phi) (default; it reproduces the
-    paper's quoted ~500 Hz results), ``"none"`` 1, ``"trailing_edge"`` exp(+i phi). See the README, "The
+    """Multiplier of W1 for the `model.lag` option: `"paper"` exp(-i phi) (default; it reproduces the
+    paper's quoted ~500 Hz results), `"none"` 1, `"trailing_edge"` exp(+i phi). See the README, "The
     open lag question"."""
     if lag not in LAG_OPTIONS:
         raise ValueError(f"model.lag = {lag!r} is not one of {', '.join(LAG_OPTIONS)}")
@@ -77,7 +77,8 @@ class Transfer(NamedTuple):
     """Response per unit normal-force fluctuation P1 at one (speed, wavelength): Q1/P1 (-),
     Omega1/P1 (rad/s/N), W1/P1 (W/N, including the lag option), plus omega (rad/s), zeta (-) and the
     linearised Hertz stiffness k_hertz (N/m). The chain of eqs 6 and 25-28 after P1 is linear in P1,
-    so one wheel (:func:`response`) and several wheels on one rail (:mod:`jaxcorr.bogie`) share it."""
+    so one wheel ([`response`][jaxcorr.coupling.response]) and several wheels on one rail
+    ([`jaxcorr.bogie`][jaxcorr.bogie]) share it."""
 
     q1: Any
     omega1: Any
@@ -89,14 +90,15 @@ class Transfer(NamedTuple):
 
 def contact_coefficients(system, speed, wavelength):
     """(Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), their zeroth-order values, whether
-    ``model.lag`` applies) for the creep law ``model.creep``:
+    `model.lag` applies) for the creep law `model.creep`:
 
-    - ``"carter"``: the 3D Carter law (eqs 16-19) times the Carter/Barber functions (eqs 21-22);
-    - ``"fastsim"``: steady FASTSIM linearised by AD (:func:`jaxcorr.creep.law.zeroth_order`) times the
-      same Carter/Barber functions (1 with ``model.transient = False``);
-    - ``"transient_fastsim"``: the linearised transient FASTSIM
-      (:func:`jaxcorr.creep.transient_law.coefficients`), W from the wear at a fixed rail point, so the
-      lag factor does not apply.
+    - `"carter"`: the 3D Carter law (eqs 16-19) times the Carter/Barber functions (eqs 21-22);
+    - `"fastsim"`: steady FASTSIM linearised by AD
+    ([`jaxcorr.creep.law.zeroth_order`][jaxcorr.creep.law.zeroth_order]) times the
+      same Carter/Barber functions (1 with `model.transient = False`);
+    - `"transient_fastsim"`: the linearised transient FASTSIM
+      ([`jaxcorr.creep.transient_law.coefficients`][jaxcorr.creep.transient_law.coefficients]), W from the
+      wear at a fixed rail point, so the lag factor does not apply.
     """
     creep = system.model.creep
     if creep not in CREEP_OPTIONS:
@@ -122,8 +124,8 @@ def contact_coefficients(system, speed, wavelength):
 
 
 def check_wavelengths(system, wavelength) -> None:
-    """ValueError for concrete wavelengths (m) outside the range of the creep law ``model.creep`` (only
-    ``"transient_fastsim"``, tabulated in zeta, has a shortest wavelength)."""
+    """ValueError for concrete wavelengths (m) outside the range of the creep law `model.creep` (only
+    `"transient_fastsim"`, tabulated in zeta, has a shortest wavelength)."""
     if system.model.creep == "transient_fastsim":
         from .creep import transient_law
 
@@ -131,7 +133,8 @@ def check_wavelengths(system, wavelength) -> None:
 
 
 def transfer(system, speed, wavelength):
-    """The :class:`Transfer` coefficients at (speed V in m/s, wavelength lambda in m), broadcast."""
+    """The [`Transfer`][jaxcorr.coupling.Transfer] coefficients at (speed V in m/s, wavelength lambda in m),
+    broadcast."""
     g = contact.geometry(system)
     omega = 2 * jnp.pi * speed / wavelength
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
@@ -158,8 +161,9 @@ def transfer(system, speed, wavelength):
 
 def response(system, speed, wavelength, table=None):
     """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together.
-    table: optional log-frequency table of the track receptance (:func:`jaxcorr.receptances.grid_table`)
-    to interpolate instead of evaluating the track model at every point of a map."""
+    table: optional log-frequency table of the track receptance
+    ([`jaxcorr.receptances.grid_table`][jaxcorr.receptances.grid_table]) to interpolate instead of evaluating
+    the track model at every point of a map."""
     t = transfer(system, speed, wavelength)
     h_track = None if table is None else hermite_interpolate(table, t.omega)
     p1 = normal_load_amplitude(system, t.omega, t.k_hertz, h_track)

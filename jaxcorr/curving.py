@@ -122,7 +122,7 @@ def _is_concrete(value) -> bool:
 
 
 def _check(name: str, value, unit: str, low: float, high: float, low_open: bool, high_open: bool) -> None:
-    """ValueError naming ``name``, its value and the valid range for a concrete value outside it."""
+    """ValueError naming `name`, its value and the valid range for a concrete value outside it."""
     if not _is_concrete(value):
         return
     arr = np.asarray(value, dtype=float)
@@ -170,7 +170,7 @@ def pure_rolling_offset(
     radius: ArrayLike, rolling_radius: ArrayLike, half_gauge: ArrayLike, conicity: ArrayLike
 ) -> jax.Array:
     """Lateral offset y0 = r0 l0 / (lambda R) [m] at which a coned wheelset rolls round a curve of radius
-    ``radius`` (m, in (0, inf]) without longitudinal creepage; 0 on straight track (R = inf)."""
+    `radius` (m, in (0, inf]) without longitudinal creepage; 0 on straight track (R = inf)."""
     _check_radius(radius)
     _check_wheel_geometry(rolling_radius, half_gauge, conicity)
     return rolling_radius * half_gauge / (conicity * jnp.asarray(radius))
@@ -314,10 +314,10 @@ def bogie_curving(
 ) -> CurvingState:
     """Steady curving position of a two-axle bogie (linear theory; equations: module docstring).
 
-    bogie: :class:`BogieData` (scalars). radius: R [m], in (0, inf]. speed: V [m/s], >= 0. cant: h
-    [m], in [0, cant_base). cant_base: [m]. The leading wheelset is held at the flange clearance y_f when
-    the solution without flange force would put it beyond (outer rail) or below -y_f (inner rail); the
-    trailing wheelset is assumed to stay within the clearance (check ``lateral_offset[1]``).
+    bogie: [`BogieData`][jaxcorr.curving.BogieData] (scalars). radius: R [m], in (0, inf]. speed: V [m/s], >=
+    0. cant: h [m], in [0, cant_base). cant_base: [m]. The leading wheelset is held at the flange clearance
+    y_f when the solution without flange force would put it beyond (outer rail) or below -y_f (inner rail);
+    the trailing wheelset is assumed to stay within the clearance (check `lateral_offset[1]`).
     Raises ValueError for concrete inputs outside their ranges.
     """
     check_bogie(bogie)
@@ -343,9 +343,11 @@ def bogie_curving(
 def bogie_creepages(
     bogie: BogieData, radius: ArrayLike, speed: ArrayLike, cant: ArrayLike = 0.0, cant_base: ArrayLike = 1.5
 ) -> Creepages:
-    """Creepages of the four wheels of a bogie in steady curving (:func:`bogie_curving`, then
-    :func:`wheelset_creepages` with the tread contact angle, and the flange contact angle on the flanging
-    wheel of the leading wheelset). Arguments as :func:`bogie_curving`; result: :class:`Creepages`."""
+    """Creepages of the four wheels of a bogie in steady curving
+    ([`bogie_curving`][jaxcorr.curving.bogie_curving], then
+    [`wheelset_creepages`][jaxcorr.curving.wheelset_creepages] with the tread contact angle, and the flange
+    contact angle on the flanging wheel of the leading wheelset). Arguments as
+    [`bogie_curving`][jaxcorr.curving.bogie_curving]; result: [`Creepages`][jaxcorr.curving.Creepages]."""
     state = bogie_curving(bogie, radius, speed, cant, cant_base)
     tread = jnp.asarray(bogie.tread_contact_angle, dtype=state.lateral_offset.dtype)
     flange = jnp.asarray(bogie.flange_contact_angle, dtype=state.lateral_offset.dtype)
@@ -370,10 +372,11 @@ def bogie_creepages(
 
 
 def creep_coefficients(system) -> tuple[jax.Array, jax.Array]:
-    """Linear creep coefficients (f11, f22) = G a b (C11, C22) [N] of one wheel of ``system`` (a
-    :class:`jaxcorr.params.System`): the Hertz semi-axes a0, b and the shear modulus G of
-    :func:`jaxcorr.contact.geometry`, Kalker's coefficients of :func:`jaxcorr.creep.kalker.kalker_coefficients`
-    at a0/b and the rail's Poisson ratio."""
+    """Linear creep coefficients (f11, f22) = G a b (C11, C22) [N] of one wheel of `system` (a
+    [`jaxcorr.params.System`][jaxcorr.params.System]): the Hertz semi-axes a0, b and the shear modulus G of
+    [`jaxcorr.contact.geometry`][jaxcorr.contact.geometry], Kalker's coefficients of
+    [`jaxcorr.creep.kalker.kalker_coefficients`][jaxcorr.creep.kalker.kalker_coefficients] at a0/b and the
+    rail's Poisson ratio."""
     g = geometry(system)
     c11, c22, _, _ = kalker_coefficients(g.a0 / g.b, system.rail.poisson_ratio)
     ab = g.shear_modulus * g.a0 * g.b

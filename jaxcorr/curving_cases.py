@@ -1,4 +1,5 @@
-"""Steady creepages of the two field cases, from :mod:`jaxcorr.curving` with the published vehicle data.
+"""Steady creepages of the two field cases, from [`jaxcorr.curving`][jaxcorr.curving] with the published
+vehicle data.
 
 Metro: "Rail corrugation characteristics of Cologne Egg fastener section in small radius curve" (Z. Wang,
 Z. Lei, Y. Zhao, Y. Xu, Shock and Vibration 2020): a metro type A vehicle at 40 km/h in a 350 m curve,
@@ -9,7 +10,7 @@ corrugation growth - influence of powered wheelsets with wheel tread irregularit
 track, UIC60 rail inclined 1:30, S1002 wheel (Sec 3.2), wheel circumference 3.46 m (Sec 5.2.1).
 
 Every value the papers do not give is marked "assumption (ours)" here and in docs/curving.md, with the
-reason. Shapes and conventions of the results: :class:`jaxcorr.curving.Creepages`.
+reason. Shapes and conventions of the results: [`jaxcorr.curving.Creepages`][jaxcorr.curving.Creepages].
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def metro_bogie(rigid: bool = False) -> BogieData:
     rigid: False uses the primary suspension of Table 2 (yaw stiffness 2 k_x b^2 per wheelset with the
     axle-box longitudinal stiffness k_x and the spring half-spacing b = 1.0 m, ours; lateral 2 k_y);
     True makes the wheelsets rigid in the frame (the bogie that cannot steer, psi_1 = a/R + frame yaw).
-    The creep coefficients are Kalker's for the Hertz contact of the ``metro_cologne_egg`` preset.
+    The creep coefficients are Kalker's for the Hertz contact of the `metro_cologne_egg` preset.
     """
     system = load_preset("metro_cologne_egg")
     f11, f22 = creep_coefficients(system)
@@ -64,7 +65,8 @@ def metro_bogie(rigid: bool = False) -> BogieData:
 
 def metro_creepages(rigid: bool = False) -> Creepages:
     """Creepages of the four wheels of the leading metro bogie at 40 km/h in the 350 m curve, with the
-    balancing cant (our assumption); see :func:`metro_bogie`. Shape (2, 2): [lead/trail, inner/outer]."""
+    balancing cant (our assumption); see [`metro_bogie`][jaxcorr.curving_cases.metro_bogie]. Shape (2, 2):
+    [lead/trail, inner/outer]."""
     return bogie_creepages(metro_bogie(rigid), METRO_RADIUS, METRO_SPEED, METRO_CANT, CANT_BASE)
 
 
@@ -77,10 +79,10 @@ X2_CONTACT_ANGLE = math.atan(1 / 30)
 
 def x2_creepages() -> tuple[jax.Array, jax.Array, jax.Array, jax.Array]:
     """Steady creepages of a centred X2 wheelset on the paper's tangent track (R = inf, y = psi = 0):
-    (xi, eta, phi, r) of :func:`jaxcorr.curving.wheelset_creepages`, each of shape (2,) for (inner,
-    outer) = (left, right). The curving parts vanish: xi = eta = 0; only the spin of the tread cone
-    sin(gamma)/r remains. The tractive creepage is the model's mean creepage (``contact.tractive_ratio``),
-    not part of this kinematics."""
+    (xi, eta, phi, r) of [`jaxcorr.curving.wheelset_creepages`][jaxcorr.curving.wheelset_creepages], each of
+    shape (2,) for (inner, outer) = (left, right). The curving parts vanish: xi = eta = 0; only the spin of
+    the tread cone sin(gamma)/r remains. The tractive creepage is the model's mean creepage
+    (`contact.tractive_ratio`), not part of this kinematics."""
     return wheelset_creepages(
         jnp.inf, 0.0, 0.0, X2_ROLLING_RADIUS, 0.75, 0.2, X2_CONTACT_ANGLE, X2_CONTACT_ANGLE
     )

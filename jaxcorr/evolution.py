@@ -2,9 +2,9 @@
 (Müller 1999 Sec 5, Johansson & Nielsen 2007 Sec 5, the Cologne Egg paper's eq 9).
 
 The model is linear: each Fourier component of the rail profile, of wavelength lambda fixed on the rail,
-is multiplied at each wheel passage by exp(lambda_wear) (:mod:`jaxcorr.wear`), whatever the others do. A
-vehicle class c runs at speeds V_i with probabilities p_i and passes n_c times a year, so after y years a
-component has grown by exp(y R(lambda)) with the annual exponent
+is multiplied at each wheel passage by exp(lambda_wear) ([`jaxcorr.wear`][jaxcorr.wear]), whatever the others
+do. A vehicle class c runs at speeds V_i with probabilities p_i and passes n_c times a year, so after y years
+a component has grown by exp(y R(lambda)) with the annual exponent
 
     R(lambda) = sum_c n_c sum_i p_i r_c(V_i, lambda),     r_c = growth exponent per wheelset passage.
 
@@ -50,11 +50,12 @@ DB_PER_NEPER = 20 / np.log(10)
 
 @pytree(["system", "speeds", "weights", "passes_per_year"], ["name", "spacings"])
 class VehicleClass:
-    """One class of the traffic: ``system`` (its wheel, contact and model on the line's track); speeds
+    """One class of the traffic: `system` (its wheel, contact and model on the line's track); speeds
     V_i (m/s, tuple) with weights p_i (any positive numbers, normalised to probabilities);
     passes_per_year: wheelset passages over the rail per year; spacings: None for independent
     wheelsets, or the distances s_j (m, s_0 = 0) of the wheelsets of one bogie, which then interact
-    through the rail (:mod:`jaxcorr.bogie`); the growth per wheelset passage is the bogie's over n."""
+    through the rail ([`jaxcorr.bogie`][jaxcorr.bogie]); the growth per wheelset passage is the bogie's over
+    n."""
 
     system: Any
     speeds: Any
@@ -91,7 +92,7 @@ def check_traffic(traffic, wavelengths):
 def class_exponents(traffic, wavelengths, law=DEFAULT_LAW):
     """Growth exponent per wheelset passage of each class, averaged over its speed distribution,
     shape (n_classes, n_wavelengths) (-; > 0 grows). wavelengths (m), 1-D. Checked (concrete values,
-    :func:`check_traffic`), then compiled as one program."""
+    [`check_traffic`][jaxcorr.evolution.check_traffic]), then compiled as one program."""
     if not isinstance(wavelengths, jax.core.Tracer):
         check_traffic(traffic, wavelengths)
     return _class_exponents_jit(tuple(traffic), jnp.asarray(wavelengths), law)
@@ -125,7 +126,7 @@ def annual_exponent(traffic, wavelengths, law=DEFAULT_LAW):
 
 @jax.jit
 def _years(rate, initial_level, threshold):
-    """Years for a band of level ``initial_level`` (dB) growing at ``rate`` (1/year) to reach the
+    """Years for a band of level `initial_level` (dB) growing at `rate` (1/year) to reach the
     threshold peak amplitude (m); 0 if above it already, inf if it does not grow."""
     log_ratio = jnp.log(threshold / (jnp.sqrt(2.0) * rms_from_level(initial_level)))
     grows = rate > 0
@@ -134,7 +135,7 @@ def _years(rate, initial_level, threshold):
 
 
 def years_to_threshold(traffic, wavelengths, initial_levels, threshold=DEFAULT_THRESHOLD, law=DEFAULT_LAW):
-    """Years until each band's equivalent peak amplitude sqrt(2) r_k reaches ``threshold`` (m); shape
+    """Years until each band's equivalent peak amplitude sqrt(2) r_k reaches `threshold` (m); shape
     (n_wavelengths,). initial_levels: dB re 1 um per wavelength. Differentiable in the traffic (every
     class's system), the initial levels, the threshold and the wear law."""
     return _years(annual_exponent(traffic, wavelengths, law), jnp.asarray(initial_levels), threshold)
@@ -182,9 +183,9 @@ def _forecast_arrays(traffic, wavelengths, initial_levels, years, threshold, law
 
 
 def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD, law=DEFAULT_LAW):
-    """Roughness level spectra after each of ``years`` years (int >= 1) of ``traffic`` for one-third-
-    octave ``bands`` (indices k, eq 2) starting from ``initial_levels`` (dB re 1 um, one per band).
-    Jitted after the checks; returns a :class:`Forecast`."""
+    """Roughness level spectra after each of `years` years (int >= 1) of `traffic` for one-third-
+    octave `bands` (indices k, eq 2) starting from `initial_levels` (dB re 1 um, one per band).
+    Jitted after the checks; returns a [`Forecast`][jaxcorr.evolution.Forecast]."""
     bands = np.atleast_1d(np.asarray(bands, dtype=int))
     lam = band_wavelengths(bands)
     initial_levels = np.asarray(initial_levels, dtype=float)
@@ -252,13 +253,13 @@ def _wear_law(table, where):
 
 
 def read_traffic(path, base):
-    """Read a traffic TOML file: a ``[wear]`` table (law = "energy" with energy_coefficient (kg/J) and
+    """Read a traffic TOML file: a `[wear]` table (law = "energy" with energy_coefficient (kg/J) and
     density (kg/m^3), or law = "archard" with wear_coefficient, hardness (Pa), density) and one
-    ``[[vehicle]]`` table per class with name, speeds (m/s), weights, passes_per_year (wheelset
+    `[[vehicle]]` table per class with name, speeds (m/s), weights, passes_per_year (wheelset
     passages), optional overrides ({dotted path: value}), optional preset (the class's wheel, contact
-    and model come from it; default: those of ``base``) and optional wheelset_spacings (m, a bogie).
-    The track of every class is ``base``'s (one line); a class with its own preset takes nothing else
-    from ``base`` (so command-line ``--set`` changes reach it only through the track).
+    and model come from it; default: those of `base`) and optional wheelset_spacings (m, a bogie).
+    The track of every class is `base`'s (one line); a class with its own preset takes nothing else
+    from `base` (so command-line `--set` changes reach it only through the track).
     Returns (tuple of VehicleClass, wear law)."""
     try:
         with open(path, "rb") as fh:
@@ -334,8 +335,9 @@ SHORT_LAG_WAVELENGTH = 0.02  # m: below this the lag correction is no longer sma
 
 
 def initial_levels(bands, roughness=None):
-    """Initial band levels (dB re 1 um): of the profile CSV ``roughness`` (:mod:`jaxcorr.roughness`), or
-    the ISO 3095 limit spectrum (the initial roughness of Johansson & Nielsen 2007) when None."""
+    """Initial band levels (dB re 1 um): of the profile CSV `roughness`
+    ([`jaxcorr.roughness`][jaxcorr.roughness]), or the ISO 3095 limit spectrum (the initial roughness of
+    Johansson & Nielsen 2007) when None."""
     from .roughness import iso3095_limit, profile_levels, read_profile_csv
 
     if roughness is None:

@@ -3,11 +3,11 @@
 Polach (2005), "Creep forces in simulations of traction vehicles running on adhesion limit", Wear 258,
 992-1000: mu = mu0 [(1 - A) exp(-B w) + A], with w the magnitude of the slip velocity (m/s), A the ratio
 of the friction at infinite slip velocity to the maximum friction mu0, and B (s/m) the rate of its
-fall. Here mu0 is ``contact.friction`` and the law enters as a factor
+fall. Here mu0 is `contact.friction` and the law enters as a factor
 
     phi(w) = mu(w) / mu0 = (1 - A) exp(-B |w|) + A,        phi(0) = 1,
 
-applied to the whole force of whatever creep law (``model.friction_law = "polach"``; ``"constant"``,
+applied to the whole force of whatever creep law (`model.friction_law = "polach"`; `"constant"`,
 the default, is phi = 1 and leaves every result unchanged). The factor scales the force level, not the
 creepage at which a law saturates (its eps_max stays that of mu0): the minimal change that applies to
 any law. Past saturation the force is then mu(w) P, whose slope in w is negative: the "negative friction
@@ -76,8 +76,8 @@ def falling_term(system, speed) -> Any:
 
 
 def adjust(system, speed, coeffs: Coefficients) -> Coefficients:
-    """The creep and dissipation coefficients (:class:`jaxcorr.contact.Coefficients`, steady or
-    transient, any shape) of the law times phi(w), linearised at speed V (m/s).
+    """The creep and dissipation coefficients ([`jaxcorr.contact.Coefficients`][jaxcorr.contact.Coefficients],
+    steady or transient, any shape) of the law times phi(w), linearised at speed V (m/s).
 
     With Q = phi(V eps) Q_c(P, Omega) and eps = 1 - Omega R / V:
     Q_P = phi Q_cP; Q_Omega = phi Q_cOmega - R phi' Q_c; W = V eps Q gives W_P = phi W_cP and
@@ -99,5 +99,6 @@ def adjust(system, speed, coeffs: Coefficients) -> Coefficients:
 
 
 def steady_coefficients(system, speed) -> Coefficients:
-    """:func:`jaxcorr.contact.zeroth_order` with the friction law applied (zeta = 0)."""
+    """[`jaxcorr.contact.zeroth_order`][jaxcorr.contact.zeroth_order] with the friction law applied (zeta =
+    0)."""
     return adjust(system, speed, contact.zeroth_order(system, speed))

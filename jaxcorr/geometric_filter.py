@@ -11,19 +11,21 @@ wavelength band between 0.02 and 0.1 m" and "is independent of vehicle speed" (S
 gives the filter as that computed curve, not as a formula. This module gives the two parts of it that the
 project's model can carry (docs/geometric_filter.md derives both):
 
-1. :func:`dynamics_omitted_growth`: the growth exponent per passage with the receptances of wheel and
+1. [`dynamics_omitted_growth`][jaxcorr.geometric_filter.dynamics_omitted_growth]: the growth exponent per
+passage with the receptances of wheel and
    track and the wheel's rotational response omitted, Müller's construction of Fig 6 in this model:
    P1 = k_H Delta, Omega1 = 0, so W1 = W_P k_H Delta (times the lag factor) and
    r = -kappa k_H Re(W_P L), kappa = k_E / (rho 2b V). W_P is proportional to V and kappa to 1/V, and the
    transient functions and the lag depend on k a0 only, so r depends on the wavelength alone: Müller's
    speed independence holds exactly.
 
-2. :func:`geometric_filter`: the lateral filter of the wear of one passage. The strips of the FASTSIM patch
+2. [`geometric_filter`][jaxcorr.geometric_filter.geometric_filter]: the lateral filter of the wear of one
+passage. The strips of the FASTSIM patch
    run along the wheel's rolling direction; at angle of attack psi the strip at lateral offset eta_j
    crosses the rail at x = V t + psi eta_j. A ripple Delta exp(i k x) with wavefronts square to the rail is
    read by the strips with their shares p_j of the normal load, and the wear of strip j (share w_j of the
-   wear fluctuation, from :func:`jaxcorr.creep.operating.linearise`) is laid down psi eta_j further on, so
-   the patch-averaged wear of one passage is multiplied by
+   wear fluctuation, from [`jaxcorr.creep.operating.linearise`][jaxcorr.creep.operating.linearise]) is laid
+   down psi eta_j further on, so the patch-averaged wear of one passage is multiplied by
 
        G_pass(k, psi) = sum_i sum_j p_i w_j exp(i k psi (eta_i - eta_j)),   sum p = sum w = 1.
 
@@ -38,10 +40,11 @@ project's model can carry (docs/geometric_filter.md derives both):
    and wear alike, and averages the tilt and curvature shapes of Müller's eq 1 out of a ripple uniform
    across the running band, which is the ripple the longitudinal model carries.
 
-With ``model.geometric_filter = "muller"`` the wear fluctuation W1 of every growth computation is
+With `model.geometric_filter = "muller"` the wear fluctuation W1 of every growth computation is
 filtered, the load part W_P P1 by the gain of the load shares dD_j/dN and the creepage part
-W_Omega Omega1 by that of the creepage shares dD_j/dxi (:func:`jaxcorr.coupling.transfer`), so growth
-maps, forecasts and the design objectives all minimise the filtered field.
+W_Omega Omega1 by that of the creepage shares dD_j/dxi
+([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]), so growth maps, forecasts and the design
+objectives all minimise the filtered field.
 """
 
 from __future__ import annotations
@@ -79,7 +82,7 @@ class GeometricGains(NamedTuple):
 
 
 def check_geometric_filter(system) -> str:
-    """``system.model.geometric_filter``, or a ValueError naming the valid options."""
+    """`system.model.geometric_filter`, or a ValueError naming the valid options."""
     option = system.model.geometric_filter
     if option not in GEOMETRIC_FILTER_OPTIONS:
         raise ValueError(
@@ -103,8 +106,9 @@ def load_shares(eta, b, pressure: str):
 
 
 def lateral_shapes(system) -> LateralShapes:
-    """The :class:`LateralShapes` of ``system``'s FASTSIM patch at its operating point (any
-    ``model.creep``: the shapes come from steady FASTSIM on the ``model.creep_grid`` grid)."""
+    """The [`LateralShapes`][jaxcorr.geometric_filter.LateralShapes] of `system`'s FASTSIM patch at its
+    operating point (any
+    `model.creep`: the shapes come from steady FASTSIM on the `model.creep_grid` grid)."""
     from .creep import law  # the FASTSIM modules are imported on first use
 
     grid = law.strip_grid(system)
@@ -152,8 +156,9 @@ def _filter_gain(p, w, dy, wavelength, angle, spread):
 
 
 def geometric_gains(system, wavelength) -> GeometricGains:
-    """The :class:`GeometricGains` of ``system`` at wavelength lambda (m, any shape): the load and the
-    creepage part of W1, with ``contact.angle_of_attack`` and ``contact.angle_of_attack_spread``."""
+    """The [`GeometricGains`][jaxcorr.geometric_filter.GeometricGains] of `system` at wavelength lambda (m,
+    any shape): the load and the creepage part of W1, with `contact.angle_of_attack` and
+    `contact.angle_of_attack_spread`."""
     s = lateral_shapes(system)
     c = system.contact
     return GeometricGains(
@@ -166,7 +171,7 @@ def geometric_gains(system, wavelength) -> GeometricGains:
 
 def geometric_filter(system, wavelength):
     """Müller's geometric (lateral) filter of the wear of one passage, averaged over the passes: the gain
-    (complex, -, shape of ``wavelength``) of the load part of W1, the part Müller's filter of Fig 6 keeps
+    (complex, -, shape of `wavelength`) of the load part of W1, the part Müller's filter of Fig 6 keeps
     (dynamics omitted). wavelength lambda (m, > 0). Real for a laterally symmetric contact (no lateral
     creepage or spin) at psi0 = 0; 1 at psi0 = s = 0."""
     return geometric_gains(system, wavelength).load
@@ -181,9 +186,9 @@ def half_gain_wavelength(angle, b):
 def dynamics_omitted_growth(system, speed, wavelength, law=None):
     """Growth exponent per passage (-, > 0 grows) with the dynamic motion of wheel and track omitted
     (Müller 1999, Fig 6): P1 = k_H Delta, Omega1 = 0, W1 = W_P k_H Delta times the lag factor of
-    ``model.lag`` (and the geometric gain with ``model.geometric_filter = "muller"``); law: a wear law of
-    :mod:`jaxcorr.wear` (its default when None). Broadcast over speed V (m/s) and wavelength lambda (m);
-    independent of V."""
+    `model.lag` (and the geometric gain with `model.geometric_filter = "muller"`); law: a wear law of
+    [`jaxcorr.wear`][jaxcorr.wear] (its default when None). Broadcast over speed V (m/s) and wavelength lambda
+    (m); independent of V."""
     from . import coupling
     from .wear import DEFAULT_LAW, wear_factor
 

@@ -2,7 +2,7 @@
 dominant wavelength refined below the grid spacing (Afferrante & Ciavarella 2009,
 "Short-pitch rail corrugation: a possible resonance-free regime as a step forward to explain the
 'enigma'?", Wear, eq 28 with eq 31). The refinement and its derivatives are those of the worst-point
-engine (:mod:`jaxcorr._worst`). Growth per wheel passage in physical units: :mod:`jaxcorr.wear`.
+engine (`jaxcorr._worst`). Growth per wheel passage in physical units: [`jaxcorr.wear`][jaxcorr.wear].
 
 Sign convention: Re(W1) < 0 means the ripple grows (more wear in its troughs).
 """
@@ -24,7 +24,7 @@ def w1(system, speed, wavelength):
     """Complex dissipation fluctuation W1 (W) for the system's ripple amplitude, eq 28 with eq 31.
 
     speed: V (m/s, > 0); wavelength: lambda (m, > 0); arrays broadcast together (NumPy rules), e.g.
-    ``w1(s, v[:, None], lam[None, :])`` for a grid. Re(W1) < 0 means growth.
+    `w1(s, v[:, None], lam[None, :])` for a grid. Re(W1) < 0 means growth.
     """
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
@@ -35,7 +35,7 @@ def w1(system, speed, wavelength):
 
 
 def re_w1(system, speed, wavelength):
-    """Re(W1) (W), the growth indicator (negative = growth); broadcasts like :func:`w1`."""
+    """Re(W1) (W), the growth indicator (negative = growth); broadcasts like [`w1`][jaxcorr.growth.w1]."""
     return jnp.real(w1(system, speed, wavelength))
 
 
@@ -72,7 +72,7 @@ def growth_map(system, speeds, wavelengths):
 
     speeds (n_s,) m/s; wavelengths (n_l,) m, strictly increasing, n_l >= 3. Compiles once per (shapes,
     dtypes, model options) and is differentiable: the minimum by the envelope theorem, lambda* by the
-    implicit-function theorem (:mod:`jaxcorr._worst`). Returns a :class:`GrowthMap`.
+    implicit-function theorem (`jaxcorr._worst`). Returns a [`GrowthMap`][jaxcorr.growth.GrowthMap].
     """
     check_grid(speeds, wavelengths)
     if _concrete(speeds, wavelengths):
@@ -95,7 +95,7 @@ def growth_map(system, speeds, wavelengths):
 
 
 def worst_re_w1(system, speeds, wavelengths):
-    """The worst growth, min over the map of Re(W1) (W), differentiable in ``system`` (and ``speeds``)
+    """The worst growth, min over the map of Re(W1) (W), differentiable in `system` (and `speeds`)
     in forward and reverse mode.
 
     The derivative is the partial derivative at the refined minimiser (envelope theorem): it costs one

@@ -1,25 +1,26 @@
 """Design objectives: the worst corrugation growth over a set of operating conditions, as an exact
 minimum with envelope-theorem gradients and as a smooth soft-minimum.
 
-The operating conditions (:class:`Conditions`) are a list of speeds, optionally with traffic weights,
-a band of ripple wavelengths, and optionally several track positions (discrete tracks: above a sleeper,
-mid-span, ...). Two aggregations:
+The operating conditions ([`Conditions`][jaxcorr.objectives.Conditions]) are a list of speeds, optionally with
+traffic weights, a band of ripple wavelengths, and optionally several track positions (discrete tracks: above
+a sleeper, mid-span, ...). Two aggregations:
 
 - no weights: g = min over speeds, wavelengths (and positions) of Re(W1), the most unstable operating
-  point (what :func:`jaxcorr.worst_re_w1` returns for one position);
+  point (what [`jaxcorr.worst_re_w1`][jaxcorr.growth.worst_re_w1] returns for one position);
 - weights w_s (passages at speed V_s): a corrugation is a fixed wavelength on the rail, crossed by every
   train, so the objective is the most unstable rail wavelength of the traffic mix,
   g = min over lambda of sum_s c_s Re(W1(V_s, lambda)), c_s = (w_s / V_s) / sum_r (w_r / V_r).
   The depth worn per passage is proportional to Re(W1)/V (the frictional-energy wear law,
-  :mod:`jaxcorr.wear`), hence the 1/V; the
+  [`jaxcorr.wear`][jaxcorr.wear]), hence the 1/V; the
   normalisation makes one speed give its own Re(W1).
 
-Gradients (the worst-point engine, :mod:`jaxcorr._worst`). The minimiser lambda* (refined below the grid
+Gradients (the worst-point engine, `jaxcorr._worst`). The minimiser lambda* (refined below the grid
 spacing by a parabola and Newton steps) and the worst speed are located with the parameters held fixed;
 by the envelope theorem dg/dtheta = partial f/partial theta at the minimiser, so the gradient costs a
-handful of points, not a differentiated map, in forward and reverse mode. :func:`worst_wavelength`
-carries the implicit-function derivative d lambda*/d theta = -f_lambda,theta / f_lambda,lambda.
-Each function is a thin check around compiled programs that take the System pytree and arrays as
+handful of points, not a differentiated map, in forward and reverse mode.
+[`worst_wavelength`][jaxcorr.objectives.worst_wavelength] carries the implicit-function derivative d lambda*/d
+theta = -f_lambda,theta / f_lambda,lambda. Each function is a thin check around compiled programs that take
+the System pytree and arrays as
 arguments: a call with new values, or its gradient, does not trace the engine again.
 
 All values in W (Re(W1) for the system's ripple amplitude); negative means growth.
@@ -95,7 +96,7 @@ class Worst(NamedTuple):
 
 
 def systems_at_positions(system, conditions):
-    """The system at each of ``conditions.positions`` (a list; ``[system]`` without positions)."""
+    """The system at each of `conditions.positions` (a list; `[system]` without positions)."""
     if conditions.positions is None:
         return [system]
     if not isinstance(system.track, DiscreteTrack):
@@ -121,7 +122,7 @@ def _check(system, conditions):
 
 def _arrays(conditions):
     """(speeds, wavelengths, coeffs or None) of the conditions: host float64 arrays, passed as they are to
-    the compiled programs (``jnp.asarray`` would compile and run a copy program for each of them)."""
+    the compiled programs (`jnp.asarray` would compile and run a copy program for each of them)."""
     return conditions.speeds, conditions.wavelengths, conditions.speed_coefficients()
 
 
@@ -140,7 +141,8 @@ def _worst_position(systems, arrays):
 
 
 def locate(system, conditions):
-    """The worst operating point of ``conditions`` (a :class:`Worst`; concrete, not differentiable)."""
+    """The worst operating point of `conditions` (a [`Worst`][jaxcorr.objectives.Worst]; concrete, not
+    differentiable)."""
     speeds, wavelengths, coeffs = _arrays(conditions)
     j, found = _worst_position(_systems(system, conditions), (speeds, wavelengths, coeffs))
     p = found[j]
@@ -150,8 +152,8 @@ def locate(system, conditions):
 
 
 def worst_growth(system, conditions):
-    """Exact worst growth g (W) over ``conditions`` (see the module docstring), differentiable in
-    ``system`` (forward and reverse mode) with the envelope-theorem derivative. Over several positions,
+    """Exact worst growth g (W) over `conditions` (see the module docstring), differentiable in
+    `system` (forward and reverse mode) with the envelope-theorem derivative. Over several positions,
     the worst one (and its gradient)."""
     speeds, wavelengths, coeffs = _arrays(conditions)
     systems = _systems(system, conditions)
@@ -199,7 +201,7 @@ def _worst_over_positions(conditions):
 
 
 def _without_position(grad, conditions):
-    """With ``conditions.positions`` the system's own position is not used: its gradient is 0."""
+    """With `conditions.positions` the system's own position is not used: its gradient is 0."""
     if conditions.positions is None:
         return grad
     track = dataclasses.replace(grad.track, position=jnp.zeros_like(grad.track.position))
@@ -207,8 +209,9 @@ def _without_position(grad, conditions):
 
 
 def worst_growth_and_grad(system, conditions):
-    """(g, dg/dsystem): :func:`worst_growth` and its gradient (a System-shaped pytree) from one compiled
-    program per position (the fast way to take gradients repeatedly outside ``jax.grad``)."""
+    """(g, dg/dsystem): [`worst_growth`][jaxcorr.objectives.worst_growth] and its gradient (a System-shaped
+    pytree) from one compiled program per position (the fast way to take gradients repeatedly outside
+    `jax.grad`)."""
     speeds, wavelengths, coeffs = _arrays(conditions)
     results = [worst_value_and_grad(s, speeds, coeffs, wavelengths) for s in _systems(system, conditions)]
     j = int(np.argmin([float(v) for v, _ in results]))

@@ -5,10 +5,11 @@ Bounded parameters are reparametrised smoothly, p = lo + (hi - lo) sigmoid(u) (o
 the bounds span a decade or more, lo > 0), so every u is feasible and Adam works on an unconstrained u.
 The loss is -g / |g0| (g0: g of the starting system) plus quadratic penalties for violated constraints
 c(system) >= 0 (parameter values, the rail deflection, the stability margin of the wheel's rotational
-loop); g is :func:`jaxcorr.objectives.worst_growth` (exact minimum, envelope-theorem gradient)
-or, with a temperature, :func:`jaxcorr.objectives.soft_worst_growth`.
-Stopping rule: a start ends when its best loss has not improved by more than ``tol`` for ``patience``
-iterations (converged) or after ``max_iter`` iterations.
+loop); g is [`jaxcorr.objectives.worst_growth`][jaxcorr.objectives.worst_growth] (exact minimum,
+envelope-theorem gradient) or, with a temperature,
+[`jaxcorr.objectives.soft_worst_growth`][jaxcorr.objectives.soft_worst_growth]. Stopping rule: a start ends
+when its best loss has not improved by more than `tol` for `patience` iterations (converged) or after
+`max_iter` iterations.
 """
 
 import dataclasses
@@ -50,7 +51,7 @@ class Bound:
         return self.lo + (self.hi - self.lo) * s
 
     def to_u(self, value):
-        """Inverse of :meth:`to_value` for a value strictly inside the bounds (clipped 1e-6 inside)."""
+        """Inverse of `to_value` for a value strictly inside the bounds (clipped 1e-6 inside)."""
         lo, hi = (math.log(self.lo), math.log(self.hi)) if self.log else (self.lo, self.hi)
         x = math.log(value) if self.log else value
         s = min(max((x - lo) / (hi - lo), 1e-6), 1 - 1e-6)
@@ -58,7 +59,7 @@ class Bound:
 
 
 def make_bounds(system, vary):
-    """{path: (lo, hi)} -> {path: Bound}, checked: numeric parameter of ``system``, lo < hi, both valid."""
+    """{path: (lo, hi)} -> {path: Bound}, checked: numeric parameter of `system`, lo < hi, both valid."""
     numeric, _ = numeric_paths(system)
     bounds = {}
     for path, (lo, hi) in vary.items():
@@ -103,10 +104,11 @@ def maximum_deflection(limit):
 
 
 def minimum_stability_margin(speeds, minimum=0.0, scale=1.0):
-    """Constraint: the stability margin of the wheel's rotational loop (:func:`jaxcorr.stability.margin`,
-    1/s, the decay rate of its least-stable root) is at least ``minimum`` at every speed of ``speeds``
-    (m/s), as c(system) = (min_V margin - minimum) / scale, scale in 1/s. An optimisation of pad
-    stiffness, inertia or traction with it cannot drift into a self-excited design."""
+    """Constraint: the stability margin of the wheel's rotational loop
+    ([`jaxcorr.stability.margin`][jaxcorr.stability.margin], 1/s, the decay rate of its least-stable root) is
+    at least `minimum` at every speed of `speeds` (m/s), as c(system) = (min_V margin - minimum) / scale,
+    scale in 1/s. An optimisation of pad stiffness, inertia or traction with it cannot drift into a
+    self-excited design."""
     speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
     if speeds.ndim != 1 or not bool(jnp.all(speeds > 0)):
         raise ParameterError(f"speeds = {np.asarray(speeds)} must be values > 0 (m/s)")
@@ -122,8 +124,9 @@ def minimum_stability_margin(speeds, minimum=0.0, scale=1.0):
 
 @dataclasses.dataclass(frozen=True)
 class Result:
-    """Outcome of :func:`optimise`. system: the best design (feasible if any start found one); value:
-    its g (W, exact worst growth, over ``others`` too); initial_value: g of the starting system(s) (W); parameters {path: value};
+    """Outcome of [`optimise`][jaxcorr.optimisation.optimise]. system: the best design (feasible if any start
+    found one); value: its g (W, exact worst growth, over `others` too); initial_value: g of the starting
+    system(s) (W); parameters {path: value};
     history: {column: array} over all iterations (start, iteration, loss, worst_growth_w (g at that
     iterate; soft value when a temperature is used), violation, grad_norm, one column per varied
     path); converged: per start, whether the stopping rule ended it; iterations: per start;
@@ -161,16 +164,19 @@ def optimise(
     others=(),
     progress=True,
 ):
-    """Raise the worst growth of ``system`` over ``conditions`` by varying ``vary`` = {path: (lo, hi)}.
+    """Raise the worst growth of `system` over `conditions` by varying `vary` = {path: (lo, hi)}.
 
-    constraints: callables c(system) -> scalar, feasible when >= 0 (:func:`minimum_value`,
-    :func:`maximum_value`, :func:`maximum_deflection`); penalty: weight of sum(min(c, 0)^2) in the loss.
+    constraints: callables c(system) -> scalar, feasible when >= 0
+    ([`minimum_value`][jaxcorr.optimisation.minimum_value],
+    [`maximum_value`][jaxcorr.optimisation.maximum_value],
+    [`maximum_deflection`][jaxcorr.optimisation.maximum_deflection]); penalty: weight of sum(min(c, 0)^2) in
+    the loss.
     starts: number of starts, the first from the system's own values (clipped into the bounds), the others
-    uniform in u in [-2.5, 2.5] (seeded by ``seed``). learning_rate: Adam step in u. temperature: None for
+    uniform in u in [-2.5, 2.5] (seeded by `seed`). learning_rate: Adam step in u. temperature: None for
     the exact objective, else the soft-minimum temperature (W). others: further Systems (e.g. other
     presets: another track or vehicle) that receive the same varied values; g is then the worst over all
-    of them, and constraints apply to each. Every other parameter stays fixed. Returns a :class:`Result`
-    (its ``system`` is ``system`` with the best values).
+    of them, and constraints apply to each. Every other parameter stays fixed. Returns a
+    [`Result`][jaxcorr.optimisation.Result] (its `system` is `system` with the best values).
     """
     family = [system, *others]
     bounds = make_bounds(system, vary)

@@ -8,8 +8,8 @@ import numpy as np
 
 
 def atomic_write(path, write):
-    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it onto ``path``; on any error
-    the temporary file is removed and ``path`` is left as it was."""
+    """Call `write(tmp)` on a temporary file beside `path`, then rename it onto `path`; on any error
+    the temporary file is removed and `path` is left as it was."""
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".jaxcorr-", suffix=os.path.splitext(path)[1])
     os.close(fd)
@@ -26,7 +26,7 @@ def atomic_write(path, write):
 
 
 def write_csv(path, columns):
-    """Write equal-length 1-D ``columns`` ({name: array}) as a plain CSV with one header row (SI units
+    """Write equal-length 1-D `columns` ({name: array}) as a plain CSV with one header row (SI units
     in the column names); numbers with 10 significant digits, text columns (e.g. parameter paths) as is,
     a text holding a comma, a double quote or a line break in double quotes (RFC 4180)."""
     names = list(columns)
@@ -54,7 +54,7 @@ def write_csv(path, columns):
 
 
 def write_text(path, text):
-    """Write ``text`` (str) as a UTF-8 text file."""
+    """Write `text` (str) as a UTF-8 text file."""
 
     def write(tmp):
         with open(tmp, "w", encoding="utf-8") as fh:
@@ -64,7 +64,7 @@ def write_text(path, text):
 
 
 def write_npz(path, arrays):
-    """Write ``arrays`` ({name: array}) to a compressed NPZ file."""
+    """Write `arrays` ({name: array}) to a compressed NPZ file."""
 
     def write(tmp):
         with open(tmp, "wb") as fh:
@@ -95,7 +95,7 @@ def dominant_columns(m):
 
 
 def write_map_data(path, m):
-    """Write a GrowthMap as NPZ (all arrays) or CSV (the grid, plus ``<stem>_dominant.csv``)."""
+    """Write a GrowthMap as NPZ (all arrays) or CSV (the grid, plus `<stem>_dominant.csv`)."""
     if path.endswith(".npz"):
         write_npz(
             path,

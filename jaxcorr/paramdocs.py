@@ -1,7 +1,8 @@
-"""Parameter reference tables (markdown), generated from the field metadata of :mod:`jaxcorr.params`.
+"""Parameter reference tables (markdown), generated from the field metadata of
+[`jaxcorr.params`][jaxcorr.params].
 
-``python -m jaxcorr.paramdocs --write docs/parameters.md`` rewrites the generated part of the page (between
-:data:`BEGIN` and :data:`END`); ``--markdown`` prints it; ``--check`` exits 1 if the page is out of date.
+`python -m jaxcorr.paramdocs --write docs/parameters.md` rewrites the generated part of the page (between
+`BEGIN` and `END`); `--markdown` prints it; `--check` exits 1 if the page is out of date.
 """
 
 from __future__ import annotations
@@ -71,7 +72,7 @@ def _valid(info: FieldInfo) -> str:
 
 
 def _rows(obj: Any) -> list[tuple[str, FieldInfo, Any, Any]]:
-    """(path, info, default, value or MISSING) of the table of ``obj``: a System (class: its groups
+    """(path, info, default, value or MISSING) of the table of `obj`: a System (class: its groups
     other than the track; instance: everything), or a group or track class or instance (its own fields,
     not the nested rail)."""
     cls = obj if isinstance(obj, type) else type(obj)
@@ -95,11 +96,11 @@ def _default(owner: Any, path: str) -> Any:
 
 
 def parameter_table(obj: Any, reference: System | None = None, reference_title: str = "reference") -> str:
-    """Markdown table of the parameters of ``obj``: columns path, symbol, unit, valid range, default,
-    static/dynamic, meaning; a ``value`` column when ``obj`` is an instance; a column ``reference_title``
-    with the values of the ``reference`` System at the same paths (blank where it has none).
+    """Markdown table of the parameters of `obj`: columns path, symbol, unit, valid range, default,
+    static/dynamic, meaning; a `value` column when `obj` is an instance; a column `reference_title`
+    with the values of the `reference` System at the same paths (blank where it has none).
 
-    obj: :class:`~jaxcorr.params.System` or a System instance (every parameter), or a group or track
+    obj: [`System`][jaxcorr.params.System] or a System instance (every parameter), or a group or track
     class (Rail, Wheel, Contact, Ripple, Model, EulerTail, ContinuousTrack, DiscreteTrack,
     MeasuredTrack) or instance (its own fields).
     """
@@ -134,7 +135,7 @@ def _summary(cls: type) -> str:
 
 
 def generated_section(reference: System | None = None) -> str:
-    """The generated part of ``docs/parameters.md``: one table per System group and per track model.
+    """The generated part of `docs/parameters.md`: one table per System group and per track model.
     reference: the System whose values fill the reference column (default: the afferrante2009 preset)."""
     from .presets import TRACK_MODELS, load_preset
 
@@ -161,8 +162,9 @@ def generated_section(reference: System | None = None) -> str:
 
 
 def parameter_docs(path: str | Path = "docs/parameters.md", write: bool = True) -> str:
-    """The page at ``path`` with its generated part (between :data:`BEGIN` and :data:`END`) replaced by
-    :func:`generated_section`; written back when ``write``. Raises ValueError if the markers are missing."""
+    """The page at `path` with its generated part (between `BEGIN` and `END`) replaced by
+    [`generated_section`][jaxcorr.paramdocs.generated_section]; written back when `write`. Raises ValueError
+    if the markers are missing."""
     text = Path(path).read_text(encoding="utf-8")
     start, stop = text.find(BEGIN), text.find(END)
     if start < 0 or stop < start:
@@ -174,7 +176,7 @@ def parameter_docs(path: str | Path = "docs/parameters.md", write: bool = True) 
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Command line: ``--markdown`` prints the tables, ``--write PAGE`` updates a page, ``--check PAGE``
+    """Command line: `--markdown` prints the tables, `--write PAGE` updates a page, `--check PAGE`
     returns 1 when the page's tables differ from the generated ones."""
     ap = argparse.ArgumentParser(prog="python -m jaxcorr.paramdocs", description=__doc__.splitlines()[0])
     how = ap.add_mutually_exclusive_group(required=True)

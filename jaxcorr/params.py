@@ -1,16 +1,18 @@
 """Parameter pytrees of a wheel–rail system, functional update by dotted path, and validation.
 
-Every physical quantity is a dynamic leaf (so ``jax.grad`` and ``jax.vmap`` reach it); model choices are
+Every physical quantity is a dynamic leaf (so `jax.grad` and `jax.vmap` reach it); model choices are
 static fields. All values are SI (m, s, kg, N, Pa). The dotted paths users see are the attribute paths
-below, plus the alias ``rail.* -> track.rail.*``: the rail belongs to the track model, because the track
-receptance ``jaxcorr.receptance(system.track, omega)`` needs it, and ``system.rail`` is a read-only view
-of it. The parameter reference (``docs/parameters.md``) is generated from these definitions.
+below, plus the alias `rail.* -> track.rail.*`: the rail belongs to the track model, because the track
+receptance `jaxcorr.receptance(system.track, omega)` needs it, and `system.rail` is a read-only view
+of it. The parameter reference (`docs/parameters.md`) is generated from these definitions.
 
-Each field is described once, by :func:`param` (a dynamic leaf: unit, valid range, meaning),
-:func:`option` (a static model choice: allowed values, meaning) or :func:`group` (a nested group). The
-pytree registration, :func:`check_value`, :func:`validate`, :func:`parameter_paths`, the error messages
-and the documentation tables are all derived from that metadata, so adding a parameter is one line, e.g.
-``spin: Scalar = param(0.0, unit="1/m", range="(-inf, inf)", doc="spin creepage")``.
+Each field is described once, by [`param`][jaxcorr.params.param] (a dynamic leaf: unit, valid range, meaning),
+[`option`][jaxcorr.params.option] (a static model choice: allowed values, meaning) or
+[`group`][jaxcorr.params.group] (a nested group). The pytree registration,
+[`check_value`][jaxcorr.params.check_value], [`validate`][jaxcorr.params.validate],
+[`parameter_paths`][jaxcorr.params.parameter_paths], the error messages and the documentation tables are all
+derived from that metadata, so adding a parameter is one line, e.g.
+`spin: Scalar = param(0.0, unit="1/m", range="(-inf, inf)", doc="spin creepage")`.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ import jax
 import numpy as np
 
 Scalar: TypeAlias = float | np.ndarray | jax.Array
-"""A dynamic leaf: a Python float, or a NumPy or JAX scalar or array (a batch under ``jax.vmap``)."""
+"""A dynamic leaf: a Python float, or a NumPy or JAX scalar or array (a batch under `jax.vmap`)."""
 Values: TypeAlias = tuple[float, ...] | np.ndarray | jax.Array
 """A dynamic leaf holding one value per item (wheel modes, measured frequencies)."""
 
@@ -62,7 +64,7 @@ class Range:
 
     @classmethod
     def parse(cls, text: str) -> Range:
-        """``"(0, inf)"``, ``"[0, 0.5)"``, ``"[0, inf]"``: brackets include the end, parentheses exclude it."""
+        """`"(0, inf)"`, `"[0, 0.5)"`, `"[0, inf]"`: brackets include the end, parentheses exclude it."""
         m = re.fullmatch(r"\s*([\[(])\s*([^,\s]+)\s*,\s*([^,\s]+)\s*([\])])\s*", text)
         if not m:
             raise ValueError(f"range {text!r} is not of the form '(lo, hi]'")
@@ -77,7 +79,7 @@ class Range:
         )
 
     def contains(self, arr: np.ndarray) -> np.ndarray:
-        """Elementwise: is each value of ``arr`` (a float array) inside the range?"""
+        """Elementwise: is each value of `arr` (a float array) inside the range?"""
         lo_ok = (arr >= self.lo) if self.lo_inclusive else (arr > self.lo)
         hi_ok = (arr <= self.hi) if self.hi_inclusive else (arr < self.hi)
         inf_ok = (np.isposinf(arr) & (self.hi == math.inf) & self.hi_inclusive) | (
@@ -91,7 +93,7 @@ class FieldInfo:
     """What one dataclass field is, as stored in its metadata.
 
     kind: "param" (a dynamic pytree leaf), "option" (a static model choice, a pytree meta field) or
-    "group" (a nested parameter group: a pytree child, or a meta field when ``static``).
+    "group" (a nested parameter group: a pytree child, or a meta field when `static`).
     unit: SI unit ("-" for dimensionless); range: valid values of a param (each element of a tuple);
     choices: allowed values of an option; doc: one-line meaning; symbol: the symbol in the papers.
     """
@@ -117,7 +119,8 @@ def _field(default: Any, info: FieldInfo) -> Any:
 
 def param(default: Any = dataclasses.MISSING, *, unit: str, range: str, doc: str, symbol: str = "") -> Any:
     """A dynamic parameter (a pytree leaf, differentiable): default (omit for a required one), SI unit,
-    valid range as ``"(lo, hi]"`` text (see :meth:`Range.parse`), one-line meaning, paper symbol."""
+    valid range as `"(lo, hi]"` text (see [`Range.parse`][jaxcorr.params.Range.parse]), one-line meaning,
+    paper symbol."""
     return _field(default, FieldInfo("param", doc, unit=unit, range=Range.parse(range), symbol=symbol))
 
 
@@ -129,12 +132,12 @@ def option(default: Any, *, choices: tuple, doc: str) -> Any:
 
 
 def group(default: Any = dataclasses.MISSING, *, doc: str, static: bool = False) -> Any:
-    """A nested parameter group (a pytree child; a meta field when ``static``, e.g. the model options)."""
+    """A nested parameter group (a pytree child; a meta field when `static`, e.g. the model options)."""
     return _field(default, FieldInfo("group", doc, static=static))
 
 
 def field_info(cls_or_obj: Any, name: str) -> FieldInfo:
-    """The :class:`FieldInfo` of field ``name`` of a parameter class (or instance)."""
+    """The [`FieldInfo`][jaxcorr.params.FieldInfo] of field `name` of a parameter class (or instance)."""
     for f in dataclasses.fields(cls_or_obj):
         if f.name == name:
             return f.metadata[_META_KEY]
@@ -162,8 +165,9 @@ def _field_doc(name: str, info: FieldInfo) -> str:
 
 
 def base_dataclass(cls: type) -> type:
-    """Frozen dataclass whose every field is described by :func:`param`, :func:`option` or :func:`group`
-    (a shared base of parameter classes; not a pytree itself)."""
+    """Frozen dataclass whose every field is described by [`param`][jaxcorr.params.param],
+    [`option`][jaxcorr.params.option] or [`group`][jaxcorr.params.group] (a shared base of parameter classes;
+    not a pytree itself)."""
     cls = dataclasses.dataclass(frozen=True)(cls)
     for f in dataclasses.fields(cls):
         if _META_KEY not in f.metadata:
@@ -172,9 +176,9 @@ def base_dataclass(cls: type) -> type:
 
 
 def pytree_dataclass(cls: type) -> type:
-    """:func:`base_dataclass` registered as a JAX pytree, its data fields (params, groups) and meta
-    fields (options, static groups) read from the field metadata. The class docstring gains an
-    ``Attributes`` section generated from the same metadata."""
+    """[`base_dataclass`][jaxcorr.params.base_dataclass] registered as a JAX pytree, its data fields (params,
+    groups) and meta fields (options, static groups) read from the field metadata. The class docstring gains
+    an `Attributes` section generated from the same metadata."""
     cls = base_dataclass(cls)
     data, meta = [], []
     for f in dataclasses.fields(cls):
@@ -288,8 +292,8 @@ class ContinuousTrack(SupportedTrack):
 @pytree_dataclass
 class DiscreteTrack(SupportedTrack):
     """Rail on discrete, periodic supports (an infinite track). The receptance is exact for the infinite
-    track (:mod:`jaxcorr.receptances.rail_discrete`); it needs some damping (a pad or rail loss) to be
-    well defined in the pass bands."""
+    track ([`jaxcorr.receptances.rail_discrete`][jaxcorr.receptances.rail_discrete]); it needs some damping (a
+    pad or rail loss) to be well defined in the pass bands."""
 
     position: Scalar = param(
         0.0,
@@ -301,8 +305,9 @@ class DiscreteTrack(SupportedTrack):
 
 @pytree_dataclass
 class MeasuredTrack:
-    """A measured point receptance of the track (:mod:`jaxcorr.receptances.measured_data`): at least 4
-    increasing frequencies, and the receptance's real and imaginary parts of equal length."""
+    """A measured point receptance of the track
+    ([`jaxcorr.receptances.measured_data`][jaxcorr.receptances.measured_data]): at least 4 increasing
+    frequencies, and the receptance's real and imaginary parts of equal length."""
 
     rail: Rail = group(doc="the rail, kept for the contact (E, ν) (paths rail.*)")
     frequencies_hz: Values = param(unit="Hz", range="(0, inf)", doc="measurement frequencies, increasing")
@@ -316,9 +321,10 @@ TRACK_CLASSES: tuple[type, ...] = (EulerTail, ContinuousTrack, DiscreteTrack, Me
 
 @pytree_dataclass
 class Wheel:
-    """Wheel. Vertical dynamics (:func:`jaxcorr.receptances.wheel.wheel_receptance`): a rigid mass (the
-    paper's model) by default; optionally a primary suspension to a sprung mass, and flexible wheel
-    modes (the three modal tuples have equal lengths, one entry per mode)."""
+    """Wheel. Vertical dynamics
+    ([`jaxcorr.receptances.wheel.wheel_receptance`][jaxcorr.receptances.wheel.wheel_receptance]): a rigid mass
+    (the paper's model) by default; optionally a primary suspension to a sprung mass, and flexible wheel modes
+    (the three modal tuples have equal lengths, one entry per mode)."""
 
     mass: Scalar = param(unit="kg", range="(0, inf)", symbol="M_w", doc="unsprung mass per wheel")
     inertia: Scalar = param(
@@ -513,7 +519,8 @@ class System:
 
     @property
     def rail(self) -> Rail:
-        """The rail of the track model (read-only view; update it with ``replace(s, {'rail.youngs_modulus': ...})``)."""
+        """The rail of the track model (read-only view; update it with `replace(s, {'rail.youngs_modulus':
+        ...})`)."""
         return self.track.rail
 
 
@@ -589,8 +596,8 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
 
 
 def parameter_paths(system: Any, include_static: bool = True) -> list[str]:
-    """Dotted paths of every parameter of ``system`` (public spelling, e.g. ``rail.youngs_modulus``);
-    without ``include_static``, only the dynamic ones (no model options, no track.beam/track.layers)."""
+    """Dotted paths of every parameter of `system` (public spelling, e.g. `rail.youngs_modulus`);
+    without `include_static`, only the dynamic ones (no model options, no track.beam/track.layers)."""
     return [p for p, info, _ in iter_fields(system) if include_static or not info.is_static]
 
 
@@ -603,8 +610,8 @@ def get(system: Any, path: str) -> Any:
 
 
 def resolve_path(system: Any, path: str) -> list[str]:
-    """Attribute names of a dotted ``path`` in ``system`` (the alias ``rail.*`` resolved); a
-    ``ParameterError`` with the close names for an unknown path, or for a path that names a group."""
+    """Attribute names of a dotted `path` in `system` (the alias `rail.*` resolved); a
+    `ParameterError` with the close names for an unknown path, or for a path that names a group."""
     full = _canonical(path)
     obj = system
     names = full.split(".")
@@ -623,7 +630,7 @@ def resolve_path(system: Any, path: str) -> list[str]:
 
 
 def set_names(obj: Any, names: list[str], value: Any) -> Any:
-    """A copy of the dataclass tree ``obj`` with the field at attribute path ``names`` set to ``value``."""
+    """A copy of the dataclass tree `obj` with the field at attribute path `names` set to `value`."""
     if len(names) == 1:
         return dataclasses.replace(obj, **{names[0]: value})
     child = getattr(obj, names[0])
@@ -638,11 +645,11 @@ def _owner_info(system, names):
 
 
 def replace(system: System, updates: dict[str, Any]) -> System:
-    """Functional update: a copy of ``system`` with ``{dotted_path: value}`` applied.
+    """Functional update: a copy of `system` with `{dotted_path: value}` applied.
 
-    Concrete values are validated (``ParameterError``, a ``ValueError``, naming path, value and valid
-    range); traced values (inside ``jit``/``grad``) are passed through unchecked. An option takes the
-    allowed value it equals (``track.layers = 1.0`` from the command line is stored as ``1``).
+    Concrete values are validated (`ParameterError`, a `ValueError`, naming path, value and valid
+    range); traced values (inside `jit`/`grad`) are passed through unchecked. An option takes the
+    allowed value it equals (`track.layers = 1.0` from the command line is stored as `1`).
     """
     for path, value in updates.items():
         names = resolve_path(system, path)
@@ -696,7 +703,7 @@ def validate_relations(system: System) -> System:
 
 
 def _is_concrete(value):
-    """No traced value in ``value`` (a leaf or a tuple of leaves)."""
+    """No traced value in `value` (a leaf or a tuple of leaves)."""
     return not any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(value))
 
 
@@ -725,15 +732,15 @@ def _check(path, info, value):
 
 
 def check_value(path: str, value: Any) -> None:
-    """Raise ``ParameterError`` if a concrete ``value`` is outside the valid range (or the choices) of
-    ``path``; unknown paths and traced values pass unchecked."""
+    """Raise `ParameterError` if a concrete `value` is outside the valid range (or the choices) of
+    `path`; unknown paths and traced values pass unchecked."""
     path = _public(_canonical(path))
     if path in PARAMETERS:
         _check(path, PARAMETERS[path], value)
 
 
 def validate(system: System) -> System:
-    """Check every concrete parameter of ``system``; returns it unchanged or raises ParameterError."""
+    """Check every concrete parameter of `system`; returns it unchanged or raises ParameterError."""
     for path, info, owner in iter_fields(system):
         _check(path, info, getattr(owner, path.rsplit(".", 1)[-1]))
     return validate_relations(system)

@@ -9,16 +9,17 @@ REFERENCE_LINES_HZ = (300.0, 1100.0)
 
 
 def tail_valid_hz(track):
-    """The frequency (Hz) below which a map of ``track`` is shaded as invalid: RECEPTANCE_VALID_HZ for
-    the Euler-tail track (:class:`jaxcorr.params.EulerTail`, the high-frequency tail of the receptance,
-    which ignores the support), None (no shading) for the track models valid at every frequency."""
+    """The frequency (Hz) below which a map of `track` is shaded as invalid: RECEPTANCE_VALID_HZ for
+    the Euler-tail track ([`jaxcorr.params.EulerTail`][jaxcorr.params.EulerTail], the high-frequency tail of
+    the receptance, which ignores the support), None (no shading) for the track models valid at every
+    frequency."""
     from .params import EulerTail
 
     return RECEPTANCE_VALID_HZ if isinstance(track, EulerTail) else None
 
 
 def system_label(system, skip=()):
-    """Short description of the key parameters of a system, for figure titles. ``skip``: keys among
+    """Short description of the key parameters of a system, for figure titles. `skip`: keys among
     P0, tau, d, I_w, mu, lag to leave out (those a figure varies)."""
     c, w = system.contact, system.wheel
     inertia = float(w.inertia)
@@ -35,9 +36,9 @@ def system_label(system, skip=()):
 
 def draw_map(ax, m, valid_hz=None, lines_hz=REFERENCE_LINES_HZ, levels=10):
     """Afferrante & Ciavarella (2009) Fig 3 style: filled contours of -Re(W1) from 0 to its maximum in
-    ``levels`` levels, lambda* markers per speed, dashed constant-frequency lines, and, where
-    ``valid_hz`` is given (Hz, e.g. :func:`tail_valid_hz` of the map's track), the f < valid_hz region
-    hatched as outside the track model's validity."""
+    `levels` levels, lambda* markers per speed, dashed constant-frequency lines, and, where
+    `valid_hz` is given (Hz, e.g. [`tail_valid_hz`][jaxcorr.plots.tail_valid_hz] of the map's track), the f <
+    valid_hz region hatched as outside the track model's validity."""
     speeds = np.asarray(m.speeds)
     lam_mm = np.asarray(m.wavelengths) * 1e3
     growth = -np.asarray(m.re_w1).T
@@ -80,7 +81,7 @@ def draw_map(ax, m, valid_hz=None, lines_hz=REFERENCE_LINES_HZ, levels=10):
 
 
 def map_figure(m, title, valid_hz=None):
-    """A one-panel figure of :func:`draw_map` (``valid_hz``: see there)."""
+    """A one-panel figure of [`draw_map`][jaxcorr.plots.draw_map] (`valid_hz`: see there)."""
     fig = Figure(figsize=(7.5, 5.5), layout="constrained")
     ax = fig.add_subplot()
     draw_map(ax, m, valid_hz=valid_hz)
@@ -89,8 +90,8 @@ def map_figure(m, title, valid_hz=None):
 
 
 def curves_figure(panels, suptitle):
-    """A row of line plots. ``panels``: list of dicts with ``x``, ``curves`` ({label: y}), ``xlabel``,
-    ``ylabel`` and optional ``style`` (matplotlib format string)."""
+    """A row of line plots. `panels`: list of dicts with `x`, `curves` ({label: y}), `xlabel`,
+    `ylabel` and optional `style` (matplotlib format string)."""
     fig = Figure(figsize=(5.0 * len(panels), 4.2), layout="constrained")
     for k, p in enumerate(panels):
         ax = fig.add_subplot(1, len(panels), k + 1)
@@ -123,8 +124,8 @@ def receptance_figure(freq_hz, curves, title):
 
 
 def tornado_figure(sens, top, title):
-    """Tornado plot of a :class:`jaxcorr.sensitivities.Sensitivity`: elasticities of the worst growth g and
-    of lambda* for the ``top`` parameters ranked by |elasticity of g|."""
+    """Tornado plot of a [`jaxcorr.sensitivities.Sensitivity`][jaxcorr.sensitivities.Sensitivity]:
+    elasticities of the worst growth g and of lambda* for the `top` parameters ranked by |elasticity of g|."""
     n = min(top, len(sens.paths))
     fig = Figure(figsize=(9.0, 0.35 * n + 1.6), layout="constrained")
     ax_g, ax_l = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2, sharey=None)
@@ -147,8 +148,8 @@ def tornado_figure(sens, top, title):
 
 
 def history_figure(history, paths):
-    """Convergence of :func:`jaxcorr.optimisation.optimise`: worst growth and each varied parameter against
-    iteration, one line per start."""
+    """Convergence of [`jaxcorr.optimisation.optimise`][jaxcorr.optimisation.optimise]: worst growth and each
+    varied parameter against iteration, one line per start."""
     fig = Figure(figsize=(4.0 * (1 + len(paths)), 3.6), layout="constrained")
     starts = np.asarray(history["start"])
     for k, key in enumerate(["worst_growth_w"] + list(paths)):
@@ -164,7 +165,8 @@ def history_figure(history, paths):
 
 
 def sweep_figure(sweep, title):
-    """Worst growth of a :func:`jaxcorr.sweep.product_sweep` over one (line) or two (contours) parameters."""
+    """Worst growth of a [`jaxcorr.sweep.product_sweep`][jaxcorr.sweep.product_sweep] over one (line) or two
+    (contours) parameters."""
     paths = list(sweep.values)
     fig = Figure(figsize=(7.0, 5.0), layout="constrained")
     ax = fig.add_subplot()
@@ -215,8 +217,8 @@ def forecast_figure(wavelengths, years, levels, iso_wavelengths, iso_levels, thr
 
 
 def simulation_figure(out, title):
-    """Time-domain pass (:func:`jaxcorr.timedomain.study.run` output): contact force and creepage
-    against position, their amplitude spectra against wavelength, and the wear spectrum."""
+    """Time-domain pass ([`jaxcorr.timedomain.study.run`][jaxcorr.timedomain.study.run] output): contact force
+    and creepage against position, their amplitude spectra against wavelength, and the wear spectrum."""
     fig = Figure(figsize=(11.0, 8.0), layout="constrained")
     axes = [fig.add_subplot(3, 2, k + 1) for k in range(6)]
     x = out["x_m"]

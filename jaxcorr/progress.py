@@ -5,9 +5,9 @@ import time
 
 
 class Progress:
-    """``Progress(total, label)``; call ``update(done, note="")`` as work completes and ``close()`` at the
-    end. Writes one self-overwriting line to ``stream`` (stderr by default), at most every ``every`` s;
-    silent when ``enabled`` is False."""
+    """`Progress(total, label)`; call `update(done, note="")` as work completes and `close()` at the
+    end. Writes one self-overwriting line to `stream` (stderr by default), at most every `every` s;
+    silent when `enabled` is False."""
 
     def __init__(self, total, label="", stream=None, enabled=True, every=0.2, width=28):
         self.total, self.label, self.enabled = max(int(total), 1), label, enabled

@@ -3,10 +3,10 @@ resonance-free regime as a step forward to explain the 'enigma'?", Wear, Figs 3�
 function returns a Figure and the columns of numbers behind it.
 
 Figs 3–7 take any system (the paper's: preset afferrante2009, the Euler-tail track) and set the values
-each figure varies (tau, d, I_w, P0). Figs 8–10 (:data:`DISCRETE_FIGURES`) are those of a discretely
-supported track; :func:`discrete_system` chooses it: the given system when its track is discrete,
-otherwise the preset :data:`DISCRETE_PRESET` (the paper's BR concrete track) with the same overrides.
-Every other value is the system's: nothing of a preset is repeated here."""
+each figure varies (tau, d, I_w, P0). Figs 8–10 (`DISCRETE_FIGURES`) are those of a discretely
+supported track; [`discrete_system`][jaxcorr.reproduce.discrete_system] chooses it: the given system when its
+track is discrete, otherwise the preset `DISCRETE_PRESET` (the paper's BR concrete track) with the same
+overrides. Every other value is the system's: nothing of a preset is repeated here."""
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -26,9 +26,9 @@ def _map(system, updates=None):
 
 
 def discrete_system(system, overrides=None):
-    """The system of Figs 8–10: ``system`` if its track is a :class:`~jaxcorr.params.DiscreteTrack`,
-    otherwise the preset :data:`DISCRETE_PRESET` with ``overrides`` ({dotted path: value}, those
-    applied to ``system``). Returns (system, True where it is the preset)."""
+    """The system of Figs 8–10: `system` if its track is a [`DiscreteTrack`][jaxcorr.params.DiscreteTrack],
+    otherwise the preset `DISCRETE_PRESET` with `overrides` ({dotted path: value}, those
+    applied to `system`). Returns (system, True where it is the preset)."""
     if isinstance(system.track, DiscreteTrack):
         return system, False
     from .presets import load_preset
@@ -157,7 +157,7 @@ def fig7(system):
 
 
 def fig8(system):
-    """Vertical receptance of the discretely supported track of ``system`` (the paper's: the BR track,
+    """Vertical receptance of the discretely supported track of `system` (the paper's: the BR track,
     preset grassie_br_concrete) above a sleeper and at mid-span, with the Euler-beam tail of eq 30."""
     from .params import EulerTail
     from .plots import receptance_figure
@@ -186,7 +186,7 @@ def fig8(system):
 
 
 def _discrete_maps(base, cases, title, shape):
-    """Fig 3-style maps of the discrete system ``base`` for a list of (label, key, updates)."""
+    """Fig 3-style maps of the discrete system `base` for a list of (label, key, updates)."""
     fig = Figure(figsize=(6 * shape[1], 4.6 * shape[0]), layout="constrained")
     cols = {"speed_m_s": SPEEDS}
     for k, (label, key, updates) in enumerate(cases):
@@ -202,7 +202,7 @@ def _discrete_maps(base, cases, title, shape):
 
 def fig9(system):
     """Discrete supports (the paper's: BR track), transient model: excitation above a sleeper and
-    between sleepers (at half the spacing) of ``system``."""
+    between sleepers (at half the spacing) of `system`."""
     _check_discrete(system, "fig9")
     half = float(system.track.spacing) / 2
     return _discrete_maps(
@@ -218,7 +218,7 @@ def fig9(system):
 
 def fig10(system):
     """Discrete supports, transient effects removed (steady model): I_w -> 0 and the system's inertia
-    (the paper's: Table 1), above and between sleepers of ``system``."""
+    (the paper's: Table 1), above and between sleepers of `system`."""
     _check_discrete(system, "fig10")
     steady = {"model.transient": False}
     half = float(system.track.spacing) / 2

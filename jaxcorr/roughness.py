@@ -74,7 +74,7 @@ ISO3095_LEVELS_DB = (
 
 
 def band_index(wavelength):
-    """The one-third-octave band k whose centre 0.01 * 10^(k/10) m is nearest (in log) to ``wavelength``
+    """The one-third-octave band k whose centre 0.01 * 10^(k/10) m is nearest (in log) to `wavelength`
     (m); nominal ISO centre wavelengths map to their band."""
     return np.floor(10 * np.log10(np.asarray(wavelength, dtype=float) / 0.01) + 0.5).astype(int)
 
@@ -83,7 +83,7 @@ ISO3095_BANDS = tuple(int(k) for k in band_index(ISO3095_WAVELENGTHS))
 
 
 def band_wavelengths(bands):
-    """Exact centre wavelengths lambda_k = 0.01 * 10^(k/10) (m) of band indices ``bands`` (eq 2)."""
+    """Exact centre wavelengths lambda_k = 0.01 * 10^(k/10) (m) of band indices `bands` (eq 2)."""
     return 0.01 * 10.0 ** (np.asarray(bands, dtype=float) / 10)
 
 
@@ -99,12 +99,12 @@ def level_db(rms):
 
 
 def rms_from_level(level):
-    """rms value (m) of a level (dB re 1 um), the inverse of :func:`level_db`."""
+    """rms value (m) of a level (dB re 1 um), the inverse of [`level_db`][jaxcorr.roughness.level_db]."""
     return REFERENCE_RMS * 10.0 ** (jnp.asarray(level) / 20)
 
 
 def iso3095_limit(bands=ISO3095_BANDS):
-    """ISO 3095:2013 limit levels (dB re 1 um) for band indices ``bands`` (-5 ... 16, i.e. 3.15 mm to
+    """ISO 3095:2013 limit levels (dB re 1 um) for band indices `bands` (-5 ... 16, i.e. 3.15 mm to
     400 mm); ValueError outside the table."""
     table = dict(zip(ISO3095_BANDS, ISO3095_LEVELS_DB, strict=False))
     bands = [int(k) for k in np.atleast_1d(bands)]
@@ -120,7 +120,7 @@ def iso3095_limit(bands=ISO3095_BANDS):
 def read_profile_csv(path, min_points=2):
     """Read a rail profile CSV: two numeric columns, position (m) and surface height (m); an optional
     header row and '#' comment lines (the rules of every numeric table jaxcorr reads). Positions must be
-    finite and strictly increasing, with at least ``min_points`` rows. Returns (x, z) NumPy arrays (m)."""
+    finite and strictly increasing, with at least `min_points` rows. Returns (x, z) NumPy arrays (m)."""
     data = read_rows(path, 2, "two", "position in m, height in m", "rail profile")
     x, z = data[:, 0], data[:, 1]
     if x.size < min_points or not np.all(np.isfinite(data)) or np.any(np.diff(x) <= 0):
@@ -132,8 +132,8 @@ def read_profile_csv(path, min_points=2):
 
 
 def uniform(x, z, rtol=1e-6):
-    """(spacing, heights) on a uniform grid: unchanged when the spacing of ``x`` (m) varies by less than
-    ``rtol``, otherwise ``z`` linearly interpolated onto len(x) points from x[0] to x[-1]."""
+    """(spacing, heights) on a uniform grid: unchanged when the spacing of `x` (m) varies by less than
+    `rtol`, otherwise `z` linearly interpolated onto len(x) points from x[0] to x[-1]."""
     x, z = np.asarray(x, dtype=float), np.asarray(z, dtype=float)
     dx = np.diff(x)
     spacing = (x[-1] - x[0]) / (x.size - 1)
@@ -143,7 +143,7 @@ def uniform(x, z, rtol=1e-6):
 
 
 def _bin_bands(n, spacing):
-    """Band index of each one-sided FFT bin j = 1 ... n//2 of n samples at ``spacing`` (m), and the
+    """Band index of each one-sided FFT bin j = 1 ... n//2 of n samples at `spacing` (m), and the
     bin weights (2, or 1 for the Nyquist bin of even n) of the one-sided Parseval sum."""
     j = np.arange(1, n // 2 + 1)
     weights = np.full(j.size, 2.0)
@@ -153,7 +153,7 @@ def _bin_bands(n, spacing):
 
 
 def resolved_bands(n, spacing):
-    """Band indices that hold at least one FFT bin of a profile of n samples at ``spacing`` (m)."""
+    """Band indices that hold at least one FFT bin of a profile of n samples at `spacing` (m)."""
     return np.unique(_bin_bands(n, spacing)[0])
 
 
@@ -189,17 +189,19 @@ def band_levels(z, spacing, bands, detrend="linear"):
 
 
 def profile_levels(x, z, bands, detrend="linear"):
-    """:func:`band_levels` of a profile at positions x (m, uniform or not; see :func:`uniform`)."""
+    """[`band_levels`][jaxcorr.roughness.band_levels] of a profile at positions x (m, uniform or not; see
+    [`uniform`][jaxcorr.roughness.uniform])."""
     spacing, zu = uniform(x, z)
     return band_levels(zu, spacing, bands, detrend)
 
 
 def synthetic_profile(levels, bands, length, spacing, seed=0):
-    """A random-phase profile whose one-third-octave levels are ``levels`` (dB re 1 um) in ``bands``.
+    """A random-phase profile whose one-third-octave levels are `levels` (dB re 1 um) in `bands`.
 
     Each band's energy r_k^2 is shared equally among the FFT bins of the band, each bin with a random
-    phase (NumPy generator seeded with ``seed``); other wavelengths are absent. length, spacing: of the
-    profile (m). Returns (x, z) in m; :func:`band_levels` of it gives ``levels`` back to round-off.
+    phase (NumPy generator seeded with `seed`); other wavelengths are absent. length, spacing: of the
+    profile (m). Returns (x, z) in m; [`band_levels`][jaxcorr.roughness.band_levels] of it gives `levels` back
+    to round-off.
     """
     n = int(round(length / spacing))
     bins, weights = _bin_bands(n, spacing)
@@ -220,7 +222,7 @@ def synthetic_profile(levels, bands, length, spacing, seed=0):
 
 
 def contact_filter(wavelength, length):
-    """Amplitude transfer of the average over a length ``length`` (m) at ``wavelength`` (m):
+    """Amplitude transfer of the average over a length `length` (m) at `wavelength` (m):
     |sin(pi l / lambda) / (pi l / lambda)| (-)."""
     x = jnp.asarray(length) / jnp.asarray(wavelength)
     return jnp.abs(jnp.sinc(x))
@@ -228,7 +230,7 @@ def contact_filter(wavelength, length):
 
 def contact_filter_db(bands, length, points=64):
     """The contact filter of each band in dB (<= 0): 10 log10 of the mean |H|^2 over the band,
-    log-spaced ``points`` across it (finite also for the bands that hold a zero of H)."""
+    log-spaced `points` across it (finite also for the bands that hold a zero of H)."""
     lo, hi = band_edges(bands)
     u = (np.arange(points) + 0.5) / points
     lam = lo[:, None] * (hi / lo)[:, None] ** u[None, :]
@@ -236,7 +238,7 @@ def contact_filter_db(bands, length, points=64):
 
 
 def moving_average(z, spacing, length):
-    """The profile averaged over a window of the odd number of samples nearest to ``length`` (m),
+    """The profile averaged over a window of the odd number of samples nearest to `length` (m),
     centred, periodic at the ends (the successive averaging of Johansson & Nielsen's contact filter).
     Its transfer at wavenumber k is sin(M k dx / 2) / (M sin(k dx / 2)) for M samples of dx."""
     m = 2 * int(round(length / (2 * spacing))) + 1

@@ -1,6 +1,7 @@
 """Sensitivity of the worst growth g and of its wavelength lambda* to every numeric parameter of a
-System: gradients (one reverse pass each, envelope / implicit-function theorems, :mod:`.objectives`),
-elasticities d ln|g| / d ln p = (p / g) dg/dp, and central finite differences beside them as a check.
+System: gradients (one reverse pass each, envelope / implicit-function theorems,
+[`objectives`][jaxcorr.objectives]), elasticities d ln|g| / d ln p = (p / g) dg/dp, and central finite
+differences beside them as a check.
 """
 
 import dataclasses
@@ -84,7 +85,7 @@ def _step(path, value):
 
 
 def finite_difference(fun, system, path, value):
-    """(f(p + h) - f(p - h')) / (h + h') at ``path``, steps from :func:`_step`."""
+    """(f(p + h) - f(p - h')) / (h + h') at `path`, steps from `_step`."""
     value = float(value)  # a Python float keeps the leaf weakly typed: no recompilation per path
     up, down = _step(path, value)
     f_up = float(fun(replace(system, {path: value + up})))
@@ -94,8 +95,10 @@ def finite_difference(fun, system, path, value):
 
 def sensitivity(system, conditions, finite_differences=True, progress=None):
     """Gradient, finite difference and elasticity of the worst growth g and of lambda* for every numeric
-    parameter of ``system`` over ``conditions`` (:class:`jaxcorr.objectives.Conditions`).
-    progress: optional callable(i, n) for the finite-difference loop. Returns a :class:`Sensitivity`."""
+    parameter of `system` over `conditions`
+    ([`jaxcorr.objectives.Conditions`][jaxcorr.objectives.Conditions]).
+    progress: optional callable(i, n) for the finite-difference loop. Returns a
+    [`Sensitivity`][jaxcorr.sensitivities.Sensitivity]."""
     paths, skipped = numeric_paths(system)
 
     def g_fun(s):

@@ -14,12 +14,12 @@ vertical factor 1 + k_H (H_rail + H_w), whose zeros are the poles of the passive
 system and so are stable, and the rotational factor F(s) = det(I - R Q_Omega(s) Y(s)). Self-excitation
 can only come from the rotational factor, and only where R Q_Omega > 0: where the creep force rises when
 the wheel speeds up, i.e. beyond the peak of the creep curve, which a falling friction law
-(:mod:`jaxcorr.friction`) makes possible (with the constant-friction law Q_Omega < 0 always).
+([`jaxcorr.friction`][jaxcorr.friction]) makes possible (with the constant-friction law Q_Omega < 0 always).
 
-The rotation (``model.wheel_rotation``): by default the rigid wheel of inertia I_w,
+The rotation (`model.wheel_rotation`): by default the rigid wheel of inertia I_w,
 Y = 1 / (I_w s), a single real root s = R Q_Omega / I_w (a divergence: the wheel runs away, the adhesion
-limit). With ``"torsion"`` (and a finite torsional stiffness k_t), a wheelset of two identical wheels (each I_w) on shafts
-of stiffness k_t and damping c_t to a drive inertia I_d that carries the mean torque; I_d = inf is a
+limit). With `"torsion"` (and a finite torsional stiffness k_t), a wheelset of two identical wheels (each I_w)
+on shafts of stiffness k_t and damping c_t to a drive inertia I_d that carries the mean torque; I_d = inf is a
 speed-controlled drive. The equations of motion (speeds Omega_j, twists phi_j = theta_j - theta_d):
 
     I_w dOmega_j/dt = d Omega_j - k_t phi_j - c_t (Omega_j - Omega_d),    d = R Q_Omega,
@@ -33,12 +33,12 @@ d > 0.
 
 The transient (Carter) contact makes Q_Omega depend on frequency; the roots then use Q_Omega at the
 root's own frequency (eight fixed-point iterations from the steady value): exact for the steady
-model (``model.transient = false``, the model of the time-domain simulator), a frozen-frequency
-approximation otherwise. :func:`nyquist_count` counts the unstable roots independently, by the argument
-principle (the Nyquist criterion) on F evaluated along the imaginary axis.
+model (`model.transient = false`, the model of the time-domain simulator), a frozen-frequency
+approximation otherwise. [`nyquist_count`][jaxcorr.stability.nyquist_count] counts the unstable roots
+independently, by the argument principle (the Nyquist criterion) on F evaluated along the imaginary axis.
 
-Margin: :func:`margin` = -max Re(s) (1/s), the decay rate of the least-stable root; positive is stable.
-It is differentiable in every parameter (simple eigenvalues).
+Margin: [`margin`][jaxcorr.stability.margin] = -max Re(s) (1/s), the decay rate of the least-stable root;
+positive is stable. It is differentiable in every parameter (simple eigenvalues).
 """
 
 import functools
@@ -72,8 +72,8 @@ def _is_inf(value) -> bool:
 
 
 def torsion(system) -> bool:
-    """Whether the wheelset torsion model is on (``model.wheel_rotation = "torsion"``, a static option);
-    ValueError if it is and a concrete ``wheel.axle_torsional_stiffness`` is not finite."""
+    """Whether the wheelset torsion model is on (`model.wheel_rotation = "torsion"`, a static option);
+    ValueError if it is and a concrete `wheel.axle_torsional_stiffness` is not finite."""
     rotation = system.model.wheel_rotation
     if rotation not in WHEEL_ROTATIONS:
         raise ValueError(f"model.wheel_rotation = {rotation!r} is not one of {', '.join(WHEEL_ROTATIONS)}")
@@ -89,9 +89,9 @@ def torsion(system) -> bool:
 
 def rotation_factor(system, omega, q_omega) -> Any:
     """g = 1 / (1 / (R Y(i omega)) - Q_Omega) of the torsion model, in place of
-    :func:`jaxcorr.coupling.inertia_factor` (Omega1 = Q_P g P1, from iOmega1 = Y R Q1), for one wheel on
-    one rail: the wheel on its shaft to a speed-controlled drive, or to the drive's share J = I_d / 2
-    (the wheelset's symmetric motion, as in the time domain):
+    [`jaxcorr.coupling.inertia_factor`][jaxcorr.coupling.inertia_factor] (Omega1 = Q_P g P1, from iOmega1 = Y
+    R Q1), for one wheel on one rail: the wheel on its shaft to a speed-controlled drive, or to the drive's
+    share J = I_d / 2 (the wheelset's symmetric motion, as in the time domain):
     1/(R Y) = s [I_w J s^2 + (I_w + J)(c_t s + k_t)] / (R (J s^2 + c_t s + k_t)), s = i omega, which is
     (I_w s^2 + c_t s + k_t) / (R s) for J = inf. Safe for traced values (an infinite I_d is selected with
     masked inputs); omega > 0 (rad/s), q_omega (N s/rad) broadcast together."""
@@ -112,7 +112,7 @@ def rotation_factor(system, omega, q_omega) -> Any:
 
 def contact_damping(system, speed, omega=0.0) -> Any:
     """d = R Q_Omega (N m s/rad) at speed V (m/s) and angular frequency omega (rad/s, >= 0): the torque
-    per unit wheel angular speed that the contact feeds back, with the friction law and (``model.transient``)
+    per unit wheel angular speed that the contact feeds back, with the friction law and (`model.transient`)
     Carter's Q^_Omega(zeta), zeta = 2 omega a0 / V. Complex; real at omega = 0 or in the steady model.
     d < 0 damps the rotation, d > 0 (a falling creep curve) feeds it."""
     c0 = contact.zeroth_order(system, speed)
@@ -174,8 +174,8 @@ def _least_stable(s):
 
 
 def roots(system, speed) -> Roots:
-    """:class:`Roots` of the rotational loop at speed V (m/s). See the module docstring. The inputs are
-    checked here; the loop then runs as one compiled program (the drive's kind static)."""
+    """[`Roots`][jaxcorr.stability.Roots] of the rotational loop at speed V (m/s). See the module docstring.
+    The inputs are checked here; the loop then runs as one compiled program (the drive's kind static)."""
     _check_inertia(system)
     torsion(system)  # its concrete check, before the trace
     return _roots(system, speed, _is_inf(system.wheel.drive_inertia))
@@ -242,7 +242,7 @@ def open_loop(system, speed, omega) -> Any:
     """The open-loop transfer function L(i omega) = -d(omega) Y(i omega) of one wheel (complex, omega's
     shape; omega in rad/s, any sign), whose Nyquist plot is read against -1: the rigid wheel, or the
     wheel on its axle to a speed-controlled drive (for a finite drive inertia the two wheels are coupled:
-    use :func:`loop_factor`, the determinant)."""
+    use [`loop_factor`][jaxcorr.stability.loop_factor], the determinant)."""
     w = system.wheel
     if torsion(system) and not _is_inf(w.drive_inertia):
         raise ValueError(
@@ -320,7 +320,8 @@ def _with_tau(system, tau):
 
 
 def stability_map(system, speeds, tractive_ratios) -> StabilityMap:
-    """:class:`StabilityMap` of ``system`` on the grid speeds x tractive_ratios (vmapped, jitted)."""
+    """[`StabilityMap`][jaxcorr.stability.StabilityMap] of `system` on the grid speeds x tractive_ratios
+    (vmapped, jitted)."""
     _check_inertia(system)
     speeds = jnp.asarray(speeds, dtype=float)
     taus = jnp.asarray(tractive_ratios, dtype=float)

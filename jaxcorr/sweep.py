@@ -1,13 +1,13 @@
 """Large evaluations in bounded memory, spread over every device: speed–wavelength maps evaluated in
-chunks of speeds, and parameter sweeps (a batch of Systems under ``vmap``) in chunks of systems, each
-chunk sharded along its batch axis over ``jax.devices()`` with ``jax.sharding``.
+chunks of speeds, and parameter sweeps (a batch of Systems under `vmap`) in chunks of systems, each
+chunk sharded along its batch axis over `jax.devices()` with `jax.sharding`.
 
-Memory: one chunk holds ``chunk_points`` grid points (default 2^20, about 8 MB per float64 field; the
+Memory: one chunk holds `chunk_points` grid points (default 2^20, about 8 MB per float64 field; the
 evaluation keeps a few tens of fields alive), whatever the total, so 10^8 points run in the memory of
-10^6. A map keeps its full (n_s, n_l) grid on the host only if ``keep_map`` (10^8 points = 800 MB).
+10^6. A map keeps its full (n_s, n_l) grid on the host only if `keep_map` (10^8 points = 800 MB).
 
-Several hosts: start every process with ``jax.distributed.initialize()`` (coordinator address, number of
-processes, process id; automatic on Cloud TPU and SLURM) before any computation; ``jax.devices()`` then
+Several hosts: start every process with `jax.distributed.initialize()` (coordinator address, number of
+processes, process id; automatic on Cloud TPU and SLURM) before any computation; `jax.devices()` then
 lists the devices of all hosts and the same call shards over them, each process feeding its own devices.
 """
 
@@ -31,7 +31,7 @@ CHUNK_POINTS = 2**20
 
 
 def devices(n=None):
-    """The first ``n`` of ``jax.devices()`` (all if None); a clear error if fewer exist."""
+    """The first `n` of `jax.devices()` (all if None); a clear error if fewer exist."""
     available = jax.devices()
     if n is None:
         return available
@@ -60,7 +60,7 @@ def _chunk_size(per_item, n_items, n_dev, chunk_points):
 
 
 def _pad(a, size):
-    """Pad the leading axis of ``a`` to ``size`` by repeating its last entry (results are trimmed)."""
+    """Pad the leading axis of `a` to `size` by repeating its last entry (results are trimmed)."""
     extra = size - a.shape[0]
     return a if extra == 0 else np.concatenate([a, np.repeat(a[-1:], extra, axis=0)])
 
@@ -68,9 +68,9 @@ def _pad(a, size):
 def map_chunked(
     system, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, keep_map=True, progress=False
 ):
-    """:func:`jaxcorr.growth_map` evaluated in chunks of speeds, each sharded over ``n_devices``
-    devices (all by default). Same result to round-off. keep_map=False returns ``re_w1 = None`` and keeps
-    only the per-speed summary (bounded memory for any number of speeds)."""
+    """[`jaxcorr.growth_map`][jaxcorr.growth.growth_map] evaluated in chunks of speeds, each sharded over
+    `n_devices` devices (all by default). Same result to round-off. keep_map=False returns `re_w1 = None` and
+    keeps only the per-speed summary (bounded memory for any number of speeds)."""
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
     check_frequencies(system.track, grid_frequencies(v, lam))
@@ -111,8 +111,8 @@ def map_chunked(
 class Sweep:
     """Worst growth of each system of a parameter sweep. values: {path: (n,)} the swept values;
     worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, lambda* there;
-    speed (n,) m/s, the worst speed; shape: the grid shape for :func:`product` sweeps, else (n,).
-    A registered pytree (shape is static)."""
+    speed (n,) m/s, the worst speed; shape: the grid shape for [`product`][jaxcorr.sweep.product] sweeps, else
+    (n,). A registered pytree (shape is static)."""
 
     values: dict
     worst: Any
@@ -139,7 +139,7 @@ def _worst_of(system, speeds, wavelengths):
 
 
 def _batched(system, paths, arrays):
-    """System whose leaves at ``paths`` are the batch arrays, and the matching vmap in_axes pytree."""
+    """System whose leaves at `paths` are the batch arrays, and the matching vmap in_axes pytree."""
     batch = system
     for p, a in zip(paths, arrays, strict=False):
         batch = _set_leaf(batch, p, a)
@@ -169,9 +169,10 @@ def parameter_sweep(
 ):
     """Worst growth (min over the speeds x wavelengths grid, lambda* refined) for each system of a sweep.
 
-    values: {path: (n,)} zipped values (use :func:`product` for every combination); each value is
-    checked against the parameter's valid range first. The n systems are evaluated with ``vmap`` in
-    chunks of ``chunk_points`` grid points, sharded over ``n_devices`` devices. Returns a :class:`Sweep`.
+    values: {path: (n,)} zipped values (use [`product`][jaxcorr.sweep.product] for every combination); each
+    value is checked against the parameter's valid range first. The n systems are evaluated with `vmap` in
+    chunks of `chunk_points` grid points, sharded over `n_devices` devices. Returns a
+    [`Sweep`][jaxcorr.sweep.Sweep].
     """
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
@@ -216,8 +217,8 @@ def parameter_sweep(
 
 
 def product_sweep(system, axes, speeds, wavelengths, **kwargs):
-    """:func:`parameter_sweep` over every combination of ``axes`` = {path: 1-D values}; the result's
-    arrays are flat, ``shape`` gives the grid (one axis per path, in order)."""
+    """[`parameter_sweep`][jaxcorr.sweep.parameter_sweep] over every combination of `axes` = {path: 1-D
+    values}; the result's arrays are flat, `shape` gives the grid (one axis per path, in order)."""
     flat, shape = product(axes)
     res = parameter_sweep(system, flat, speeds, wavelengths, **kwargs)
     return dataclasses.replace(res, shape=shape)

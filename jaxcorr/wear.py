@@ -3,8 +3,9 @@ frictional-energy law (Müller 1999, "A linear wheel-track model to predict inst
 corrugation", J. Sound Vib.; "Rail corrugation characteristics of Cologne Egg fastener section in small
 radius curve", its eq 5) and for Archard's law (Johansson & Nielsen 2007, "Rail corrugation growth —
 influence of powered wheelsets with wheel tread irregularities", Wear 262). A wear law is one object,
-:class:`EnergyWear` or :class:`ArchardWear`, accepted by every wear computation of the library: here,
-the forecast (:mod:`jaxcorr.evolution`) and the time domain (:mod:`jaxcorr.timedomain.wear`).
+[`EnergyWear`][jaxcorr.wear.EnergyWear] or [`ArchardWear`][jaxcorr.wear.ArchardWear], accepted by every wear
+computation of the library: here, the forecast ([`jaxcorr.evolution`][jaxcorr.evolution]) and the time domain
+([`jaxcorr.timedomain.wear`][jaxcorr.timedomain.wear]).
 
 The depth worn per wheel passage is k_E W / (rho 2b V): the energy dissipated per unit rail length W/V,
 spread over the contact width 2b, times the energy wear coefficient k_E (kg/J) over the density rho.
@@ -18,7 +19,7 @@ eq 9) is G_f = |Delta_n / Delta_0|^{1/n} - 1 = exp(Re lambda) - 1 per passage.
 
 Archard (Johansson & Nielsen 2007 eq 3): V_wear = k_w N d / H. In the slip zone the frictional work is
 mu N d, so the worn mass per unit frictional work is rho k_w / (mu H): k_E = rho k_w / (mu H), with the
-system's friction coefficient mu (``contact.friction``).
+system's friction coefficient mu (`contact.friction`).
 """
 
 import jax.numpy as jnp
@@ -44,18 +45,18 @@ class EnergyWear:
 class ArchardWear:
     """Archard's wear law (Johansson & Nielsen 2007 eq 3): wear_coefficient k_w (-; 1e-4 in their Sec
     5.2.1, measured 0 to 4.4e-4 in twin-disc tests); hardness H of the rail (Pa; 2.65 GPa); density rho
-    (kg/m^3). The friction coefficient is the system's ``contact.friction``."""
+    (kg/m^3). The friction coefficient is the system's `contact.friction`."""
 
     wear_coefficient: object = 1e-4
     hardness: object = 2.65e9
     density: object = RAIL_DENSITY
 
 
-DEFAULT_LAW = EnergyWear()  # the default of every ``law=`` argument (immutable)
+DEFAULT_LAW = EnergyWear()  # the default of every `law=` argument (immutable)
 
 
 def energy_coefficient(system, law):
-    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = ``contact.friction``."""
+    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = `contact.friction`."""
     if isinstance(law, EnergyWear):
         return law.coefficient
     if isinstance(law, ArchardWear):
@@ -72,16 +73,16 @@ def wear_factor(system, speed, law):
 
 def growth_exponent(system, speed, wavelength, law=DEFAULT_LAW):
     """Growth exponent per wheel passage, r = -kappa Re(W1 / Delta), kappa = k_E / (rho 2b V) (-; > 0
-    grows), broadcast over speed V (m/s) and wavelength lambda (m); law: a wear law (:class:`EnergyWear`
-    by default, k_E = 1e-9 kg/J, rho = 7800 kg/m^3, or :class:`ArchardWear`). After n passages
-    Delta_n = Delta_0 exp(n r)."""
+    grows), broadcast over speed V (m/s) and wavelength lambda (m); law: a wear law
+    ([`EnergyWear`][jaxcorr.wear.EnergyWear] by default, k_E = 1e-9 kg/J, rho = 7800 kg/m^3, or
+    [`ArchardWear`][jaxcorr.wear.ArchardWear]). After n passages Delta_n = Delta_0 exp(n r)."""
     re = jnp.real(w1(system, speed, wavelength))
     return -wear_factor(system, speed, law) * re / system.ripple.amplitude
 
 
 def passes_to_grow(system, speed, wavelength, from_amplitude, to_amplitude, law=DEFAULT_LAW):
-    """Number of wheel passages for the ripple to grow from ``from_amplitude`` to ``to_amplitude`` (m)
-    under the wear law ``law``; ``inf`` where it does not grow."""
+    """Number of wheel passages for the ripple to grow from `from_amplitude` to `to_amplitude` (m)
+    under the wear law `law`; `inf` where it does not grow."""
     r = growth_exponent(system, speed, wavelength, law)
     log_ratio = jnp.log(jnp.asarray(to_amplitude) / from_amplitude)
     grows = r > 0
@@ -110,7 +111,7 @@ def mean_wear_depth(system, speed, law=DEFAULT_LAW):
 
 
 def bogie_growth_exponent(system, speed, wavelength, spacings, law=DEFAULT_LAW):
-    """Growth exponent per passage of the whole group of wheels s_j apart (:mod:`jaxcorr.bogie`),
+    """Growth exponent per passage of the whole group of wheels s_j apart ([`jaxcorr.bogie`][jaxcorr.bogie]),
     -kappa Re(W1_rail / Delta) (-); for wheels that do not interact, standing alike in their bays, it
     is n times one wheel's."""
     w1_rail = bogie_response(system, speed, wavelength, spacings).w1_rail

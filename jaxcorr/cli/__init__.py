@@ -1,13 +1,14 @@
-"""The ``jaxcorr`` command. Sub-commands: ``map`` and ``receptance`` (:mod:`.maps`), ``stability``
-(:mod:`.stability`), ``forecast`` (:mod:`.forecast`), ``reproduce`` (:mod:`.reproduce`, the Afferrante &
-Ciavarella 2009 figures), ``simulate`` (:mod:`.simulate`, the time-domain model), ``sensitivity``,
-``optimise``, ``sweep`` (:mod:`.design`) and ``validate`` (:mod:`.validate`, the field studies). The parser
-is :mod:`.parser`; shared argument handling is :mod:`.args`; the text and CSV layouts of the results are
-:mod:`.report`.
+"""The `jaxcorr` command. Sub-commands: `map` and `receptance` ([`maps`][jaxcorr.cli.maps]), `stability`
+([`stability`][jaxcorr.cli.stability]), `forecast` ([`forecast`][jaxcorr.cli.forecast]), `reproduce`
+([`reproduce`][jaxcorr.cli.reproduce], the Afferrante & Ciavarella 2009 figures), `simulate`
+([`simulate`][jaxcorr.cli.simulate], the time-domain model), `sensitivity`, `optimise`, `sweep`
+([`design`][jaxcorr.cli.design]) and `validate` ([`validate`][jaxcorr.cli.validate], the field studies). The
+parser is [`parser`][jaxcorr.cli.parser]; shared argument handling is [`args`][jaxcorr.cli.args]; the text and
+CSV layouts of the results are [`report`][jaxcorr.cli.report].
 
 Every input is checked before anything is computed or written; a usage error prints one line on stderr
 and exits with code 2. A command's module is imported only when that command runs, so that
-``jaxcorr --help`` imports neither the numerical modules of the other commands nor matplotlib."""
+`jaxcorr --help` imports neither the numerical modules of the other commands nor matplotlib."""
 
 import importlib
 import sys
@@ -32,7 +33,7 @@ COMMANDS = {
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``jaxcorr`` with ``argv`` (default: the process's arguments); returns the exit code."""
+    """Run `jaxcorr` with `argv` (default: the process's arguments); returns the exit code."""
     try:
         args = build_parser().parse_args(argv)
         request_devices(getattr(args, "devices", None))

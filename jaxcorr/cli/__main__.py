@@ -1,4 +1,4 @@
-"""``python -m jaxcorr.cli ...``: the same as ``jaxcorr ...``."""
+"""`python -m jaxcorr.cli ...`: the same as `jaxcorr ...`."""
 
 import sys
 

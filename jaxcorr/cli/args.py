@@ -1,8 +1,9 @@
-"""Argument handling shared by every ``jaxcorr`` sub-command: the one :class:`UsageError` (one line on
-stderr, exit code 2), value parsers (``LO:HI:N`` ranges, ``--set PATH=VALUE``, comma lists), checks of
-output paths, loading ``--preset`` with its ``--set`` overrides, and the start-up switches (host
-devices, compilation cache). Light on purpose: it imports the numerical modules only inside the
-functions that need them, so that building the parser (``jaxcorr --help``) stays fast."""
+"""Argument handling shared by every `jaxcorr` sub-command: the one
+[`UsageError`][jaxcorr.cli.args.UsageError] (one line on stderr, exit code 2), value parsers (`LO:HI:N`
+ranges, `--set PATH=VALUE`, comma lists), checks of output paths, loading `--preset` with its `--set`
+overrides, and the start-up switches (host devices, compilation cache). Light on purpose: it imports the
+numerical modules only inside the functions that need them, so that building the parser (`jaxcorr --help`)
+stays fast."""
 
 import argparse
 import contextlib
@@ -19,7 +20,8 @@ class UsageError(Exception):
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """An argparse parser whose errors raise :class:`UsageError` instead of exiting."""
+    """An argparse parser whose errors raise [`UsageError`][jaxcorr.cli.args.UsageError] instead of
+    exiting."""
 
     def error(self, message: str):
         raise UsageError(message)
@@ -28,7 +30,7 @@ class ArgumentParser(argparse.ArgumentParser):
 @contextlib.contextmanager
 def usage_errors(prefix: str = "") -> Iterator[None]:
     """Turn the ValueError (and ParameterError, a ValueError) by which the library rejects an input
-    into a :class:`UsageError`, optionally prefixed (e.g. by the flag concerned)."""
+    into a [`UsageError`][jaxcorr.cli.args.UsageError], optionally prefixed (e.g. by the flag concerned)."""
     try:
         yield
     except ValueError as err:
@@ -36,7 +38,7 @@ def usage_errors(prefix: str = "") -> Iterator[None]:
 
 
 def parse_range(text: str, name: str, scale: float = 1.0):
-    """'LO:HI:N' -> N values from LO to HI (times ``scale``), linearly spaced, 0 < LO < HI, N >= 3."""
+    """'LO:HI:N' -> N values from LO to HI (times `scale`), linearly spaced, 0 < LO < HI, N >= 3."""
     import numpy as np
 
     parts = text.split(":")
@@ -71,7 +73,7 @@ def parse_value(text: str) -> Any:
 
 
 def parse_sets(items: Iterable[str] | None) -> dict[str, Any]:
-    """The ``--set PATH=VALUE`` items as {dotted path: value}."""
+    """The `--set PATH=VALUE` items as {dotted path: value}."""
     updates = {}
     for item in items or ():
         if "=" not in item:
@@ -82,7 +84,7 @@ def parse_sets(items: Iterable[str] | None) -> dict[str, Any]:
 
 
 def check_out(path: str, extensions: Sequence[str], flag: str) -> None:
-    """An output file: one of ``extensions``, in a folder that exists, and not a folder itself."""
+    """An output file: one of `extensions`, in a folder that exists, and not a folder itself."""
     if not any(path.lower().endswith(e) for e in extensions):
         raise UsageError(f"{flag} '{path}' must end in {' or '.join(extensions)}")
     folder = os.path.dirname(os.path.abspath(path))
@@ -108,7 +110,7 @@ def check_in(path: str | None, flag: str) -> None:
 
 
 def load_system(preset: str, sets: Iterable[str] | None = None, where: str = ""):
-    """The System of ``preset`` (shipped name or .toml path) with the ``--set`` overrides applied."""
+    """The System of `preset` (shipped name or .toml path) with the `--set` overrides applied."""
     from ..params import ParameterError
     from ..presets import load_preset
 
@@ -119,7 +121,7 @@ def load_system(preset: str, sets: Iterable[str] | None = None, where: str = "")
 
 
 def load(args: argparse.Namespace):
-    """:func:`load_system` of the command line's ``--preset`` and ``--set``."""
+    """[`load_system`][jaxcorr.cli.args.load_system] of the command line's `--preset` and `--set`."""
     return load_system(args.preset, args.set)
 
 
@@ -136,8 +138,8 @@ def request_devices(n: int | None) -> None:
 
 def compilation_cache(off: bool = False) -> None:
     """Switch on the persistent compilation cache in the user's cache directory
-    (:func:`jaxcorr.compilation_cache.enable_compilation_cache`) unless ``off`` (``--no-cache``);
-    ``JAXCORR_NO_CACHE`` and ``JAXCORR_CACHE_DIR`` are honoured there."""
+    ([`enable_compilation_cache`][jaxcorr.compilation_cache.enable_compilation_cache]) unless `off` (`--no-cache`);
+    `JAXCORR_NO_CACHE` and `JAXCORR_CACHE_DIR` are honoured there."""
     if off:
         return
     from ..compilation_cache import enable_compilation_cache

@@ -1,5 +1,5 @@
-"""The design commands of ``jaxcorr``: ``sensitivity`` (ranked gradients and elasticities, tornado
-plot), ``optimise`` (optax search within bounds, writes a preset) and ``sweep`` (worst growth over a
+"""The design commands of `jaxcorr`: `sensitivity` (ranked gradients and elasticities, tornado
+plot), `optimise` (optax search within bounds, writes a preset) and `sweep` (worst growth over a
 grid of parameter values, chunked and sharded over devices)."""
 
 import time
@@ -38,7 +38,7 @@ from .report import sensitivity_columns, sensitivity_table
 
 
 def conditions(args, system) -> Conditions:
-    """A :class:`jaxcorr.objectives.Conditions` from the command line (checked)."""
+    """A [`jaxcorr.objectives.Conditions`][jaxcorr.objectives.Conditions] from the command line (checked)."""
     speeds = parse_range(args.speeds, "--speeds")
     wavelengths = parse_range(args.wavelengths_mm, "--wavelengths-mm", 1e-3)
     weights = None if not args.weights else parse_floats(args.weights, "--weights")

@@ -1,5 +1,5 @@
-"""``jaxcorr forecast``: roughness spectra by year under a traffic mix, and years to the grinding
-threshold per one-third-octave band (:mod:`jaxcorr.evolution`)."""
+"""`jaxcorr forecast`: roughness spectra by year under a traffic mix, and years to the grinding
+threshold per one-third-octave band ([`jaxcorr.evolution`][jaxcorr.evolution])."""
 
 import time
 

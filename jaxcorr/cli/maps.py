@@ -1,4 +1,4 @@
-"""``jaxcorr map`` (a speed-wavelength growth map) and ``jaxcorr receptance`` (the track receptance of a
+"""`jaxcorr map` (a speed-wavelength growth map) and `jaxcorr receptance` (the track receptance of a
 preset)."""
 
 import time

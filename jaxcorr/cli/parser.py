@@ -1,4 +1,4 @@
-"""The argument parser of ``jaxcorr``: every sub-command and its options, and nothing else (the work is
+"""The argument parser of `jaxcorr`: every sub-command and its options, and nothing else (the work is
 in one module per command group, imported only when its command runs)."""
 
 from .args import ArgumentParser, add_device_args, add_system_args
@@ -232,7 +232,7 @@ def add_validate_parser(sub) -> None:
 
 
 def build_parser() -> ArgumentParser:
-    """The ``jaxcorr`` parser, its sub-commands in the order of ``jaxcorr --help``."""
+    """The `jaxcorr` parser, its sub-commands in the order of `jaxcorr --help`."""
     parser = ArgumentParser(prog="jaxcorr", description="Differentiable rail-corrugation growth model.")
     parser.add_argument(
         "--no-cache",

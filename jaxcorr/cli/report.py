@@ -11,9 +11,10 @@ import numpy as np
 
 
 def forecast_report(f, traffic, notes: list[str]) -> list[str]:
-    """Lines of text of a :class:`jaxcorr.evolution.Forecast`: the traffic, then per band its level,
-    growth rate and years/passes to the threshold (and ``notes[i]``, e.g. from
-    :func:`jaxcorr.evolution.validity_notes`), then the first band to reach it."""
+    """Lines of text of a [`jaxcorr.evolution.Forecast`][jaxcorr.evolution.Forecast]: the traffic, then per
+    band its level, growth rate and years/passes to the threshold (and `notes[i]`, e.g. from
+    [`jaxcorr.evolution.validity_notes`][jaxcorr.evolution.validity_notes]), then the first band to reach
+    it."""
     lines = [
         f"{c.name}: {float(c.passes_per_year):.4g} wheelset passes/year at "
         f"{', '.join(f'{v:g}' for v in c.speeds)} m/s"
@@ -50,7 +51,7 @@ def forecast_report(f, traffic, notes: list[str]) -> list[str]:
 
 def forecast_columns(f, iso_limit_db, traffic=()) -> dict[str, Any]:
     """CSV columns of a forecast: one row per band, the levels after each year as columns, the ISO 3095
-    limit ``iso_limit_db`` (dB per band, NaN outside its range), and with ``traffic`` each class's
+    limit `iso_limit_db` (dB per band, NaN outside its range), and with `traffic` each class's
     growth exponent per wheelset passage (Müller's Re lambda) and its Cologne Egg G_f per passage."""
     cols = {
         "band": f.bands,
@@ -72,7 +73,8 @@ def forecast_columns(f, iso_limit_db, traffic=()) -> dict[str, Any]:
 
 
 def sensitivity_columns(s) -> dict[str, Any]:
-    """{column name: values} of a :class:`jaxcorr.sensitivities.Sensitivity` for a CSV file."""
+    """{column name: values} of a [`jaxcorr.sensitivities.Sensitivity`][jaxcorr.sensitivities.Sensitivity] for
+    a CSV file."""
     return {
         "path": list(s.paths),
         "value": s.values,
@@ -86,7 +88,8 @@ def sensitivity_columns(s) -> dict[str, Any]:
 
 
 def sensitivity_table(s, top: int | None = None) -> str:
-    """The ranked table of a :class:`jaxcorr.sensitivities.Sensitivity` as text (top rows only if ``top``)."""
+    """The ranked table of a [`jaxcorr.sensitivities.Sensitivity`][jaxcorr.sensitivities.Sensitivity] as text
+    (top rows only if `top`)."""
     lines = [
         f"worst growth g = {s.worst:.5g} W at lambda* = {s.wavelength * 1e3:.4g} mm",
         f"{'parameter':<28} {'value':>11} {'dg/dp':>12} {'FD':>12} {'elast. g':>9} {'elast. lam*':>11}",
@@ -104,8 +107,8 @@ def sensitivity_table(s, top: int | None = None) -> str:
 
 
 def validation_rows(v) -> list[str]:
-    """Text rows of a :class:`jaxcorr.timedomain.validate.Validation` table (magnitude error %, phase
-    error deg) for one wheel."""
+    """Text rows of a [`jaxcorr.timedomain.validate.Validation`][jaxcorr.timedomain.validate.Validation] table
+    (magnitude error %, phase error deg) for one wheel."""
     head = f"{'f (Hz)':>7} {'lambda (mm)':>11} " + " ".join(
         f"{k.upper() + ' %':>8} {k.upper() + ' deg':>9}" for k in v.sim
     )
@@ -177,9 +180,10 @@ def validation_columns(v) -> dict[str, Any]:
 def nonlinearity_rows(
     n, multiples, frequency_hz: float, wavelength: float, loss_amplitude: float, normal_load: float
 ) -> list[str]:
-    """Text rows of the departure from linearity (:func:`jaxcorr.timedomain.validate.nonlinearity`
-    result ``n``) at one frequency (Hz, wavelength in m), for ripples that are ``multiples`` of
-    ``loss_amplitude`` (m), the amplitude at which the linear |P1| reaches P0 = ``normal_load`` (N)."""
+    """Text rows of the departure from linearity
+    ([`jaxcorr.timedomain.validate.nonlinearity`][jaxcorr.timedomain.validate.nonlinearity] result `n`) at one
+    frequency (Hz, wavelength in m), for ripples that are `multiples` of `loss_amplitude` (m), the amplitude
+    at which the linear |P1| reaches P0 = `normal_load` (N)."""
     rows = [
         (
             f"at {frequency_hz:g} Hz (lambda = {wavelength * 1e3:.2f} mm) the linear |P1| reaches P0 "

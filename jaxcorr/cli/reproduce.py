@@ -1,5 +1,6 @@
-"""``jaxcorr reproduce``: Figs 3–10 of Afferrante & Ciavarella (2009) recomputed (:mod:`jaxcorr.reproduce`)
-into a folder, each as a PNG and the CSV of the numbers behind it."""
+"""`jaxcorr reproduce`: Figs 3–10 of Afferrante & Ciavarella (2009) recomputed
+([`jaxcorr.reproduce`][jaxcorr.reproduce]) into a folder, each as a PNG and the CSV of the numbers behind
+it."""
 
 import os
 import time
@@ -10,8 +11,9 @@ from .args import check_out_folder, load, load_system, parse_sets
 
 
 def figure_systems(args) -> dict:
-    """{figure name: system}: --preset with --set for Figs 3-7, :func:`jaxcorr.reproduce.discrete_system`
-    for Figs 8-10; prints which system Figs 8-10 use."""
+    """{figure name: system}: --preset with --set for Figs 3-7,
+    [`jaxcorr.reproduce.discrete_system`][jaxcorr.reproduce.discrete_system] for Figs 8-10; prints which
+    system Figs 8-10 use."""
     system = load(args)
     discrete, from_preset = rp.discrete_system(system, {})
     if from_preset:

@@ -1,6 +1,6 @@
-"""``jaxcorr simulate``: a time-domain pass with nonlinear contact and the wear iteration
-(:mod:`jaxcorr.timedomain`), or with ``--validate`` its agreement with the linear frequency-domain
-model and the departure from linearity."""
+"""`jaxcorr simulate`: a time-domain pass with nonlinear contact and the wear iteration
+([`jaxcorr.timedomain`][jaxcorr.timedomain]), or with `--validate` its agreement with the linear
+frequency-domain model and the departure from linearity."""
 
 import dataclasses
 import time

@@ -1,8 +1,8 @@
-"""``jaxcorr validate x2|cologne|all --out DIR [--quick]``: runs the field validation studies
-(:mod:`jaxcorr.validation`) and writes, per study, ``DIR/<study>_bands.csv`` (one row per band, model and
-rail: levels by year in dB re 1 um and the growth per wheelset passage), ``<study>_comparison.csv`` (the
-paper's statements with our numbers), ``<study>_ablations.csv``, ``<study>_spectra.png`` (our spectra by
-year with the paper's wavelength ranges marked) and, where the study has more, ``<study>_extra.npz``."""
+"""`jaxcorr validate x2|cologne|all --out DIR [--quick]`: runs the field validation studies
+(`jaxcorr.validation`) and writes, per study, `DIR/<study>_bands.csv` (one row per band, model and
+rail: levels by year in dB re 1 um and the growth per wheelset passage), `<study>_comparison.csv` (the
+paper's statements with our numbers), `<study>_ablations.csv`, `<study>_spectra.png` (our spectra by
+year with the paper's wavelength ranges marked) and, where the study has more, `<study>_extra.npz`."""
 
 import os
 import sys
@@ -19,7 +19,7 @@ from .args import UsageError, check_out_folder, usage_errors
 
 
 def band_columns(study: Study) -> dict:
-    """The ``<study>_bands.csv`` columns: model, rail, band, wavelength_mm, year_0 ... year_N (dB re 1 um),
+    """The `<study>_bands.csv` columns: model, rail, band, wavelength_mm, year_0 ... year_N (dB re 1 um),
     growth_per_pass; one row per band of each spectrum."""
     years = {s.levels.shape[0] for s in study.spectra}
     if len(years) != 1:
@@ -40,7 +40,7 @@ def band_columns(study: Study) -> dict:
 
 
 def comparison_columns(study: Study) -> dict:
-    """The ``<study>_comparison.csv`` columns, one row per statement of the paper."""
+    """The `<study>_comparison.csv` columns, one row per statement of the paper."""
     rows = study.statements
     verdict = {True: "yes", False: "no", None: "not comparable"}
     return {
@@ -53,8 +53,8 @@ def comparison_columns(study: Study) -> dict:
 
 
 def ablation_columns(study: Study) -> dict:
-    """The ``<study>_ablations.csv`` columns: ingredient, the growth per passage in each key band
-    (``growth_per_pass_<mm>mm``), note."""
+    """The `<study>_ablations.csv` columns: ingredient, the growth per passage in each key band
+    (`growth_per_pass_<mm>mm`), note."""
     cols: dict = {"ingredient": np.asarray([a.ingredient for a in study.ablations], dtype=object)}
     for j, lam in enumerate(np.asarray(study.key_wavelengths)):
         cols[f"growth_per_pass_{1e3 * lam:.3g}mm"] = np.asarray(
@@ -112,7 +112,7 @@ def spectra_figure(study: Study) -> Figure:
 
 
 def write_study(study: Study, out: str) -> list[str]:
-    """Write one study's files into the folder ``out``; returns their paths."""
+    """Write one study's files into the folder `out`; returns their paths."""
     base = os.path.join(out, study.name)
     written = []
     for suffix, columns in (

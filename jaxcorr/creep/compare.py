@@ -4,10 +4,11 @@ For drive = "load" the FASTSIM force and dissipation ratios are compared with Q^
 drive = "creepage" with Q^_Omega and W^_Omega (Afferrante & Ciavarella 2009, eqs 9, 11, 21, 22; an
 angular-speed fluctuation is a creepage fluctuation). The wear ratio is the wear at a fixed rail point,
 and wear / dissipation is the factor that the mechanics puts between the dissipation at the time the
-wheel is over a point and the wear that point receives: the quantity the ``model.lag`` options
-(:func:`jaxcorr.coupling.lag_factor`) model by exp(-i phi), 1 or exp(+i phi), phi = (zeta/2)(1 - tau/2).
+wheel is over a point and the wear that point receives: the quantity the `model.lag` options
+([`jaxcorr.coupling.lag_factor`][jaxcorr.coupling.lag_factor]) model by exp(-i phi), 1 or exp(+i phi), phi =
+(zeta/2)(1 - tau/2).
 
-``python -m jaxcorr.creep.compare`` writes docs/figures/transient_rolling.png and .csv (tau = 0.5) and
+`python -m jaxcorr.creep.compare` writes docs/figures/transient_rolling.png and .csv (tau = 0.5) and
 docs/figures/transient_rolling_tau0.1.csv.
 """
 
@@ -65,7 +66,7 @@ def compare(
 
 
 def write_csv(result: dict, path) -> None:
-    """One row per zeta: |.| and arg(.) (rad) of every complex array of :func:`compare`."""
+    """One row per zeta: |.| and arg(.) (rad) of every complex array of `compare`."""
     keys = [k for k, v in result.items() if isinstance(v, np.ndarray) and np.iscomplexobj(v)]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)

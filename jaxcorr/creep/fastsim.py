@@ -7,23 +7,24 @@ edge; where it sticks, its traction grows by the rigid slip times the distance r
 that would exceed the Coulomb bound mu p_n, the traction is the bound in the direction of the would-be
 (stick) traction and the element slips. See docs/contact.md for the derivation and the grid.
 
-Grid (the same one serves the transient model of :mod:`jaxcorr.creep.transient`): a uniform rectangular
-grid of element centres x_i (along the rolling direction, decreasing: the leading edge x = +a comes first
-and material moves towards -a) and y_j (strip centres), spacings dx and dy. An element is in the patch
-where it overlaps its strip [-a(y_j), a(y_j)], a(y) = a sqrt(1 - y^2/b^2); its pressure is the exact
+Grid (the same one serves the transient model of [`jaxcorr.creep.transient`][jaxcorr.creep.transient]): a
+uniform rectangular grid of element centres x_i (along the rolling direction, decreasing: the leading edge x =
++a comes first and material moves towards -a) and y_j (strip centres), spacings dx and dy. An element is in
+the patch where it overlaps its strip [-a(y_j), a(y_j)], a(y) = a sqrt(1 - y^2/b^2); its pressure is the exact
 average of p over the overlap and its area the overlap times dy. Its material is loaded over the
 distance rolled inside the patch during the step, clip(a(y_j) - x_i, 0, dx), so the first element of a
 strip is loaded from the leading edge and the others over dx; the traction is evaluated at the element
 centre. Every output then changes smoothly as the patch boundary crosses an element (needed by the
-transient model) and the discretisation error is second order. ``patch_grid`` fits nx x ny elements to
+transient model) and the discretisation error is second order. `patch_grid` fits nx x ny elements to
 the patch [-a, a] x [-b, b].
 
 Sign convention: the creepages (xi, eta, phi) are Kalker's. Kalker's forces (on the body whose slip is
 the creepage) are Fx = -G a b C11 xi at small creepage; jaxcorr reports the opposite sign, the force that
 the friction exerts in the direction of the slip, so Fx = +G a b C11 xi, Fy = +G a b (C22 eta +
-sqrt(ab) C23 phi), and the same sign as the project's Carter law Q(eps) (:mod:`jaxcorr.contact`). The
-tractions (traction_x, traction_y) and moments follow the same convention; the slip (slip_x, slip_y) is
-Kalker's slip and with our sign the traction is parallel to it in the slip zone.
+sqrt(ab) C23 phi), and the same sign as the project's Carter law Q(eps)
+([`jaxcorr.contact`][jaxcorr.contact]). The tractions (traction_x, traction_y) and moments follow the same
+convention; the slip (slip_x, slip_y) is Kalker's slip and with our sign the traction is parallel to it in the
+slip zone.
 """
 
 from __future__ import annotations
@@ -71,7 +72,8 @@ class Fastsim(NamedTuple):
     power_density: frictional power per unit area (W/m^2), the elastic energy released by the slip
     (-> mu p |s| V as the grid is refined); power: its integral (W);
     centroid: x of the dissipation centroid (m; 0 where nothing slips); wear: Archard depth worn per
-    strip in one passage of the patch over a rail point (ny,) (m); grid: the :class:`Grid`.
+    strip in one passage of the patch over a rail point (ny,) (m); grid: the
+    [`Grid`][jaxcorr.creep.fastsim.Grid].
     """
 
     fx: Any
@@ -177,14 +179,15 @@ def _overlap(a, b, x, y, dx):
 
 def element_fraction(a, b, x, y, dx):
     """The share of each element's length dx inside the patch of semi-axes a, b (-), as
-    :func:`element_pressure` gives it (which needs the load for the pressure only). Broadcasts."""
+    [`element_pressure`][jaxcorr.creep.fastsim.element_pressure] gives it (which needs the load for the
+    pressure only). Broadcasts."""
     return _overlap(a, b, x, y, dx)[3]
 
 
 def element_pressure(normal_load, a, b, x, y, dx, shape: str = "elliptic") -> ElementPressure:
-    """The pressure of each element: the exact average of p (shape as in :func:`pressure`) over the
-    element's overlap with its strip [-a(y), a(y)] along x, and the overlap fraction. Broadcasts x
-    against y.
+    """The pressure of each element: the exact average of p (shape as in
+    [`pressure`][jaxcorr.creep.fastsim.pressure]) over the element's overlap with its strip [-a(y), a(y)]
+    along x, and the overlap fraction. Broadcasts x against y.
 
     An element is in the patch where the fraction is positive. The force of a saturated element,
     mu mean fraction dx dy, is the exact strip integral of mu p, so it changes smoothly as the patch
@@ -270,8 +273,9 @@ def exit_release(px_up, py_up, fraction_up, fraction, lx, ly):
 
 
 def release_depth(release, friction, wear_coefficient, hardness):
-    """Archard depth (m) of the released energy :func:`exit_release` (J/m^2): k_w release / (mu H), the
-    friction work per unit area over mu as in :func:`wear_depth`."""
+    """Archard depth (m) of the released energy [`exit_release`][jaxcorr.creep.fastsim.exit_release] (J/m^2):
+    k_w release / (mu H), the friction work per unit area over mu as in
+    [`wear_depth`][jaxcorr.creep.fastsim.wear_depth]."""
     return wear_coefficient * release / (friction * hardness)
 
 
@@ -291,8 +295,9 @@ def reduce_fields(
 ):
     """Forces (N, N, N m), power density (W/m^2), power (W), dissipation centroid (m) and wear per strip
     (m) from the (..., ny, nx) element fields; element areas are fraction dx dy. release: the energy
-    :func:`exit_release` per unit element area and step (J/m^2) or None; it adds release V dy per
-    element to the power and its depth to the wear (the power density stays the slip work's)."""
+    [`exit_release`][jaxcorr.creep.fastsim.exit_release] per unit element area and step (J/m^2) or None; it
+    adds release V dy per element to the power and its depth to the wear (the power density stays the slip
+    work's)."""
     area = fraction * (grid.dx * grid.dy)
     xx = grid.x
     yy = grid.y[:, None]
@@ -337,13 +342,13 @@ def fastsim_on_grid(
     release: bool = False,
 ) -> Fastsim:
     """Steady FASTSIM on a given grid with given flexibilities flex = (L1, L2, L3) (m/Pa) and pressure
-    shape ("elliptic" or "parabolic", see :func:`pressure`).
+    shape ("elliptic" or "parabolic", see [`pressure`][jaxcorr.creep.fastsim.pressure]).
 
-    The march runs over the grid columns (lax.scan), vectorised over the strips. Use :func:`fastsim`
-    unless you need your own grid or flexibilities (the transient model and the tests do). release:
-    also book the elastic energy that the material carries out of the patch as slip work
-    (:func:`exit_release`; power, centroid and wear), as the transient march does, whose steady state
-    this then is in every output.
+    The march runs over the grid columns (lax.scan), vectorised over the strips. Use
+    [`fastsim`][jaxcorr.creep.fastsim.fastsim] unless you need your own grid or flexibilities (the transient
+    model and the tests do). release: also book the elastic energy that the material carries out of the patch
+    as slip work ([`exit_release`][jaxcorr.creep.fastsim.exit_release]; power, centroid and wear), as the
+    transient march does, whose steady state this then is in every output.
     """
     _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)  # static: checked when traced
     l1, l2, l3 = flex
@@ -412,9 +417,10 @@ def fastsim(
     along the rolling direction and lateral (m); friction mu (-); shear_modulus G (Pa); poisson_ratio
     (-); speed V (m/s, scales the slip velocities and the power only); flexibility: "three" (L1, L2, L3
     of Kalker 1982 from the creep coefficients) or "weighted" (one L for all); pressure_shape: "elliptic"
-    (Hertz) or "parabolic" (Kalker's FASTSIM choice, see :func:`pressure`). wear_coefficient k_w (-)
-    and hardness H (Pa) of Archard's law. Differentiable in every array argument; jit with nx, ny,
-    flexibility static. Returns :class:`Fastsim` (jaxcorr sign, see the module docstring).
+    (Hertz) or "parabolic" (Kalker's FASTSIM choice, see [`pressure`][jaxcorr.creep.fastsim.pressure]).
+    wear_coefficient k_w (-) and hardness H (Pa) of Archard's law. Differentiable in every array argument; jit
+    with nx, ny, flexibility static. Returns [`Fastsim`][jaxcorr.creep.fastsim.Fastsim] (jaxcorr sign, see the
+    module docstring).
     """
     _check_count("nx", nx)
     _check_count("ny", ny)
@@ -459,10 +465,12 @@ def fastsim_forces(
     flexibility: str = "three",
     pressure_shape: str = "elliptic",
 ) -> Forces:
-    """The reduced :class:`Forces` of :func:`fastsim` for one contact state, without forming the maps.
+    """The reduced [`Forces`][jaxcorr.creep.fastsim.Forces] of [`fastsim`][jaxcorr.creep.fastsim.fastsim] for
+    one contact state, without forming the maps.
 
-    The same march on the same grid (equal to :func:`fastsim` to round-off), with the element geometry of
-    :func:`patch_tables` (the same for every contact state) and the sums accumulated along the march.
+    The same march on the same grid (equal to [`fastsim`][jaxcorr.creep.fastsim.fastsim] to round-off), with
+    the element geometry of [`patch_tables`][jaxcorr.creep.fastsim.patch_tables] (the same for every contact
+    state) and the sums accumulated along the march.
     """
     _check_option("pressure_shape", pressure_shape, PRESSURE_OPTIONS)
     flex = flexibilities(xi, eta, phi, a, b, shear_modulus, poisson_ratio, flexibility)
@@ -471,9 +479,9 @@ def fastsim_forces(
 
 
 class PatchTables(NamedTuple):
-    """The element geometry of :func:`patch_grid` in units of the patch, the same for every contact state
-    (every length along x over a, along y over b, the pressure over the peak pressure p0 of
-    :func:`pressure`); numpy arrays, strips along the rows.
+    """The element geometry of [`patch_grid`][jaxcorr.creep.fastsim.patch_grid] in units of the patch, the
+    same for every contact state (every length along x over a, along y over b, the pressure over the peak
+    pressure p0 of `pressure`); numpy arrays, strips along the rows.
 
     x: (nx,) element centres x_i / a; y: (ny,) strip centres y_j / b; step: (ny, nx) loading length
     clip(a(y_j) - x_i, 0, dx) / a; mid: (ny, nx) midpoint of the loading step / a; inv_step: a / step
@@ -491,13 +499,14 @@ class PatchTables(NamedTuple):
 
 
 def patch_tables(nx: int, ny: int, shape: str = "elliptic") -> PatchTables:
-    """:class:`PatchTables` of an nx x ny grid fitted to the patch, for pressure shape "elliptic" or
-    "parabolic".
+    """[`PatchTables`][jaxcorr.creep.fastsim.PatchTables] of an nx x ny grid fitted to the patch, for pressure
+    shape "elliptic" or "parabolic".
 
     On the grid fitted to the patch, x_i / a, y_j / b, a(y_j) / a and the element overlaps with the
-    strips do not depend on a and b, and the element pressure of :func:`element_pressure` is p0 = p(0, 0)
-    times the exact element average of the unit patch's pressure; so the march of a batch needs the
-    element geometry (and the elliptic pressure's antiderivatives) once, not once per state.
+    strips do not depend on a and b, and the element pressure of
+    [`element_pressure`][jaxcorr.creep.fastsim.element_pressure] is p0 = p(0, 0) times the exact element
+    average of the unit patch's pressure; so the march of a batch needs the element geometry (and the elliptic
+    pressure's antiderivatives) once, not once per state.
     """
     _check_count("nx", nx)
     _check_count("ny", ny)
@@ -525,8 +534,9 @@ def patch_tables(nx: int, ny: int, shape: str = "elliptic") -> PatchTables:
 def _patch_forces(
     xi, eta, phi, normal_load, a, b, friction, flex, speed, tables: PatchTables, shape: str
 ) -> Forces:
-    """The reduced march of :func:`fastsim_forces` on the grid fitted to the patch, for contact states of
-    any common shape S (every argument broadcasts to S; returns fields of shape S).
+    """The reduced march of [`fastsim_forces`][jaxcorr.creep.fastsim.fastsim_forces] on the grid fitted to the
+    patch, for contact states of any common shape S (every argument broadcasts to S; returns fields of shape
+    S).
 
     The working arrays are (strips, *S), the states inner; the loop over the columns is unrolled and the
     per-strip sums go to one reduction over the strips, which XLA compiles into a single fused loop (no
@@ -634,11 +644,12 @@ def fastsim_batch(
     flexibility: str = "three",
     pressure_shape: str = "elliptic",
 ) -> Forces:
-    """:func:`fastsim_forces` for a batch of contact states, jitted, the states along the leading axis.
+    """[`fastsim_forces`][jaxcorr.creep.fastsim.fastsim_forces] for a batch of contact states, jitted, the
+    states along the leading axis.
 
-    Every argument is an array of shape (n,) or a scalar shared by the batch; returns :class:`Forces`
-    with fields of shape (n,). Timings for 10^5 states of 20 x 20 elements on two CPU cores:
-    benchmarks/RESULTS.md (benchmarks/bench_fastsim.py).
+    Every argument is an array of shape (n,) or a scalar shared by the batch; returns
+    [`Forces`][jaxcorr.creep.fastsim.Forces] with fields of shape (n,). Timings for 10^5 states of 20 x 20
+    elements on two CPU cores: benchmarks/RESULTS.md (benchmarks/bench_fastsim.py).
     """
     _check_count("nx", nx)
     _check_count("ny", ny)

@@ -52,7 +52,7 @@ Interpolation
 The result is smooth in both arguments, works under jit/vmap/grad, keeps the input float dtype
 (float32 or float64), and is NaN-free for every a/b in (0, inf) and ν in [0, 0.5].
 
-``creepage_flexibilities`` gives the three flexibilities of Kalker's simplified theory (FASTSIM):
+`creepage_flexibilities` gives the three flexibilities of Kalker's simplified theory (FASTSIM):
 J.J. Kalker, "A fast algorithm for the simplified theory of rolling contact", Vehicle System Dynamics 11
 (1982) 1-13: L1 = 8a/(3 C11 G), L2 = 8a/(3 C22 G), L3 = π a sqrt(a/b)/(4 C23 G) [m/Pa]. They are the
 values for which the simplified theory without slip reproduces the linear theory's Fx(ξ), Fy(η), Fy(φ).
@@ -325,8 +325,8 @@ def _log_limit_small_b(x: jax.Array, nu: jax.Array, c33_tangent):
 def _extension(x, x_end, decay, limit, end_state):
     """ln C beyond an end node: the limit plus exp(decay t) (δ0 + β t + γ t²), t = x - x_end.
 
-    β and γ make value, slope and curvature continuous at the node (C2); ``decay`` is +3 on the
-    a/b -> 0 side (t <= 0) and -3 on the b/a -> 0 side (t >= 0). ``limit(x)`` returns the limit's ln
+    β and γ make value, slope and curvature continuous at the node (C2); `decay` is +3 on the
+    a/b -> 0 side (t <= 0) and -3 on the b/a -> 0 side (t >= 0). `limit(x)` returns the limit's ln
     and its first two x-derivatives.
     """
     a0, a1, a2 = limit(jnp.full_like(x, x_end))
@@ -362,7 +362,7 @@ def kalker_coefficients(a_over_b: ArrayLike, poisson_ratio: ArrayLike):
 
     Args:
         a_over_b: ratio of the semi-axis a along the rolling direction to the lateral semi-axis b [-],
-            any value in (0, inf); broadcasts with ``poisson_ratio``.
+            any value in (0, inf); broadcasts with `poisson_ratio`.
         poisson_ratio: combined Poisson ratio ν of the two bodies [-], in [0, 0.5].
 
     Returns:

@@ -1,4 +1,4 @@
-"""The FASTSIM creep laws of the growth model (``model.creep = "fastsim"``): the zeroth-order
+"""The FASTSIM creep laws of the growth model (`model.creep = "fastsim"`): the zeroth-order
 coefficients Q_P, Q_Omega, W_P, W_Omega of Afferrante & Ciavarella (2009, "Short-pitch rail
 corrugation: a possible resonance-free regime as a step forward to explain the 'enigma'?", Wear, eq 6)
 from steady FASTSIM (Kalker 1982, "A fast algorithm for the simplified theory of rolling contact",
@@ -6,16 +6,16 @@ Vehicle System Dynamics 11, 1–13) linearised by automatic differentiation, and
 of the dissipation (and so of the Archard wear) across the contact strips.
 
 The steady contact at load N and wheel speed Omega: creepages (xi, eta, phi) with xi = 1 - Omega R / V
-and eta, phi from ``system.contact``; Hertz semi-axes a = a0 (N/P0)^(1/3), b = b0 (N/P0)^(1/3) with
-a0, b0 of :func:`jaxcorr.contact.geometry` (fixed curvatures); FASTSIM on an n x n grid fitted to the
-patch (``model.creep_grid``), Kalker's three flexibilities, ``model.creep_pressure``. Then
+and eta, phi from `system.contact`; Hertz semi-axes a = a0 (N/P0)^(1/3), b = b0 (N/P0)^(1/3) with
+a0, b0 of [`jaxcorr.contact.geometry`][jaxcorr.contact.geometry] (fixed curvatures); FASTSIM on an n x n grid
+fitted to the patch (`model.creep_grid`), Kalker's three flexibilities, `model.creep_pressure`. Then
 
     Q(N, Omega) = Fx,    W(N, Omega) = V D,   D = xi Fx + eta Fy + phi Mz = sum_j D_j,
 
 D_j = sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dA the rigid-slip power (per unit speed) of
 strip j. In steady rolling the material of a strip enters and leaves the patch without traction, so its
 stored elastic energy is steady and D_j is the frictional work of the strip per unit rolled length: the
-frictional power of the contact. FASTSIM's element friction work (``Fastsim.power``) converges to the
+frictional power of the contact. FASTSIM's element friction work (`Fastsim.power`) converges to the
 same value as the slip zone is resolved, but at the small tractive ratios of corrugation problems the
 slip zone of the elliptic pressure is a fraction of an element (it grows like tau^2) and the element
 work is then wrong by a large factor on any affordable grid (docs/contact.md, "Creep laws in the growth
@@ -40,7 +40,7 @@ from .operating import ContactState, Linearisation, linearise, mean_creepage
 
 
 def check_creep(system) -> str:
-    """``system.model.creep``, or a ValueError naming the valid options."""
+    """`system.model.creep`, or a ValueError naming the valid options."""
     creep = system.model.creep
     if creep not in CREEP_OPTIONS:
         raise ValueError(f"model.creep = {creep!r} is not one of {', '.join(CREEP_OPTIONS)}")
@@ -48,8 +48,9 @@ def check_creep(system) -> str:
 
 
 def contact_state(system) -> ContactState:
-    """The FASTSIM contact of ``system`` at its load P0: semi-axes a0, b of :func:`jaxcorr.contact.geometry`,
-    Kalker's flexibilities, creepages eta, phi from ``system.contact``."""
+    """The FASTSIM contact of `system` at its load P0: semi-axes a0, b of
+    [`jaxcorr.contact.geometry`][jaxcorr.contact.geometry], Kalker's flexibilities, creepages eta, phi from
+    `system.contact`."""
     g = contact.geometry(system)
     c = system.contact
     l1, l2, l3 = creepage_flexibilities(g.a0, g.b, g.shear_modulus, system.rail.poisson_ratio)
@@ -69,7 +70,8 @@ def contact_state(system) -> ContactState:
 @jax.jit
 def steady_creepage(system):
     """Mean longitudinal creepage xi0 (-) with FASTSIM Fx(xi0) = tau mu P0 (differentiable,
-    :func:`jaxcorr.creep.operating.mean_creepage`) on the system's FASTSIM grid."""
+    [`jaxcorr.creep.operating.mean_creepage`][jaxcorr.creep.operating.mean_creepage]) on the system's FASTSIM
+    grid."""
     m, c = system.model, system.contact
     n = m.creep_grid
     target = c.tractive_ratio * c.friction * c.normal_load
@@ -78,7 +80,8 @@ def steady_creepage(system):
 
 @jax.jit
 def linearisation(system) -> Linearisation:
-    """:class:`jaxcorr.creep.operating.Linearisation` of the system's FASTSIM contact at tau mu P0.
+    """[`jaxcorr.creep.operating.Linearisation`][jaxcorr.creep.operating.Linearisation] of the system's
+    FASTSIM contact at tau mu P0.
     Jitted (the System is a pytree, its options static): eager growth calls reuse one compiled program
     per set of model options, and inside a traced computation it is inlined."""
     m, c = system.model, system.contact
@@ -88,7 +91,8 @@ def linearisation(system) -> Linearisation:
 
 
 def strip_grid(system):
-    """The system's FASTSIM grid (:class:`jaxcorr.creep.fastsim.Grid`: strip centres y, width dy)."""
+    """The system's FASTSIM grid ([`jaxcorr.creep.fastsim.Grid`][jaxcorr.creep.fastsim.Grid]: strip centres y,
+    width dy)."""
     g = contact.geometry(system)
     n = system.model.creep_grid
     return patch_grid(g.a0, g.b, n, n)
@@ -111,7 +115,7 @@ class WearDistribution(NamedTuple):
     """The first-order dissipation and Archard wear per lateral strip of the contact.
 
     y: strip centres (ny,) (m); strip_width (m); w1: complex W1 share of each strip, shape
-    broadcast(speed, wavelength) + (ny,) (W), summing over the last axis to :func:`jaxcorr.w1`;
+    broadcast(speed, wavelength) + (ny,) (W), summing over the last axis to [`jaxcorr.w1`][jaxcorr.growth.w1];
     depth1: complex first-order Archard depth worn per passage on each strip, k_w w1 / (mu H V dy) (m),
     same shape; w0: steady dissipation of each strip (ny,) at the speed (W), and depth0 its depth (m).
     """
@@ -130,15 +134,18 @@ def wear_distribution(
     """Lateral distribution of W1 and of the first-order Archard wear, for the FASTSIM creep laws.
 
     speed V (m/s) and wavelength lambda (m) broadcast together; wear_coefficient k_w (-) and hardness H
-    (Pa) of Archard's law (defaults of :mod:`jaxcorr.creep.fastsim`; with ``"transient_fastsim"`` the
-    wear itself is computed with the defaults, which the conversion to watts then cancels).
+    (Pa) of Archard's law (defaults of [`jaxcorr.creep.fastsim`][jaxcorr.creep.fastsim]; with
+    `"transient_fastsim"` the wear itself is computed with the defaults, which the conversion to watts then
+    cancels).
 
-    - ``"fastsim"``: each strip's share is (W_P,j P1 + W_Omega,j Omega1) times the same transient
+    - `"fastsim"`: each strip's share is (W_P,j P1 + W_Omega,j Omega1) times the same transient
       function and lag factor as the total, W_P,j = V dD_j/dN, W_Omega,j = -R dD_j/dxi
-      (:func:`jaxcorr.creep.operating.strip_power`); depth1 = k_w w1 / (mu H V dy).
-    - ``"transient_fastsim"``: the wear of each strip at a fixed rail point from the linearised
-      transient FASTSIM (:mod:`jaxcorr.creep.transient_law`), w1 = (mu H V / k_w) dy depth1.
-    - ``"carter"`` has no lateral resolution: ValueError.
+      ([`jaxcorr.creep.operating.strip_power`][jaxcorr.creep.operating.strip_power]); depth1 = k_w w1 / (mu H
+      V dy).
+    - `"transient_fastsim"`: the wear of each strip at a fixed rail point from the linearised
+      transient FASTSIM ([`jaxcorr.creep.transient_law`][jaxcorr.creep.transient_law]), w1 = (mu H V / k_w) dy
+      depth1.
+    - `"carter"` has no lateral resolution: ValueError.
     """
     creep = check_creep(system)
     if creep == "carter":

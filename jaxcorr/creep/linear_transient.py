@@ -1,20 +1,21 @@
 """The exact small-amplitude harmonic response of the transient FASTSIM march, in the frequency domain.
 
-The transient FASTSIM of :mod:`jaxcorr.creep.transient` (Kalker's simplified theory, J.J. Kalker, "A fast
-algorithm for the simplified theory of rolling contact", Vehicle System Dynamics 11 (1982) 1–13, with the
-material rate of the surface displacement kept as in J. Alonso & J.G. Giménez, "Non-steady state modelling
-of wheel–rail contact problem for the dynamic simulation of railway vehicles", Vehicle System Dynamics 46
-(2008) 179–196) marches in steps V dt = dx, so that the material of element i at step n was in element
-i - 1 at step n - 1:
+The transient FASTSIM of [`jaxcorr.creep.transient`][jaxcorr.creep.transient] (Kalker's simplified theory,
+J.J. Kalker, "A fast algorithm for the simplified theory of rolling contact", Vehicle System Dynamics 11
+(1982) 1–13, with the material rate of the surface displacement kept as in J. Alonso & J.G. Giménez,
+"Non-steady state modelling of wheel–rail contact problem for the dynamic simulation of railway vehicles",
+Vehicle System Dynamics 46 (2008) 179–196) marches in steps V dt = dx, so that the material of element i at
+step n was in element i - 1 at step n - 1:
 
     u_i^n = E_i(u_{i-1}^{n-1}, N^{n-1}, q^n),
 
 with u = (p_x, p_y) the traction, q^n = (xi, eta, phi, N) the input at step n, N^{n-1} the load one step
 earlier (the carried traction is scaled by a(t - dt)/a(t), a ∝ N^(1/3)) and E_i the element rule of
-:func:`jaxcorr.creep.fastsim.element_update` (stick increment, Coulomb bound mu p_n). The outputs of step
-n (force, frictional power, its first moment, the Archard wear of each element) are functions of the same
-arguments, element by element. About the steady state u*_i = E_i(u*_{i-1}, N0, q0) a small input
-perturbation q^n = q0 + Re(q̂ e^{i w t_n}) gives, to first order, u_i^n = u*_i + Re(û_i e^{i w t_n}) with
+[`jaxcorr.creep.fastsim.element_update`][jaxcorr.creep.fastsim.element_update] (stick increment, Coulomb bound
+mu p_n). The outputs of step n (force, frictional power, its first moment, the Archard wear of each element)
+are functions of the same arguments, element by element. About the steady state u*_i = E_i(u*_{i-1}, N0, q0) a
+small input perturbation q^n = q0 + Re(q̂ e^{i w t_n}) gives, to first order, u_i^n = u*_i + Re(û_i e^{i w
+t_n}) with
 
     û_i = J_i z û_{i-1} + K_i q̂ + z P_i N̂,        z = e^{-i w dx / V} = e^{-i zeta / nx},
 
@@ -23,11 +24,11 @@ state, with each element's stick/slip state, and its being in the patch or not, 
 the traction is mu p_n along the trial (stick) traction, so J_i is the projection that keeps the
 direction change of the trial traction, and K_i carries the pressure perturbation mu dp_n along the
 steady direction. The map is real-linear, so applying the real Jacobians to a complex û is applying
-them to its real and imaginary parts separately. A steady march (``lax.scan`` over the columns,
+them to its real and imaginary parts separately. A steady march (`lax.scan` over the columns,
 vectorised over the strips) gives each column's upstream traction; the Jacobians of every element come
-at once from ``jax.jvp`` of the element rule, vmapped over the columns and five tangents (the rule acts
+at once from `jax.jvp` of the element rule, vmapped over the columns and five tangents (the rule acts
 element by element, so a tangent of ones gives the diagonal); the complex recursion then runs along the
-strips (a second ``lax.scan``) for both drives and every zeta at once. zeta = 2 w a0 / V (L. Afferrante
+strips (a second `lax.scan`) for both drives and every zeta at once. zeta = 2 w a0 / V (L. Afferrante
 & M. Ciavarella, "Short-pitch rail corrugation: a possible resonance-free regime as a step forward to
 explain the 'enigma'?", Wear (2009), eq 8), dx = 2 a0 / nx.
 
@@ -35,16 +36,18 @@ Outputs, per unit relative perturbation (drive "load": N = N0 (1 + e^{i w t}) at
 "creepage": xi = xi0 (1 + e^{i w t}) at fixed load), are sums over the elements of the output harmonics.
 The wear at a fixed rail point X collects what each element deposits as the point passes it: element i
 at time t wears the rail point X = V t + x_i, so the wear harmonic referred to e^{i k X} (k = w / V) is
-sum_i ŵ_i e^{-i k x_i}, the convention of :func:`jaxcorr.creep.transfer.rolling_transfer` (whose exit
-correction e^{-i w x_exit} leads to the same sum). At zeta = 0 (z = 1, no phase) the recursion is the
-derivative of steady FASTSIM, the quasi-steady response. The ratios of ``rolling_transfer`` follow by
-division (:func:`transfer_ratios`); they agree with it to the nonlinearity of its finite amplitude.
+sum_i ŵ_i e^{-i k x_i}, the convention of
+[`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer] (whose exit correction
+e^{-i w x_exit} leads to the same sum). At zeta = 0 (z = 1, no phase) the recursion is the derivative of
+steady FASTSIM, the quasi-steady response. The ratios of `rolling_transfer` follow by division
+([`transfer_ratios`][jaxcorr.creep.linear_transient.transfer_ratios]); they agree with it to the nonlinearity
+of its finite amplitude.
 
 The elastic energy the material carries out of the contact is booked as slip work where it leaves
-(:func:`jaxcorr.creep.fastsim.exit_release`, with the upstream element's share in the patch at the load
-one step earlier); the grid has one empty column behind the patch for the material of the last column.
-The derivation and the checks are in docs/contact.md ("Linearised transient FASTSIM", "The energy that
-leaves the patch").
+([`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release], with the upstream element's share
+in the patch at the load one step earlier); the grid has one empty column behind the patch for the material of
+the last column. The derivation and the checks are in docs/contact.md ("Linearised transient FASTSIM", "The
+energy that leaves the patch").
 """
 
 from __future__ import annotations
@@ -98,9 +101,10 @@ class Harmonics(NamedTuple):
 class LinearTransient(NamedTuple):
     """The linearised transient FASTSIM at one steady state.
 
-    load, creepage: :class:`Harmonics`, complex, of zeta's shape (wear_strips: zeta's shape + (ny,)), for
-    the drives N = N0 (1 + e^{i w t}) and xi = xi0 (1 + e^{i w t}); load_steady, creepage_steady: their
-    quasi-steady limits (zeta -> 0, real, the derivative of steady FASTSIM by the relative input);
+    load, creepage: [`Harmonics`][jaxcorr.creep.linear_transient.Harmonics], complex, of zeta's shape
+    (wear_strips: zeta's shape + (ny,)), for the drives N = N0 (1 + e^{i w t}) and xi = xi0 (1 + e^{i w t});
+    load_steady, creepage_steady: their quasi-steady limits (zeta -> 0, real, the derivative of steady FASTSIM
+    by the relative input);
     mean: the steady state itself (real; power and moment at the given speed); zeta: 2 w a0 / V (-);
     xi0: the mean longitudinal creepage (-); y: the strip centres (m, (ny,)).
     """
@@ -144,10 +148,12 @@ def linear_transient(
     xi0, eta (-), phi (1/m): steady creepages; normal_load N0 (N); a0, b: semi-axes at N0 (m; both scale
     as (N/N0)^(1/3), the flexibilities with a); friction mu (-); shear_modulus G (Pa); poisson_ratio (-);
     zeta: 2 w a0 / V, any shape, >= 0; speed V (m/s: scales power and moment only). nx, ny: elements of
-    the grid :func:`jaxcorr.creep.fastsim.patch_grid` (dx = 2 a0 / nx = V dt; for even nx and ny the
-    element centres of :func:`jaxcorr.creep.transfer.rolling_transfer`'s grid, which only adds empty
-    elements; with odd ny the central strip ends on an element edge, where the response has a kink).
-    flexibility, pressure_shape, wear_coefficient, hardness: as in :func:`jaxcorr.creep.fastsim.fastsim`.
+    the grid [`jaxcorr.creep.fastsim.patch_grid`][jaxcorr.creep.fastsim.patch_grid] (dx = 2 a0 / nx = V dt;
+    for even nx and ny the element centres of
+    [`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer]'s grid, which only
+    adds empty elements; with odd ny the central strip ends on an element edge, where the response has a
+    kink). flexibility, pressure_shape, wear_coefficient, hardness: as in
+    [`jaxcorr.creep.fastsim.fastsim`][jaxcorr.creep.fastsim.fastsim].
     patch_follows_load: True (Hertz) lets a and b follow (N/N0)^(1/3); False holds the patch at its mean
     size, so that only the pressure (and the traction bound mu p_n) follows the load: an ablation that
     isolates the effect of the varying patch size on the response.
@@ -155,7 +161,7 @@ def linear_transient(
     Pure and differentiable in every float argument (jit with nx, ny, flexibility, pressure_shape
     static; bad concrete input raises ValueError). The stick/slip map is that of the steady state: the
     result is the exact derivative of the march by the amplitude, away from states where an element is
-    exactly at the Coulomb bound. Returns :class:`LinearTransient`.
+    exactly at the Coulomb bound. Returns [`LinearTransient`][jaxcorr.creep.linear_transient.LinearTransient].
     """
     check_inputs(
         xi0, eta, phi, normal_load, a0, b, friction, shear_modulus, poisson_ratio, zeta, speed,
@@ -310,10 +316,11 @@ def _linear_transient(
 
 
 def transfer_ratios(result: LinearTransient, drive: str = "load") -> RollingTransfer:
-    """The ratios of :func:`jaxcorr.creep.transfer.rolling_transfer` (transient over quasi-steady first
-    harmonic of force Fx, dissipation, dissipation centroid, strip-integrated wear at a rail point) from
-    a :class:`LinearTransient`, for drive "load" or "creepage". The centroid harmonic is linearised,
-    (M̂ - x̄ P̂) / P̄ with x̄ = M̄ / P̄, as there."""
+    """The ratios of [`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer]
+    (transient over quasi-steady first harmonic of force Fx, dissipation, dissipation centroid,
+    strip-integrated wear at a rail point) from a
+    [`LinearTransient`][jaxcorr.creep.linear_transient.LinearTransient], for drive "load" or "creepage". The
+    centroid harmonic is linearised, (M̂ - x̄ P̂) / P̄ with x̄ = M̄ / P̄, as there."""
     if drive not in DRIVE_OPTIONS:
         raise ValueError(f"drive = {drive!r} is not one of {', '.join(DRIVE_OPTIONS)}")
     h = getattr(result, drive)
@@ -338,10 +345,12 @@ def linear_transient_system(
     flexibility: str = "three",
     pressure_shape: str = "elliptic",
 ) -> LinearTransient:
-    """:func:`linear_transient` for the contact of ``system`` (:func:`jaxcorr.creep.transfer.setup`) at
-    wavelengths lambda (m, any shape; zeta = 4 pi a0 / lambda), at the mean creepage xi0 that gives the
-    system's tractive force on the same grid (:func:`jaxcorr.creep.transfer.mean_creepage`), as
-    :func:`jaxcorr.creep.transfer.rolling_transfer` uses. Speed 1 m/s (the ratios do not depend on it)."""
+    """[`linear_transient`][jaxcorr.creep.linear_transient.linear_transient] for the contact of `system`
+    ([`jaxcorr.creep.transfer.setup`][jaxcorr.creep.transfer.setup]) at wavelengths lambda (m, any shape; zeta
+    = 4 pi a0 / lambda), at the mean creepage xi0 that gives the system's tractive force on the same grid
+    ([`jaxcorr.creep.transfer.mean_creepage`][jaxcorr.creep.transfer.mean_creepage]), as
+    [`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer] uses. Speed 1 m/s
+    (the ratios do not depend on it)."""
     lam = np.asarray(wavelength, dtype=float)
     if lam.size == 0 or not np.all(np.isfinite(lam)) or np.any(lam <= 0):
         raise ValueError(f"wavelength = {wavelength!r} must be finite and > 0")

@@ -2,8 +2,8 @@
 longitudinal creepage xi0 that carries a given tangential force, as differentiable functions.
 
 Steady FASTSIM (Kalker 1982, "A fast algorithm for the simplified theory of rolling contact", Vehicle
-System Dynamics 11, 1–13; the grid and element rule of :mod:`jaxcorr.creep.fastsim`) gives
-Fx(xi; eta, phi, N, a, b, mu, L1, L2, L3), increasing in xi. The mean creepage of a contact that
+System Dynamics 11, 1–13; the grid and element rule of [`jaxcorr.creep.fastsim`][jaxcorr.creep.fastsim])
+gives Fx(xi; eta, phi, N, a, b, mu, L1, L2, L3), increasing in xi. The mean creepage of a contact that
 carries the tangential force T (tau mu N for a tractive ratio tau) solves
 
     Fx(xi0; eta, phi, ...) = T.
@@ -11,12 +11,14 @@ carries the tangential force T (tau mu N for a tractive ratio tau) solves
 The value is found by bisection (no derivative is taken through the loop); its derivative follows from
 the implicit-function theorem, d xi0 = (dT - dFx/dtheta . d theta) / (dFx/dxi), as a custom JVP rule, so
 forward and reverse mode see the exact derivative of the root. A force that FASTSIM cannot reach (T above
-what the lateral creepage and spin leave for Fx) returns the bracket's upper end (:func:`creepage_bracket`).
+what the lateral creepage and spin leave for Fx) returns the bracket's upper end
+([`creepage_bracket`][jaxcorr.creep.operating.creepage_bracket]).
 
-:func:`steady_tractions` is the march of :func:`jaxcorr.creep.fastsim.fastsim_on_grid` with the element
-pressures computed before the march (they do not depend on the creepages) and the flexibilities given:
-the same numbers, a much smaller program to compile and differentiate twice (the growth model
-differentiates its coefficients, which are themselves derivatives of FASTSIM).
+[`steady_tractions`][jaxcorr.creep.operating.steady_tractions] is the march of
+[`jaxcorr.creep.fastsim.fastsim_on_grid`][jaxcorr.creep.fastsim.fastsim_on_grid] with the element pressures
+computed before the march (they do not depend on the creepages) and the flexibilities given: the same numbers,
+a much smaller program to compile and differentiate twice (the growth model differentiates its coefficients,
+which are themselves derivatives of FASTSIM).
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ class ContactState(NamedTuple):
 
     eta: lateral creepage (-); phi: spin (1/m); normal_load N (N); a, b: semi-axes along the rolling
     direction and lateral (m); friction mu (-); l1, l2, l3: Kalker's flexibilities (m/Pa,
-    :func:`jaxcorr.creep.kalker.creepage_flexibilities`).
+    [`jaxcorr.creep.kalker.creepage_flexibilities`][jaxcorr.creep.kalker.creepage_flexibilities]).
     """
 
     eta: Any
@@ -53,7 +55,7 @@ class ContactState(NamedTuple):
 
 
 def at_load(state: ContactState, normal_load) -> ContactState:
-    """``state`` at another load N: Hertz at fixed curvatures, a and b proportional to N^(1/3), so a/b and
+    """`state` at another load N: Hertz at fixed curvatures, a and b proportional to N^(1/3), so a/b and
     Kalker's coefficients stay fixed and the flexibilities (proportional to a) scale with the semi-axes."""
     scale = (normal_load / state.normal_load) ** (1 / 3)
     return state._replace(
@@ -67,8 +69,9 @@ def at_load(state: ContactState, normal_load) -> ContactState:
 
 
 class Tractions(NamedTuple):
-    """Steady traction field (jaxcorr sign, maps (ny, nx) as in :class:`jaxcorr.creep.fastsim.Fastsim`):
-    px, py (Pa); area: element area inside the patch (m^2); grid: the :class:`Grid`."""
+    """Steady traction field (jaxcorr sign, maps (ny, nx) as in
+    [`jaxcorr.creep.fastsim.Fastsim`][jaxcorr.creep.fastsim.Fastsim]): px, py (Pa); area: element area inside
+    the patch (m^2); grid: the [`Grid`][jaxcorr.creep.fastsim.Grid]."""
 
     px: Any
     py: Any
@@ -162,9 +165,9 @@ def mean_creepage(
     target, state: ContactState, *, nx: int = 32, ny: int = 32, pressure_shape: str = "elliptic"
 ):
     """xi0 >= 0 with steady FASTSIM Fx(xi0) = target (N) on an nx x ny grid fitted to the patch, the
-    flexibilities of ``state`` and the given pressure shape ("elliptic" or "parabolic").
+    flexibilities of `state` and the given pressure shape ("elliptic" or "parabolic").
 
-    Differentiable in ``target`` and every field of ``state`` (implicit-function theorem); jittable
+    Differentiable in `target` and every field of `state` (implicit-function theorem); jittable
     with nx, ny, pressure_shape static. A target <= 0 gives 0 when eta = phi = 0 (Fx(0) = 0); the
     derivative is set to zero where Fx does not grow with xi (full slip).
     """
@@ -178,10 +181,10 @@ def mean_creepage(
 
 class Linearisation(NamedTuple):
     """Steady FASTSIM at the operating point xi0 and its derivatives in the load N (with the semi-axes and
-    flexibilities following it, :func:`at_load`) and in the creepage xi.
+    flexibilities following it, [`at_load`][jaxcorr.creep.operating.at_load]) and in the creepage xi.
 
-    xi0 (-); fx (N); strips: D_j of :func:`strip_power` (ny,) (N); fx_n (-), fx_xi (N): dFx/dN,
-    dFx/dxi; strips_n (ny,) (-), strips_xi (ny,) (N): dD_j/dN, dD_j/dxi.
+    xi0 (-); fx (N); strips: D_j of [`strip_power`][jaxcorr.creep.operating.strip_power] (ny,) (N); fx_n (-),
+    fx_xi (N): dFx/dN, dFx/dxi; strips_n (ny,) (-), strips_xi (ny,) (N): dD_j/dN, dD_j/dxi.
     """
 
     xi0: Any
@@ -211,8 +214,9 @@ def _linearise(nx, ny, pressure_shape, target, state):
 def linearise(
     target, state: ContactState, *, nx: int = 32, ny: int = 32, pressure_shape: str = "elliptic"
 ) -> Linearisation:
-    """:class:`Linearisation` of steady FASTSIM at the creepage that carries ``target`` (N), on an nx x ny
-    grid fitted to the patch. Differentiable in ``target`` and ``state`` (forward and reverse mode)."""
+    """[`Linearisation`][jaxcorr.creep.operating.Linearisation] of steady FASTSIM at the creepage that carries
+    `target` (N), on an nx x ny grid fitted to the patch. Differentiable in `target` and `state` (forward and
+    reverse mode)."""
     for name, value in (("nx", nx), ("ny", ny)):
         if not isinstance(value, int) or value < 1:
             raise ValueError(f"{name} = {value!r} must be a positive integer")

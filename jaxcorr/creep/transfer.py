@@ -5,14 +5,14 @@ The drive is N(t) = N0 (1 + e cos wt) (drive="load", creepage fixed) or xi(t) = 
 (drive="creepage", load fixed), with zeta = 2 w a0 / V = 4 pi a0 / lambda (Afferrante & Ciavarella 2009,
 eq 8) and time dependence exp(+i w t) (a ripple exp(i k X) crossed at speed V). The run covers the
 warm-up (the patch memory is one transit, 2a/V, so the response is periodic once the first material has
-left the grid) and then at least ``periods`` periods; the first harmonic is fitted by least squares on
+left the grid) and then at least `periods` periods; the first harmonic is fitted by least squares on
 whole periods at the end. The quasi-steady reference is steady FASTSIM on the same grid at the
 instantaneous input, at the same time samples and fitted the same way, so all four ratios tend to 1 as
 zeta -> 0. The centroid harmonic is linearised, (c_M - x_c c_P) / P with M the first moment of the
 dissipation about the patch centre and P the power.
 
 Mean creepage: the steady FASTSIM force is inverted for xi0 such that Fx(xi0) = tau mu N0 with the
-system's tractive ratio tau (lateral creepage and spin from ``system.contact``),
+system's tractive ratio tau (lateral creepage and spin from `system.contact`),
 so the FASTSIM system carries the same mean tangential force as the project's Carter law.
 """
 
@@ -65,7 +65,8 @@ class Setup(NamedTuple):
 
 
 def setup(system) -> Setup:
-    """The contact of ``system`` (Hertz semi-axes from :func:`jaxcorr.contact.geometry`)."""
+    """The contact of `system` (Hertz semi-axes from
+    [`jaxcorr.contact.geometry`][jaxcorr.contact.geometry])."""
     g = carter.geometry(system)
     c = system.contact
     return Setup(
@@ -84,7 +85,7 @@ def setup(system) -> Setup:
 def mean_creepage(
     s: Setup, grid: Grid, flexibility: str = "three", pressure_shape: str = "elliptic", iterations: int = 80
 ) -> float:
-    """xi0 >= 0 with steady FASTSIM Fx(xi0) = tau mu N0 on ``grid`` (bisection; Fx increases with xi)."""
+    """xi0 >= 0 with steady FASTSIM Fx(xi0) = tau mu N0 on `grid` (bisection; Fx increases with xi)."""
     if not 0 <= s.tractive_ratio < 1:
         raise ValueError(f"contact.tractive_ratio = {s.tractive_ratio!r} must be in [0, 1)")
     target = s.tractive_ratio * s.friction * s.load
@@ -163,10 +164,10 @@ def rolling_transfer(
     wavelength: lambda (m), scalar or 1-D array (zeta = 4 pi a0 / lambda); drive: "load" or "creepage";
     amplitude: relative perturbation e (small, so that the response is linear); nx, ny: elements across
     the mean patch (dx = 2 a0 / nx = V dt, dy = 2 b / ny); periods: least number of fitted periods;
-    flexibility, pressure_shape: as in :func:`jaxcorr.creep.fastsim.fastsim`. With the elliptic pressure
-    the slip zone at small tractive ratio is a few per cent of the patch (it grows like tau^2), so nx
-    must be large to resolve it; the parabolic pressure's grows like tau.
-    Returns :class:`RollingTransfer`. Cost grows like nx^2 ny / zeta_min.
+    flexibility, pressure_shape: as in [`jaxcorr.creep.fastsim.fastsim`][jaxcorr.creep.fastsim.fastsim]. With
+    the elliptic pressure the slip zone at small tractive ratio is a few per cent of the patch (it grows like
+    tau^2), so nx must be large to resolve it; the parabolic pressure's grows like tau.
+    Returns [`RollingTransfer`][jaxcorr.creep.transfer.RollingTransfer]. Cost grows like nx^2 ny / zeta_min.
     """
     if drive not in DRIVE_OPTIONS:
         raise ValueError(f"drive = {drive!r} is not one of {', '.join(DRIVE_OPTIONS)}")

@@ -1,8 +1,9 @@
-"""The transient FASTSIM creep law of the growth model (``model.creep = "transient_fastsim"``): the
+"""The transient FASTSIM creep law of the growth model (`model.creep = "transient_fastsim"`): the
 coefficients Q_P, Q_Omega, W_P, W_Omega of Afferrante & Ciavarella (2009, "Short-pitch rail corrugation:
 a possible resonance-free regime as a step forward to explain the 'enigma'?", Wear, eq 6) from the
-frequency-domain linearisation of the transient FASTSIM (:func:`jaxcorr.creep.linear_transient.
-linear_transient`), at the mean creepage of :func:`jaxcorr.creep.law.steady_creepage`.
+frequency-domain linearisation of the transient FASTSIM
+([`jaxcorr.creep.linear_transient.linear_transient`][jaxcorr.creep.linear_transient.linear_transient]), at the
+mean creepage of [`jaxcorr.creep.law.steady_creepage`][jaxcorr.creep.law.steady_creepage].
 
 The linearisation gives, per unit relative perturbation of the load (N = N0 (1 + e^{i w t})) and of the
 creepage (xi = xi0 (1 + e^{i w t})), the first harmonics of Fx and of the Archard wear deposited at a
@@ -12,23 +13,25 @@ fixed rail point (referred to the ripple's phase e^{i k X}). With xi = 1 - Omega
     W_P = c V wear^load / N0,       W_Omega = -R c wear^creepage / xi0,       c = mu H / k_w,
 
 where wear is the worn cross-section per passage (m^2) and c V converts it to the dissipation scale:
-with Archard's law the worn volume per metre of rail is k_w W / (mu H V) (:mod:`jaxcorr.creep.law`), so
-c V wear is the frictional power that deposits that wear. W1 is then the wear that the rail point
-receives, in watts: the place where the dissipation lands is part of the mechanics, and the lag factor of
-``model.lag`` is not applied (nor the Carter/Barber functions: ``model.transient`` is not used). The
-wear is FASTSIM's element friction work plus the elastic energy the material carries out of the patch,
-booked as slip work where it leaves (:func:`jaxcorr.creep.fastsim.exit_release`): in steady rolling the
-two together meet the creepage work even where the slip zone is a fraction of an element (docs/contact.md,
-"The energy that leaves the patch"; grid: ``model.creep_grid``).
+with Archard's law the worn volume per metre of rail is k_w W / (mu H V)
+([`jaxcorr.creep.law`][jaxcorr.creep.law]), so c V wear is the frictional power that deposits that wear. W1 is
+then the wear that the rail point receives, in watts: the place where the dissipation lands is part of the
+mechanics, and the lag factor of `model.lag` is not applied (nor the Carter/Barber functions:
+`model.transient` is not used). The wear is FASTSIM's element friction work plus the elastic energy the
+material carries out of the patch, booked as slip work where it leaves
+([`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release]): in steady rolling the two
+together meet the creepage work even where the slip zone is a fraction of an element (docs/contact.md, "The
+energy that leaves the patch"; grid: `model.creep_grid`).
 
 The responses depend on the wavelength through zeta = 4 pi a0 / lambda only. They are computed once per
-system on ``N_NODES`` equally spaced nodes 0 <= zeta <= ``ZETA_MAX`` (values and their zeta-derivatives by
-forward-mode AD) and interpolated by cubic Hermite polynomials (:func:`tabulated_response`): a map, the
-Newton refinement of its minima and every growth computation then cost one table, not one transient
-linearisation per point, and the interpolant is C1 in zeta (Newton needs its first two derivatives). The
-interpolation error is of fourth order in the node spacing (measured and tested against the direct
-linearisation). ``ZETA_MAX`` = 16 covers lambda >= 4 pi a0 / 16 = 0.785 a0 (about 5 mm for a0 = 6 mm);
-shorter wavelengths are rejected (:func:`check_wavelengths`).
+system on `N_NODES` equally spaced nodes 0 <= zeta <= `ZETA_MAX` (values and their zeta-derivatives by
+forward-mode AD) and interpolated by cubic Hermite polynomials
+([`tabulated_response`][jaxcorr.creep.transient_law.tabulated_response]): a map, the Newton refinement of its
+minima and every growth computation then cost one table, not one transient linearisation per point, and the
+interpolant is C1 in zeta (Newton needs its first two derivatives). The interpolation error is of fourth order
+in the node spacing (measured and tested against the direct linearisation). `ZETA_MAX` = 16 covers lambda >= 4
+pi a0 / 16 = 0.785 a0 (about 5 mm for a0 = 6 mm); shorter wavelengths are rejected
+([`check_wavelengths`][jaxcorr.creep.transient_law.check_wavelengths]).
 """
 
 from __future__ import annotations
@@ -60,8 +63,9 @@ def check_system(system) -> None:
 
 
 def response(system, zeta):
-    """:class:`jaxcorr.creep.linear_transient.LinearTransient` of the system's contact at zeta (any shape)
-    on the system's FASTSIM grid, at speed 1 m/s (the forces and the wear do not depend on the speed)."""
+    """[`jaxcorr.creep.linear_transient.LinearTransient`][jaxcorr.creep.linear_transient.LinearTransient] of
+    the system's contact at zeta (any shape) on the system's FASTSIM grid, at speed 1 m/s (the forces and the
+    wear do not depend on the speed)."""
     check_system(system)
     g = contact.geometry(system)
     s = contact_state(system)
@@ -86,8 +90,8 @@ def response(system, zeta):
 
 
 def check_wavelengths(system, wavelength) -> None:
-    """ValueError where a concrete ``wavelength`` (m) is shorter than the table covers, i.e. where
-    zeta = 4 pi a0 / lambda > ``ZETA_MAX`` (a0 of the system's contact)."""
+    """ValueError where a concrete `wavelength` (m) is shorter than the table covers, i.e. where
+    zeta = 4 pi a0 / lambda > `ZETA_MAX` (a0 of the system's contact)."""
     if isinstance(wavelength, jax.core.Tracer):
         return
     a0 = contact.geometry(system).a0
@@ -103,15 +107,15 @@ def check_wavelengths(system, wavelength) -> None:
 
 
 def table(system) -> tuple[LinearTransient, LinearTransient]:
-    """(the linearisation at the ``N_NODES`` nodes 0 <= zeta <= ``ZETA_MAX``, its derivative by zeta): the
-    interpolation table of :func:`tabulated_response`."""
+    """(the linearisation at the `N_NODES` nodes 0 <= zeta <= `ZETA_MAX`, its derivative by zeta): the
+    interpolation table of [`tabulated_response`][jaxcorr.creep.transient_law.tabulated_response]."""
     nodes = jnp.linspace(0.0, ZETA_MAX, N_NODES)
     return jax.jvp(lambda z: response(system, z), (nodes,), (jnp.ones_like(nodes),))
 
 
 def hermite(values, slopes, zeta):
     """Cubic Hermite interpolation on the equally spaced table nodes: values, slopes (N_NODES, ...) at
-    the nodes, zeta any shape; returns zeta's shape + the trailing shape of ``values``."""
+    the nodes, zeta any shape; returns zeta's shape + the trailing shape of `values`."""
     h = ZETA_MAX / (N_NODES - 1)
     u = jnp.asarray(zeta) / h
     i = jnp.clip(jnp.floor(u), 0, N_NODES - 2).astype(jnp.int32)
@@ -124,8 +128,9 @@ def hermite(values, slopes, zeta):
 
 
 def tabulated_response(system, zeta) -> LinearTransient:
-    """:func:`response` at zeta (any shape, 0 <= zeta <= ``ZETA_MAX``) interpolated from :func:`table`:
-    the drive responses interpolated, the steady and mean values exact."""
+    """[`response`][jaxcorr.creep.transient_law.response] at zeta (any shape, 0 <= zeta <= `ZETA_MAX`)
+    interpolated from [`table`][jaxcorr.creep.transient_law.table]: the drive responses interpolated, the
+    steady and mean values exact."""
     r, d = table(system)
 
     def interpolate(h, dh):
@@ -138,7 +143,8 @@ def tabulated_response(system, zeta) -> LinearTransient:
 
 def coefficients(system, speed, wavelength):
     """(Q_P, Q_Omega, W_P, W_Omega at (speed, wavelength), broadcast; their zeta -> 0 limits at speed) as
-    :class:`jaxcorr.contact.Coefficients`, complex and real. speed V (m/s), wavelength lambda (m)."""
+    [`jaxcorr.contact.Coefficients`][jaxcorr.contact.Coefficients], complex and real. speed V (m/s),
+    wavelength lambda (m)."""
     g = contact.geometry(system)
     check_wavelengths(system, wavelength)
     zeta = contact.dimensionless_frequency(g.a0, jnp.asarray(wavelength))

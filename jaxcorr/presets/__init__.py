@@ -1,8 +1,8 @@
 """Shipped presets (one TOML file per published system) and the TOML loader/writer.
 
-A preset file has top-level ``name`` and ``description`` strings and one table per parameter group,
-keyed by the dotted paths of :mod:`jaxcorr.params` (``[rail]``, ``[wheel]``, ``[contact]``, ``[ripple]``,
-``[model]``, and ``[track]`` whose ``model`` key names the track model).
+A preset file has top-level `name` and `description` strings and one table per parameter group,
+keyed by the dotted paths of [`jaxcorr.params`][jaxcorr.params] (`[rail]`, `[wheel]`, `[contact]`, `[ripple]`,
+`[model]`, and `[track]` whose `model` key names the track model).
 """
 
 import dataclasses
@@ -77,7 +77,7 @@ def _group(cls, table, where):
 
 def system_from_dict(data, folder="."):
     """Build and validate a System from a parsed preset table. A measured track may name its CSV with
-    ``[track] file = "H.csv"`` (relative to ``folder``, the preset file's folder)."""
+    `[track] file = "H.csv"` (relative to `folder`, the preset file's folder)."""
     unknown = set(data) - set(_GROUPS) - {"track", "name", "description"}
     if unknown:
         raise ParameterError(
@@ -113,11 +113,11 @@ def system_from_dict(data, folder="."):
 
 
 def load_preset(name_or_path, overrides=None):
-    """Load a shipped preset by name, or a preset TOML file by path, and apply ``overrides``.
+    """Load a shipped preset by name, or a preset TOML file by path, and apply `overrides`.
 
-    name_or_path: a name from :func:`list_presets` or a path ending in ``.toml``.
-    overrides: optional ``{dotted_path: value}`` applied with :func:`jaxcorr.replace`.
-    Raises ``ParameterError`` (a ``ValueError``) for unknown names, bad files and invalid values.
+    name_or_path: a name from [`list_presets`][jaxcorr.presets.list_presets] or a path ending in `.toml`.
+    overrides: optional `{dotted_path: value}` applied with [`jaxcorr.replace`][jaxcorr.params.replace].
+    Raises `ParameterError` (a `ValueError`) for unknown names, bad files and invalid values.
     """
     text = _read(str(name_or_path))
     try:
@@ -161,7 +161,8 @@ def _toml_value(value):
 
 
 def preset_toml(system, name="custom", description=""):
-    """TOML text of ``system`` that :func:`load_preset` reads back to an equal System."""
+    """TOML text of `system` that [`load_preset`][jaxcorr.presets.load_preset] reads back to an equal
+    System."""
     track_kind = {cls: k for k, cls in TRACK_MODELS.items()}[type(system.track)]
     lines = [f"name = {_toml_value(name)}", f"description = {_toml_value(description)}", ""]
     groups = {"track": {"model": track_kind}}

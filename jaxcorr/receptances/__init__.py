@@ -1,5 +1,5 @@
 """Track and wheel receptances: pure functions omega -> H (m/N, complex, exp(+i omega t) convention,
-positive downward under a downward force). ``receptance(track, omega, x)`` dispatches on the track type."""
+positive downward under a downward force). `receptance(track, omega, x)` dispatches on the track type."""
 
 import functools
 
@@ -21,8 +21,8 @@ _TRACK_RECEPTANCES = {
 
 
 def receptance(track, omega, x=0.0):
-    """Rail receptance of ``track`` at angular frequency ``omega`` (rad/s), at distance ``x`` (m) from the
-    force (x = 0: point receptance). Broadcasts over ``omega``."""
+    """Rail receptance of `track` at angular frequency `omega` (rad/s), at distance `x` (m) from the
+    force (x = 0: point receptance). Broadcasts over `omega`."""
     try:
         fun = _TRACK_RECEPTANCES[type(track)]
     except KeyError:
@@ -45,7 +45,7 @@ def _transfer(fun, track, omega, x):
 
 
 def receptance_curves(track, omega):
-    """The receptances a user compares for ``track``: above a sleeper and at mid-span for a discrete
+    """The receptances a user compares for `track`: above a sleeper and at mid-span for a discrete
     track, the point receptance otherwise. Returns {label: complex array}."""
     if isinstance(track, DiscreteTrack):
         from .rail_discrete import point_receptance
@@ -62,7 +62,8 @@ _TABULATED = (DiscreteTrack,)
 
 def grid_table(track, omega_min, omega_max):
     """A log-frequency Hermite table of the point receptance over [omega_min, omega_max] for costly
-    track models (:mod:`.tabulate`), or None where the exact receptance is cheap enough for a map."""
+    track models ([`tabulate`][jaxcorr.receptances.tabulate]), or None where the exact receptance is cheap
+    enough for a map."""
     if not isinstance(track, _TABULATED):
         return None
     from .tabulate import hermite_table
@@ -72,7 +73,8 @@ def grid_table(track, omega_min, omega_max):
 
 
 def tabulated(track):
-    """Whether maps interpolate this track's receptance from a table (see :func:`grid_table`)."""
+    """Whether maps interpolate this track's receptance from a table (see
+    [`grid_table`][jaxcorr.receptances.grid_table])."""
     return isinstance(track, _TABULATED)
 
 

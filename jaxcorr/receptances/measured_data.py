@@ -1,9 +1,10 @@
 """Measured track receptance: a table (frequency in Hz, Re H, Im H in m/N) read from CSV and
 interpolated smoothly in log-frequency (piecewise cubic Hermite with centred-difference slopes, C1).
 
-Outside the measured range there is no data: the public entry points (``jaxcorr.w1``,
-``jaxcorr.growth_map``, :func:`check_range`) refuse such frequencies with a ValueError before computing;
-inside compiled code the table is clamped to its end values, so nothing turns into NaN.
+Outside the measured range there is no data: the public entry points (`jaxcorr.w1`,
+`jaxcorr.growth_map`, [`check_range`][jaxcorr.receptances.measured_data.check_range]) refuse such frequencies
+with a ValueError before computing; inside compiled code the table is clamped to its end values, so nothing
+turns into NaN.
 """
 
 import jax
@@ -28,7 +29,7 @@ def read_csv(path):
 
 
 def check_range(track, omega):
-    """ValueError if concrete frequencies ``omega`` (rad/s) fall outside the measured range."""
+    """ValueError if concrete frequencies `omega` (rad/s) fall outside the measured range."""
     f = np.asarray(omega, dtype=float) / (2 * np.pi)
     lo, hi = track.frequencies_hz[0], track.frequencies_hz[-1]
     if isinstance(lo, jax.core.Tracer) or isinstance(hi, jax.core.Tracer):

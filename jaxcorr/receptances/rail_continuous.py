@@ -1,9 +1,13 @@
 """Receptances of a rail on continuous support (exp(+i omega t), positive downward, m/N).
 
-* :func:`euler_tail`: the high-frequency tail of a free Euler–Bernoulli beam (Afferrante & Ciavarella
+* [`euler_tail`][jaxcorr.receptances.rail_continuous.euler_tail]: the high-frequency tail of a free
+Euler–Bernoulli beam (Afferrante & Ciavarella
   2009, eq 30);
-* :func:`euler_on_foundation`, :func:`timoshenko_on_foundation`: the rail on a smeared support of
-  dynamic stiffness k_f(omega) = K(omega)/L per metre (one or two layers, :mod:`.support`).
+* [`euler_on_foundation`][jaxcorr.receptances.rail_continuous.euler_on_foundation],
+[`timoshenko_on_foundation`][jaxcorr.receptances.rail_continuous.timoshenko_on_foundation]: the rail on a
+smeared support of
+  dynamic stiffness k_f(omega) = K(omega)/L per metre (one or two layers,
+  [`support`][jaxcorr.receptances.support]).
   References: Thompson, Railway Noise and Vibration (2nd ed.), ch. 3; Grassie et al. (1982).
 
 Both foundation models are the residue sum of the Fourier integral of the point-force response:
@@ -104,7 +108,7 @@ def timoshenko_waves(rail, omega, kf):
 
 
 def beam_waves(rail, beam, omega, kf=0.0):
-    """(k1, k2), (a1, a2) of the ``beam`` model ("euler" or "timoshenko")."""
+    """(k1, k2), (a1, a2) of the `beam` model ("euler" or "timoshenko")."""
     if beam == "euler":
         return euler_waves(rail, omega, kf)
     if beam == "timoshenko":
@@ -121,15 +125,17 @@ def superpose(waves, x):
 
 def euler_on_foundation(track, omega, x=0.0):
     """Euler–Bernoulli rail on a smeared foundation: point (x = 0) or transfer receptance (m/N).
-    Static limit: beta_s / (2 k_f), beta_s = (k_f / 4EJ)^{1/4} (Winkler). See :func:`euler_waves`."""
+    Static limit: beta_s / (2 k_f), beta_s = (k_f / 4EJ)^{1/4} (Winkler). See
+    [`euler_waves`][jaxcorr.receptances.rail_continuous.euler_waves]."""
     return superpose(euler_waves(track.rail, omega, foundation_stiffness(track, omega)), x)
 
 
 def timoshenko_on_foundation(track, omega, x=0.0):
-    """Timoshenko rail on a smeared foundation (m/N). See :func:`timoshenko_waves`."""
+    """Timoshenko rail on a smeared foundation (m/N). See
+    [`timoshenko_waves`][jaxcorr.receptances.rail_continuous.timoshenko_waves]."""
     return superpose(timoshenko_waves(track.rail, omega, foundation_stiffness(track, omega)), x)
 
 
 def continuous(track, omega, x=0.0):
-    """Receptance of a :class:`~jaxcorr.params.ContinuousTrack` with its beam model."""
+    """Receptance of a [`ContinuousTrack`][jaxcorr.params.ContinuousTrack] with its beam model."""
     return superpose(beam_waves(track.rail, track.beam, omega, foundation_stiffness(track, omega)), x)

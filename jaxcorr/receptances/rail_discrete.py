@@ -2,7 +2,7 @@
 
 Method (Green's functions, as Heckl 1995 and Thompson 2024 §3.7, with the lattice sums done exactly).
 The free rail's point-force response is a sum of two waves, G(x) = sum_j a_j exp(-i k_j |x|)
-(:func:`~jaxcorr.receptances.rail_continuous.beam_waves`; Im k_j < 0, which is where Heckl's erratum on
+([`beam_waves`][jaxcorr.receptances.rail_continuous.beam_waves]; Im k_j < 0, which is where Heckl's erratum on
 the sign of the decaying wavenumber lives). Supports of dynamic stiffness K(omega) stand at x_n = n L.
 A unit force at d gives support deflections w_n with
 
@@ -101,7 +101,7 @@ def cross_receptance(track, omega, x, d):
     """Receptance H(x, d) (m/N) of the infinite periodic track: deflection at x for a unit force at d.
 
     x, d: positions along the rail (m) measured from a support (supports at multiples of
-    ``track.spacing``); any values, broadcast with omega. Reciprocal: H(x, d) = H(d, x).
+    `track.spacing`); any values, broadcast with omega. Reciprocal: H(x, d) = H(d, x).
     """
     omega, x, d = jnp.asarray(omega), jnp.asarray(x), jnp.asarray(d)
     spacing = track.spacing
@@ -120,7 +120,7 @@ def point_receptance(track, omega, d):
 
 
 def discrete(track, omega, x=0.0):
-    """Receptance of a :class:`~jaxcorr.params.DiscreteTrack` for a force at ``track.position``:
+    """Receptance of a [`DiscreteTrack`][jaxcorr.params.DiscreteTrack] for a force at `track.position`:
     x = 0 gives the point receptance, x != 0 the transfer receptance at distance x from the force."""
     if isinstance(x, (int, float)) and x == 0:
         return point_receptance(track, omega, track.position)

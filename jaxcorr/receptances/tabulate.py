@@ -2,7 +2,7 @@
 
 A speed x wavelength map asks for the receptance at n_s x n_l distinct frequencies. For track models
 whose receptance is costly per frequency (the discrete track: about ten complex exponentials, square
-roots and divisions), it is evaluated instead at ``N_TABLE`` log-spaced frequencies spanning the map,
+roots and divisions), it is evaluated instead at `N_TABLE` log-spaced frequencies spanning the map,
 with its exact derivative d H / d ln(omega) (forward mode), and interpolated by cubic Hermite
 polynomials in ln(omega). The error is of order (Delta ln omega)^4 H''''/384. With 4097 nodes over the
 50-3000 Hz of a typical map it is largest at the pinned-pinned resonance of the BR track (rail loss
@@ -10,7 +10,7 @@ factor 0.01): 2.5e-5 relative at the mid-span peak, 5e-7 above a sleeper, 6e-8 a
 20 Hz from it, 1e-10 more than 100 Hz from it (tests/test_tabulate.py). The table is built by its
 own compiled stage before the map (fused into one program, XLA recomputed the table at every grid
 point: 30x slower); gradients with respect to every track parameter flow through it. Point
-evaluations (``jaxcorr.w1``, the refined minima) stay exact.
+evaluations (`jaxcorr.w1`, the refined minima) stay exact.
 """
 
 import jax
@@ -28,7 +28,8 @@ def hermite_table(fun, omega_min, omega_max, n=N_TABLE):
 
 
 def hermite_interpolate(table, omega):
-    """Cubic Hermite interpolation of a :func:`hermite_table` at ``omega`` (inside the table range)."""
+    """Cubic Hermite interpolation of a [`hermite_table`][jaxcorr.receptances.tabulate.hermite_table] at
+    `omega` (inside the table range)."""
     y, values, slopes = table
     n = y.shape[0]
     step = (y[-1] - y[0]) / (n - 1)

@@ -1,11 +1,13 @@
 """Time-domain vertical–longitudinal simulation: a finite modal rail on the supports of the receptance
-library (:mod:`.track`), a wheel with vertical and rotational degrees of freedom (:mod:`.wheels`; one or
-several at fixed offsets), nonlinear Hertz contact with loss of contact and saturating creep (:mod:`.contact`;
-Kalker's FASTSIM on the patch, steady or transient, with the wear of each strip across the rail: :mod:`.patch`),
-RK4 in a checkpointed ``lax.scan`` (:mod:`.integrate`), wear and the wear iteration loop (:mod:`.wear`),
-the roughness forecast over years by that loop (:mod:`.forecast`),
-the validation of the linear model (:mod:`.validate`), and the self-excited oscillation of the
-wheel's rotation (:mod:`.selfexcited`)."""
+library ([`track`][jaxcorr.timedomain.track]), a wheel with vertical and rotational degrees of freedom
+([`wheels`][jaxcorr.timedomain.wheels]; one or several at fixed offsets), nonlinear Hertz contact with loss of
+contact and saturating creep ([`contact`][jaxcorr.timedomain.contact]; Kalker's FASTSIM on the patch, steady
+or transient, with the wear of each strip across the rail: [`patch`][jaxcorr.timedomain.patch]), RK4 in a
+checkpointed `lax.scan` ([`integrate`][jaxcorr.timedomain.integrate]), wear and the wear iteration loop
+([`wear`][jaxcorr.timedomain.wear]), the roughness forecast over years by that loop
+([`forecast`][jaxcorr.timedomain.forecast]), the validation of the linear model
+([`validate`][jaxcorr.timedomain.validate]), and the self-excited oscillation of the wheel's rotation
+([`selfexcited`][jaxcorr.timedomain.selfexcited])."""
 
 from .contact import CREEP_LAWS, creep_force, hertz_constant, normal_force
 from .forecast import TimeDomainForecast, roughness_forecast

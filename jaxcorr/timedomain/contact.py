@@ -1,10 +1,11 @@
 """Nonlinear wheel–rail contact of the time-domain model: Hertz normal force with loss of contact, the
 saturating creep force, and the optional first-order transient over the contact length.
 
-The constants are those of the frequency-domain model (:mod:`jaxcorr.contact`), so that the linearisation
-about the static state is identical to it: C_H is chosen so that dP/d(delta) at P0 equals the linearised
-Hertz stiffness k_H of :func:`jaxcorr.contact.geometry`, and the creep law is eq 12 of Afferrante &
-Ciavarella (2009) with eps_max(P) of eq 13 (:func:`jaxcorr.contact.max_creepage`).
+The constants are those of the frequency-domain model ([`jaxcorr.contact`][jaxcorr.contact]), so that the
+linearisation about the static state is identical to it: C_H is chosen so that dP/d(delta) at P0 equals the
+linearised Hertz stiffness k_H of [`jaxcorr.contact.geometry`][jaxcorr.contact.geometry], and the creep law is
+eq 12 of Afferrante & Ciavarella (2009) with eps_max(P) of eq 13
+([`jaxcorr.contact.max_creepage`][jaxcorr.contact.max_creepage]).
 """
 
 import jax.numpy as jnp
@@ -26,7 +27,8 @@ def hertz_constant(system):
 
 def normal_force(c_hertz, approach, compliance):
     """Hertz force P = C_H max(delta, 0)^1.5 (N) with delta = approach - compliance P: the contact in
-    series with the rail's residual compliance (m/N, >= 0, :func:`.track.residual_compliance`).
+    series with the rail's residual compliance (m/N, >= 0,
+    [`track.residual_compliance`][jaxcorr.timedomain.track.residual_compliance]).
 
     approach: wheel displacement minus modal rail displacement plus roughness (m). Solved by Newton on
     y + g C_H y^1.5 = approach for y = delta > 0, from y = approach (convex, so it converges monotonically).
@@ -46,16 +48,17 @@ def normal_force(c_hertz, approach, compliance):
 def creep_force(system, normal_load, creepage, law="carter", kalker_c11=None):
     """Tangential force Q(P, eps) (N) of the saturating creep law, any sign of eps, saturating at mu P.
 
-    ``carter`` (default): Q = mu P sgn(eps) (1 - (1 - min(|eps|/eps_max(P), 1))^3), eqs 12-13 (the same
-    function as :func:`jaxcorr.contact.creep_force` in partial slip, tested). ``johnson_vermeulen``
-    (Australian Rail CRC report #82, "Vehicle-track modelling for rail corrugation initiation
-    investigation": its printed formula with the leading x restored): x = f33 |eps| / (mu P) with Kalker's
-    f33 = G a b C11, Q = mu P sgn(eps) (x - x^2/3 + x^3/27) for x < 3 and mu P beyond; C11 defaults to
-    the frequency-domain C00, for which it is the carter law exactly (f33 = 3 mu P / eps_max: tested).
-    ``fastsim``: steady FASTSIM (:func:`.patch.steady`) on the default grid of :func:`.patch.patch_spec`,
-    with the system's lateral creepage and spin. ``transient_fastsim`` has a state (the traction map):
-    it is not a function of (P, eps); :func:`.patch.march` steps it.
-    Zero without contact (P = 0), with finite gradients.
+    `carter` (default): Q = mu P sgn(eps) (1 - (1 - min(|eps|/eps_max(P), 1))^3), eqs 12-13 (the same
+    function as [`jaxcorr.contact.creep_force`][jaxcorr.contact.creep_force] in partial slip, tested).
+    `johnson_vermeulen` (Australian Rail CRC report #82, "Vehicle-track modelling for rail corrugation
+    initiation investigation": its printed formula with the leading x restored): x = f33 |eps| / (mu P) with
+    Kalker's f33 = G a b C11, Q = mu P sgn(eps) (x - x^2/3 + x^3/27) for x < 3 and mu P beyond; C11 defaults
+    to the frequency-domain C00, for which it is the carter law exactly (f33 = 3 mu P / eps_max: tested).
+    `fastsim`: steady FASTSIM ([`patch.steady`][jaxcorr.timedomain.patch.steady]) on the default grid of
+    [`patch.patch_spec`][jaxcorr.timedomain.patch.patch_spec], with the system's lateral creepage and spin.
+    `transient_fastsim` has a state (the traction map): it is not a function of (P, eps);
+    [`patch.march`][jaxcorr.timedomain.patch.march] steps it. Zero without contact (P = 0), with finite
+    gradients.
     """
     if law not in CREEP_LAWS:
         raise ValueError(f"creep law {law!r} is not one of {', '.join(CREEP_LAWS)}")

@@ -4,26 +4,27 @@ run over years from a random-phase initial roughness, with the one-third-octave 
 (their eqs 1-2) after each year.
 
 For each seed the initial profile is a random-phase realisation of the initial band levels
-(:func:`jaxcorr.roughness.synthetic_profile`). Each iteration simulates one pass of the wheel(s) over
-the current profile (:func:`.integrate.simulate`), scales its wear to the traffic of
-1 / ``iterations_per_year`` of a year and updates the profile in rail coordinates
-(:func:`.wear.iterate`, one iteration per call). Johansson & Nielsen scale one simulated pass to one year
-(or half a year) of traffic: within an iteration the profile, and so the dynamics, is frozen, so the
-iteration is the explicit Euler step Delta -> Delta (1 + N lambda) of the linear growth
-Delta -> Delta exp(N lambda) (:mod:`jaxcorr.wear`, N the passages of the iteration); a finer scaling
-(more iterations per year) converges to the exponential, and the two agree to O((N lambda)^2).
+([`jaxcorr.roughness.synthetic_profile`][jaxcorr.roughness.synthetic_profile]). Each iteration simulates one
+pass of the wheel(s) over the current profile ([`integrate.simulate`][jaxcorr.timedomain.integrate.simulate]),
+scales its wear to the traffic of 1 / `iterations_per_year` of a year and updates the profile in rail
+coordinates ([`wear.iterate`][jaxcorr.timedomain.wear.iterate], one iteration per call). Johansson & Nielsen
+scale one simulated pass to one year (or half a year) of traffic: within an iteration the profile, and so the
+dynamics, is frozen, so the iteration is the explicit Euler step Delta -> Delta (1 + N lambda) of the linear
+growth Delta -> Delta exp(N lambda) ([`jaxcorr.wear`][jaxcorr.wear], N the passages of the iteration); a finer
+scaling (more iterations per year) converges to the exponential, and the two agree to O((N lambda)^2).
 
-Passages: ``passes_per_year`` counts wheelset passages, as :class:`jaxcorr.evolution.VehicleClass` does;
-a simulated pass of n wheels (``wheel_offsets``) is n wheelset passages, so each iteration scales the
-pass by passes_per_year / (iterations_per_year n).
+Passages: `passes_per_year` counts wheelset passages, as
+[`jaxcorr.evolution.VehicleClass`][jaxcorr.evolution.VehicleClass] does; a simulated pass of n wheels
+(`wheel_offsets`) is n wheelset passages, so each iteration scales the pass by passes_per_year /
+(iterations_per_year n).
 
 Window: the band levels are those of the profile over the measured window, the rail that every wheel
-crosses in its settled state: from ``x_start + settle`` (the start transient excluded, as Johansson &
+crosses in its settled state: from `x_start + settle` (the start transient excluded, as Johansson &
 Nielsen exclude the first sleeper bays) to the end of the record (one wheel) or to
-:func:`.wear.common_end` less the taper (several wheels). The initial profile is one period of the
-random-phase profile over that window, repeated along the whole rail, so its levels in the window are
-the initial levels exactly (every band energy on whole window harmonics) and the wheel has run over the
-same stationary roughness before it enters the window.
+[`wear.common_end`][jaxcorr.timedomain.wear.common_end] less the taper (several wheels). The initial profile
+is one period of the random-phase profile over that window, repeated along the whole rail, so its levels in
+the window are the initial levels exactly (every band energy on whole window harmonics) and the wheel has run
+over the same stationary roughness before it enters the window.
 """
 
 import dataclasses
@@ -55,22 +56,22 @@ F_MAX_FACTOR = 1.2  # f_max over the highest band-edge frequency V / lambda_lowe
 
 
 class TimeDomainForecast(NamedTuple):
-    """Result of :func:`roughness_forecast`.
+    """Result of [`roughness_forecast`][jaxcorr.timedomain.forecast.roughness_forecast].
 
     bands (n_b,): band indices k, lambda_k = 0.01 * 10^(k/10) m; wavelengths (n_b,): lambda_k (m);
     years (n_y + 1,): 0 ... n_y; levels (n_y + 1, n_b): rail roughness levels (dB re 1 um) after each
     year, energy-averaged over the seeds, 10 log10(mean_s 10^(L_s / 10)); seed_levels (n_s, n_y + 1,
     n_b): each seed's; growth_per_pass (n_b,): growth exponent per wheelset passage (-, > 0 grows), the
-    least-squares slope of ``levels`` against wheelset passages over DB_PER_NEPER = 20 / ln 10;
+    least-squares slope of `levels` against wheelset passages over DB_PER_NEPER = 20 / ln 10;
     force_levels (n_s, n_y + 1, n_b): band levels of the normal contact force (dB re 1 N, energy sum
     over the wheels) of the pass over the profile of each year (the first pass of the year; the last
-    row from one extra pass after the last year, NaN when ``contact_force`` is False), force bands
+    row from one extra pass after the last year, NaN when `contact_force` is False), force bands
     by wavelength, i.e. at the frequencies V / lambda_k; frequencies (n_b,): V / lambda_k (Hz);
-    profiles (n_s, n_profile): each seed's final profile at ``plan.profile_positions()`` (m);
+    profiles (n_s, n_profile): each seed's final profile at `plan.profile_positions()` (m);
     window: (start, end) of the measured window (m, rail coordinates); passages_per_iteration:
     simulated passes each iteration stands for (passes of all wheels together); plan: the
-    :class:`~.integrate.Plan`; iterations_per_year: simulated passes a year. Not a pytree: concrete
-    results of a loop of simulations."""
+    [`Plan`][jaxcorr.timedomain.integrate.Plan]; iterations_per_year: simulated passes a year. Not a pytree:
+    concrete results of a loop of simulations."""
 
     bands: np.ndarray
     wavelengths: np.ndarray
@@ -88,7 +89,7 @@ class TimeDomainForecast(NamedTuple):
 
 
 def energy_mean(levels, axis=0):
-    """Energy average of levels (dB) along ``axis``: 10 log10(mean 10^(L / 10))."""
+    """Energy average of levels (dB) along `axis`: 10 log10(mean 10^(L / 10))."""
     return 10 * np.log10(np.mean(10 ** (np.asarray(levels) / 10), axis=axis))
 
 
@@ -96,7 +97,8 @@ def default_travel(speed, bands, wheel_offsets=(0.0,), settle_time=0.03, bay=0.0
     """The travel (m) that gives a measured window of WINDOW_WAVELENGTHS times the longest band
     wavelength (at least three FFT bins in every band: a band holds 0.23 L_w / lambda_k of them) after
     the settling distance settle_time V and the wheel spacing s_max, plus the two tapers and one sleeper
-    bay ``bay`` (m; 0 for a continuous track), which :func:`measured_window` may trim."""
+    bay `bay` (m; 0 for a continuous track), which
+    [`measured_window`][jaxcorr.timedomain.forecast.measured_window] may trim."""
     longest = float(np.max(band_edges(bands)[1]))
     window = WINDOW_WAVELENGTHS * longest + bay
     return settle_time * float(speed) + float(wheel_offsets[-1]) + 2 * TAPER + window
@@ -108,7 +110,7 @@ def default_f_max(speed, bands):
 
 
 def measured_window(plan: Plan) -> tuple[int, int]:
-    """Index range [i0, i1) of ``plan.profile_positions()`` of the measured window (see the module); on
+    """Index range [i0, i1) of `plan.profile_positions()` of the measured window (see the module); on
     a discrete track trimmed to the nearest whole number of sleeper bays below its length, so that the
     wear of the sleeper passing, periodic in the bay, falls on window harmonics and leaks into no band."""
     xp = plan.profile_positions()
@@ -180,27 +182,30 @@ def roughness_forecast(
     contact_force: bool = True,
     **plan_options,
 ) -> TimeDomainForecast:
-    """The time-domain roughness forecast (see the module): for each seed, ``years`` years of the wear
-    iteration loop, ``iterations_per_year`` simulated passes a year, each scaled to passes_per_year /
-    (iterations_per_year n_wheels) passes of the wheels at ``wheel_offsets`` (m, a bogie's wheelsets).
+    """The time-domain roughness forecast (see the module): for each seed, `years` years of the wear
+    iteration loop, `iterations_per_year` simulated passes a year, each scaled to passes_per_year /
+    (iterations_per_year n_wheels) passes of the wheels at `wheel_offsets` (m, a bogie's wheelsets).
 
     system: the System (concrete; its wheel, contact and track); speed V (m/s); bands: one-third-octave
-    band indices k; initial_levels: dB re 1 um, one per band (e.g. :func:`jaxcorr.roughness.iso3095_limit`);
+    band indices k; initial_levels: dB re 1 um, one per band (e.g.
+    [`jaxcorr.roughness.iso3095_limit`][jaxcorr.roughness.iso3095_limit]);
     passes_per_year: wheelset passages a year (>= 0); seeds: of the random phases; law: the wear law
-    (:mod:`jaxcorr.wear`, e.g. ArchardWear()); travel (m): default :func:`default_travel`, a measured
-    window of 15 times the longest band wavelength (>= 3 FFT bins per band) after the settling distance
-    and s_max; plan_options: of :func:`~.integrate.make_plan` (creep_law, f_max_hz: default
-    :func:`default_f_max`, 1.2 V / lambda at the shortest band's lower edge, ...). Every band must be
-    resolved by the window and lie below f_max (ValueError naming ``bands`` otherwise). progress: called
-    as progress(done, total, note) after each iteration. contact_force: run one more pass per seed over
-    the final profile for the last row of ``force_levels``.
+    ([`jaxcorr.wear`][jaxcorr.wear], e.g. ArchardWear()); travel (m): default
+    [`default_travel`][jaxcorr.timedomain.forecast.default_travel], a measured window of 15 times the longest
+    band wavelength (>= 3 FFT bins per band) after the settling distance and s_max; plan_options: of
+    [`make_plan`][jaxcorr.timedomain.integrate.make_plan] (creep_law, f_max_hz: default
+    [`default_f_max`][jaxcorr.timedomain.forecast.default_f_max], 1.2 V / lambda at the shortest band's lower
+    edge, ...). Every band must be resolved by the window and lie below f_max (ValueError naming `bands`
+    otherwise). progress: called as progress(done, total, note) after each iteration. contact_force: run one
+    more pass per seed over the final profile for the last row of `force_levels`.
 
-    One plan for every pass: :func:`~.integrate.simulate` compiles once for the whole loop. Cost: (years
-    iterations_per_year + contact_force) passes per seed, each n_steps = travel / (V dt) RK4 steps.
-    The initial levels must stand well above the wear that is not proportional to the roughness (the
-    decay of the start transient, the sleeper passing): 1 um per band is, 10 nm is not (docs/timedomain.md).
-    Run in float64 (``jax_enable_x64``, as the command line does): in float32 the FASTSIM passes of the
-    X2 case return NaN after a few thousand steps. Returns a :class:`TimeDomainForecast`."""
+    One plan for every pass: [`simulate`][jaxcorr.timedomain.integrate.simulate] compiles once for the whole
+    loop. Cost: (years iterations_per_year + contact_force) passes per seed, each n_steps = travel / (V dt)
+    RK4 steps. The initial levels must stand well above the wear that is not proportional to the roughness
+    (the decay of the start transient, the sleeper passing): 1 um per band is, 10 nm is not
+    (docs/timedomain.md). Run in float64 (`jax_enable_x64`, as the command line does): in float32 the FASTSIM
+    passes of the X2 case return NaN after a few thousand steps. Returns a
+    [`TimeDomainForecast`][jaxcorr.timedomain.forecast.TimeDomainForecast]."""
     bands, levels0, seeds = _check(bands, initial_levels, years, passes_per_year, iterations_per_year, seeds)
     offsets = tuple(float(s) for s in wheel_offsets)
     plan_options.setdefault("f_max_hz", default_f_max(speed, bands))
@@ -272,7 +277,7 @@ def roughness_forecast(
 
 
 def window_bins(plan: Plan, bands: Sequence[int]) -> tuple[np.ndarray, np.ndarray]:
-    """The Fourier components of the measured window that fall in ``bands``: their wavelengths (m) and
+    """The Fourier components of the measured window that fall in `bands`: their wavelengths (m) and
     band indices, shape (n,) each. The window holds n_w profile points h = step_length / 2 apart; its
     harmonics have wavelengths n_w h / j, j = 1 ... n_w / 2."""
     i0, i1 = measured_window(plan)
@@ -289,22 +294,24 @@ def linear_levels(
     """The linear model's counterpart of a time-domain forecast, on the forecast's own Fourier components:
     the band levels (dB re 1 um) after each year, shape (n_y + 1, n_b).
 
-    Each component j of the measured window (:func:`window_bins`) is multiplied per iteration by
-    1 + N lambda_j, the explicit Euler step the loop takes (see the module), with N =
-    ``result.passages_per_iteration`` simulated passes and lambda_j = -kappa W1_rail / Delta the complex
-    wear rate of one pass of the wheels at ``plan.wheel_offsets`` (:func:`jaxcorr.bogie.bogie_response`,
-    :func:`jaxcorr.wear.wear_factor`) at the plan's speed. The band's energy is shared equally among its
-    components (:func:`jaxcorr.roughness.synthetic_profile`), so after m iterations the band level has
-    changed by 10 log10 mean_j |1 + N lambda_j|^(2 m). On a discrete track the wheels meet every rail
-    point at another place in its bay, and the linear model holds them at one (``track.position``):
-    lambda_j is averaged over ``bay_positions`` equally spaced positions of the leading wheel in the bay
-    (the other wheels at theirs, ``position - s_j``). What this leaves out is what the time domain adds:
-    the coupling of components by the sleeper passing, the wear not proportional to the roughness and
-    any nonlinearity.
+    Each component j of the measured window ([`window_bins`][jaxcorr.timedomain.forecast.window_bins]) is
+    multiplied per iteration by 1 + N lambda_j, the explicit Euler step the loop takes (see the module), with
+    N = `result.passages_per_iteration` simulated passes and lambda_j = -kappa W1_rail / Delta the complex
+    wear rate of one pass of the wheels at `plan.wheel_offsets`
+    ([`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response],
+    [`jaxcorr.wear.wear_factor`][jaxcorr.wear.wear_factor]) at the plan's speed. The band's energy is shared
+    equally among its components
+    ([`jaxcorr.roughness.synthetic_profile`][jaxcorr.roughness.synthetic_profile]), so after m iterations the
+    band level has changed by 10 log10 mean_j |1 + N lambda_j|^(2 m). On a discrete track the wheels meet
+    every rail point at another place in its bay, and the linear model holds them at one (`track.position`):
+    lambda_j is averaged over `bay_positions` equally spaced positions of the leading wheel in the bay (the
+    other wheels at theirs, `position - s_j`). What this leaves out is what the time domain adds: the coupling
+    of components by the sleeper passing, the wear not proportional to the roughness and any nonlinearity.
 
     linear_system: the System the time-domain contact linearises to, with the forecast's FASTSIM grid
-    (:func:`.validate.steady_linear`, ``model.creep_grid`` the pass's elements along and across); law:
-    the wear law of the forecast; bay_positions: >= 1 (ignored on a continuous track)."""
+    ([`validate.steady_linear`][jaxcorr.timedomain.validate.steady_linear], `model.creep_grid` the pass's
+    elements along and across); law: the wear law of the forecast; bay_positions: >= 1 (ignored on a
+    continuous track)."""
     if int(bay_positions) < 1:
         raise ValueError(f"bay_positions = {bay_positions} must be >= 1")
     plan = result.plan

@@ -1,7 +1,8 @@
-"""Fixed-step time integration of the wheel–track model in ``lax.scan``.
+"""Fixed-step time integration of the wheel–track model in `lax.scan`.
 
 Scheme: classical fourth-order Runge–Kutta on the first-order system (rail modes, sleepers, wheel,
-suspension, wheel rotation, optionally the lagged creep force). Step rule (:func:`make_plan`):
+suspension, wheel rotation, optionally the lagged creep force). Step rule
+([`make_plan`][jaxcorr.timedomain.integrate.make_plan]):
 
     dt = min(1 / (10 f_max), 2.5 / r_max)
 
@@ -11,23 +12,23 @@ region (|lambda| dt < 2.5, which it contains on and left of the imaginary axis) 
 r_max of the model linearised about the static state: the largest natural frequency of track + wheel +
 Hertz spring, the largest damping rate, the wheel-rotation rate R |dQ/dOmega| / I_w and the creep lag
 rate V / l. The rail keeps the modes up to 2 f_max plus the static correction of the rest
-(:func:`.track.residual_compliance`).
+([`track.residual_compliance`][jaxcorr.timedomain.track.residual_compliance]).
 
-Several wheels (``wheel_offsets``, the distances s_j of each wheel behind the leading one, as in
-:mod:`jaxcorr.bogie`): wheel j runs at x(t) - s_j with its own vertical (and sprung-mass) and rotational
-DOFs, static load, torque and Hertz contact; the rail feels the sum of the contact forces through the
-mode shapes at each contact point. Each contact keeps its own residual compliance; the static compliance
+Several wheels (`wheel_offsets`, the distances s_j of each wheel behind the leading one, as in
+[`jaxcorr.bogie`][jaxcorr.bogie]): wheel j runs at x(t) - s_j with its own vertical (and sprung-mass) and
+rotational DOFs, static load, torque and Hertz contact; the rail feels the sum of the contact forces through
+the mode shapes at each contact point. Each contact keeps its own residual compliance; the static compliance
 of the left-out modes between two contacts is neglected, which keeps each contact's Newton solve scalar
 (measured on the BR validation track, modes to 10 kHz: 2.6e-3, 1.7e-3 and 5.6e-4 of the contact
 compliance 1/k_H at 0.3, 1.0 and 2.9 m). With one wheel, (0.0,), the one-wheel code path runs unchanged
 (scalar wheel states and records).
 
-The FASTSIM creep laws (:mod:`.patch`) evaluate the contact patch at every RK4 stage; the traction map
-of ``transient_fastsim`` is carried beside the RK4 state and marched once per step, one element per step
-(dx = V dt), its later stages interpolating the material's motion through the element
-(:func:`.patch.stage_force`).
+The FASTSIM creep laws ([`patch`][jaxcorr.timedomain.patch]) evaluate the contact patch at every RK4 stage;
+the traction map of `transient_fastsim` is carried beside the RK4 state and marched once per step, one element
+per step (dx = V dt), its later stages interpolating the material's motion through the element
+([`patch.stage_force`][jaxcorr.timedomain.patch.stage_force]).
 
-The scan runs in chunks, each under ``jax.checkpoint``: reverse-mode gradients through a pass store one
+The scan runs in chunks, each under `jax.checkpoint`: reverse-mode gradients through a pass store one
 state per chunk and recompute inside a chunk, so memory grows as sqrt(steps), not steps.
 """
 
@@ -61,15 +62,15 @@ class Plan:
     speed: V (m/s); dt: time step (s); n_steps: steps (a multiple of chunk); chunk: steps per checkpointed
     chunk; length: rail length L (m); x_start: wheel position at t = 0 (m); n_modes: rail modes;
     settle: distance excluded from wear and harmonics at the start of the pass (m); suspension: whether
-    the wheel has a sprung mass; creep_law: one of :data:`.contact.CREEP_LAWS`; kalker_c11: C11 of the
+    the wheel has a sprung mass; creep_law: one of `contact.CREEP_LAWS`; kalker_c11: C11 of the
     Johnson–Vermeulen law (None: the frequency-domain C00); relaxation_length: l of the first-order creep
     transient (m; None: instantaneous, the steady law); f_max_hz: resolved frequency (Hz); n_supports:
     sleepers of a discrete track (None for a continuous one); wheel_offsets: s_j (m), the distance of
     each wheel behind the leading one, (0.0,) for one wheel; patch: the FASTSIM grid of the laws
-    ``fastsim`` and ``transient_fastsim`` (:class:`.patch.PatchSpec`; None for the scalar laws).
-    ``x_start`` and :meth:`positions` are the leading wheel's; wheel j is at x - s_j. torsion: whether the
-    wheel turns on an elastic axle (``model.wheel_rotation = "torsion"``); drive: whether that axle's
-    drive has a finite inertia.
+    `fastsim` and `transient_fastsim` ([`patch.PatchSpec`][jaxcorr.timedomain.patch.PatchSpec]; None for the
+    scalar laws). `x_start` and [`positions`][jaxcorr.timedomain.integrate.Plan.positions] are the leading
+    wheel's; wheel j is at x - s_j. torsion: whether the wheel turns on an elastic axle (`model.wheel_rotation
+    = "torsion"`); drive: whether that axle's drive has a finite inertia.
     """
 
     speed: float
@@ -103,9 +104,9 @@ class Plan:
 
     @property
     def strip_offset(self):
-        """Where the record's strip_work lands, behind the contact point (m): 0 for ``fastsim`` (the
+        """Where the record's strip_work lands, behind the contact point (m): 0 for `fastsim` (the
         passage of the patch in the step's state, put at the contact point as the scalar wear), the
-        grid's last column grid.x[-1] < 0 for ``transient_fastsim`` (the rail point leaving the grid)."""
+        grid's last column grid.x[-1] < 0 for `transient_fastsim` (the rail point leaving the grid)."""
         if self.creep_law != "transient_fastsim":
             return 0.0
         return float(self.patch.grid().x[-1])
@@ -127,9 +128,10 @@ class Plan:
 
     def profile_positions(self):
         """Where a rail profile is sampled (m, rail coordinates): every half step, 2 n_steps + 1 points
-        from the leading wheel's start for one wheel; for several, :attr:`profile_lead` more before it,
-        so that the grid covers the last wheel (each wheel reads it by linear interpolation, exact when
-        s_j is a multiple of V dt / 2)."""
+        from the leading wheel's start for one wheel; for several,
+        [`profile_lead`][jaxcorr.timedomain.integrate.Plan.profile_lead] more before it, so that the grid
+        covers the last wheel (each wheel reads it by linear interpolation, exact when s_j is a multiple of V
+        dt / 2)."""
         first = -self.profile_lead
         return self.x_start + 0.5 * self.step_length * np.arange(first, 2 * self.n_steps + 1)
 
@@ -137,11 +139,11 @@ class Plan:
 class State(NamedTuple):
     """Integrator state: rail modal w, wd (N,); Timoshenko psi, psid (N,) or (0,); sleepers z, zd
     (n_pts,) or (0,); wheel zw, zwd; sprung mass zb, zbd ((0,) without suspension); wheel angular speed
-    om (rad/s); lagged creep force q (N); traction: the traction map of ``transient_fastsim`` at the
-    previous step (:class:`.patch.Traction`, with a leading wheel axis for several wheels; None for the
-    other laws); with the axle torsion model, the twist between the wheel and the drive (rad) and the
-    drive's angular speed om_drive (rad/s), else (0,). The wheel states are scalars ((1,) for zb, zbd) for
-    one wheel, (n_wheels,) for several."""
+    om (rad/s); lagged creep force q (N); traction: the traction map of `transient_fastsim` at the
+    previous step ([`patch.Traction`][jaxcorr.timedomain.patch.Traction], with a leading wheel axis for
+    several wheels; None for the other laws); with the axle torsion model, the twist between the wheel and the
+    drive (rad) and the drive's angular speed om_drive (rad/s), else (0,). The wheel states are scalars ((1,)
+    for zb, zbd) for one wheel, (n_wheels,) for several."""
 
     w: Any
     wd: Any
@@ -166,8 +168,8 @@ class Record(NamedTuple):
     (m, down), rail_displacement at the contact (m, down). The FASTSIM laws record the frictional power
     of the patch as the dissipation (-> V eps Q at zero lateral creepage and spin) and strip_work: the
     frictional energy per unit rail area on each strip (J/m^2, (n_steps, ny), strips at
-    ``plan.patch.strip_positions()``; None for the scalar laws), at the rail point x + plan.strip_offset:
-    for ``fastsim`` one passage of the patch in the state of the step, for ``transient_fastsim`` what the
+    `plan.patch.strip_positions()`; None for the scalar laws), at the rail point x + plan.strip_offset:
+    for `fastsim` one passage of the patch in the state of the step, for `transient_fastsim` what the
     rail point leaving the grid received in its passage. With several wheels every field but x has shape (n_steps, n_wheels)
     (strip_work (n_steps, n_wheels, ny)); x stays the leading wheel's position."""
 
@@ -183,7 +185,7 @@ class Record(NamedTuple):
 
 
 def check_system(system):
-    """ParameterError unless the time-domain model can run ``system`` (concrete values)."""
+    """ParameterError unless the time-domain model can run `system` (concrete values)."""
     validate(system)
     trk.check_track(system.track)
     wheel = system.wheel
@@ -257,22 +259,22 @@ def make_plan(
     patch_elements=patch.DEFAULT_ELEMENTS,
     patch_cover=patch.DEFAULT_COVER,
 ):
-    """Plan a pass of the wheel(s) over ``travel`` metres at ``speed`` V (m/s), checking every input.
+    """Plan a pass of the wheel(s) over `travel` metres at `speed` V (m/s), checking every input.
 
     margin: rail beyond the travel at each end (m; default max(5 m, 8 sleeper spacings), so that waves
     sent out by the wheel come back attenuated by twice the margin times the track decay rate: 30 dB at
     3 dB/m); the rail length is travel + 2 margin (a whole number of bays for a discrete track, the wheel
-    starting at ``track.position`` in its bay). settle_time: the start of the pass excluded from wear and
+    starting at `track.position` in its bay). settle_time: the start of the pass excluded from wear and
     harmonics (s). wheel_offsets: s_j (m), each wheel's distance behind the leading one (s_0 = 0,
     increasing); the rail then extends the margin behind the last wheel, which starts at x_start - s_max
-    (on a discrete track, each wheel at position - s_j in its bay, as in :mod:`jaxcorr.bogie`). See the
-    module docstring for the step rule.
+    (on a discrete track, each wheel at position - s_j in its bay, as in [`jaxcorr.bogie`][jaxcorr.bogie]).
+    See the module docstring for the step rule.
 
-    FASTSIM laws (:mod:`.patch`): patch_elements (nx, ny) elements along and across the static patch
-    2 a0 x 2 b0, patch_cover the largest normal load covered by the grid (multiples of P0; beyond it the
-    patch is cut at the grid's edge); both even, so that the element edges fall on the ends and the
-    centre of the static patch, as on the frequency-domain grid of ``model.creep_grid``.
-    ``transient_fastsim`` moves the material one element per step, dx = V dt: the step is shortened
+    FASTSIM laws ([`patch`][jaxcorr.timedomain.patch]): patch_elements (nx, ny) elements along and across the
+    static patch 2 a0 x 2 b0, patch_cover the largest normal load covered by the grid (multiples of P0; beyond
+    it the patch is cut at the grid's edge); both even, so that the element edges fall on the ends and the
+    centre of the static patch, as on the frequency-domain grid of `model.creep_grid`.
+    `transient_fastsim` moves the material one element per step, dx = V dt: the step is shortened
     where needed so that 2 a0 / (V dt) is an even whole number, at least nx.
     """
     check_system(system)
@@ -409,14 +411,16 @@ def _start_positions(plan):
 
 def initial_state(system, plan, profile):
     """Static equilibrium under P0 at each wheel's start, the wheels rolling at the mean creepage eps0
-    (of the plan's creep law: for the FASTSIM laws the xi0 of :func:`.patch.mean_creepage` on the plan's
-    grid, with ``transient_fastsim``'s traction map the steady one there).
-    profile: as for :func:`simulate` (at ``plan.profile_positions()``)."""
+    (of the plan's creep law: for the FASTSIM laws the xi0 of
+    [`patch.mean_creepage`][jaxcorr.timedomain.patch.mean_creepage] on the plan's grid, with
+    `transient_fastsim`'s traction map the steady one there).
+    profile: as for [`simulate`][jaxcorr.timedomain.integrate.simulate] (at `plan.profile_positions()`)."""
     return _initial_state(system, plan, _wheel_profiles(plan, profile)[0])
 
 
 def _initial_state(system, plan, r0):
-    """:func:`initial_state` from the profile height(s) r0 (m) under the wheel(s) at t = 0."""
+    """[`initial_state`][jaxcorr.timedomain.integrate.initial_state] from the profile height(s) r0 (m) under
+    the wheel(s) at t = 0."""
     tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
     p0 = system.contact.normal_load
     x0 = _start_positions(plan)
@@ -493,9 +497,10 @@ def _contact(system, plan, tm, c_hertz, state, x, r, phi):
 
 def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
     """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x), with the
-    sleepers of a discrete track in sleeper-mode coordinates (:func:`.track.to_sleeper_modes`); also
-    returns (P, Q, eps, rail displacement at the contact, aux) for the record. creep: (P, eps) ->
-    (Q, aux), the creep law of the stage (default: the plan's scalar law, aux None)."""
+    sleepers of a discrete track in sleeper-mode coordinates
+    ([`track.to_sleeper_modes`][jaxcorr.timedomain.track.to_sleeper_modes]); also returns (P, Q, eps, rail
+    displacement at the contact, aux) for the record. creep: (P, eps) -> (Q, aux), the creep law of the stage
+    (default: the plan's scalar law, aux None)."""
     p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
     if creep is None:
         q_steady, aux = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11), None
@@ -609,11 +614,12 @@ def _pass(system, plan, profile, state0=None):
 
 def _creep_stages(system, plan):
     """The creep laws of the RK4 stages: laws(traction) -> (first, half, last), each None (the plan's
-    scalar law) or (P, eps) -> (Q, aux). ``fastsim``: steady FASTSIM at every stage, aux = (PatchForces,
-    None) at the first. ``transient_fastsim``, from the traction map S_{k-1} of the previous step: the
+    scalar law) or (P, eps) -> (Q, aux). `fastsim`: steady FASTSIM at every stage, aux = (PatchForces,
+    None) at the first. `transient_fastsim`, from the traction map S_{k-1} of the previous step: the
     first stage marches it to S_k at the step's input (aux = (PatchForces, S_k)); laws(S_k) then gives the
     half and last stages, the force of the material moved by half and by one element
-    (:func:`.patch.stage_force`). Several wheels: vmapped over the wheel axis."""
+    ([`patch.stage_force`][jaxcorr.timedomain.patch.stage_force]). Several wheels: vmapped over the wheel
+    axis."""
     if plan.patch is None:
         return lambda traction: (None, None, None)
     c, grid, speed = patch.patch_constants(system), plan.patch.grid(), plan.speed
@@ -656,18 +662,21 @@ def _sleepers(state, transform):
 
 @functools.partial(jax.jit, static_argnums=1)
 def simulate(system, plan, profile):
-    """One pass of the wheel over the rail profile from static equilibrium: a :class:`Record`.
+    """One pass of the wheel over the rail profile from static equilibrium: a
+    [`Record`][jaxcorr.timedomain.integrate.Record].
 
-    system: the System pytree (differentiable in every leaf); plan: a :class:`Plan` from :func:`make_plan`
+    system: the System pytree (differentiable in every leaf); plan: a
+    [`Plan`][jaxcorr.timedomain.integrate.Plan] from [`make_plan`][jaxcorr.timedomain.integrate.make_plan]
     (static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
-    force), sampled at ``plan.profile_positions()`` (2 n_steps + 1 values). Compiles once per plan.
+    force), sampled at `plan.profile_positions()` (2 n_steps + 1 values). Compiles once per plan.
     """
     return _pass(system, plan, profile)[1]
 
 
 @functools.partial(jax.jit, static_argnums=1)
 def run_from(system, plan, profile, state0):
-    """Like :func:`simulate` from a given :class:`State` ``state0``; returns (final State, Record)."""
+    """Like [`simulate`][jaxcorr.timedomain.integrate.simulate] from a given
+    [`State`][jaxcorr.timedomain.integrate.State] `state0`; returns (final State, Record)."""
     return _pass(system, plan, profile, state0)
 
 

@@ -2,41 +2,44 @@
 point, evaluated at every time step.
 
 Kalker's simplified theory (J.J. Kalker, "A fast algorithm for the simplified theory of rolling contact",
-Vehicle System Dynamics 11 (1982) 1–13) on the element grid of :mod:`jaxcorr.creep.fastsim`, with the
-semi-axes of the Hertz patch at the instantaneous normal load, a(P) = a0 (P/P0)^(1/3) and
-b(P) = b0 (P/P0)^(1/3) (a0, b0 and the shear modulus from :func:`jaxcorr.contact.geometry`), the
-longitudinal creepage xi = 1 - Omega R / V of the wheel, and the lateral creepage and spin of the system
-(``contact.lateral_creepage``, ``contact.spin``; zero where the system has none).
+Vehicle System Dynamics 11 (1982) 1–13) on the element grid of
+[`jaxcorr.creep.fastsim`][jaxcorr.creep.fastsim], with the semi-axes of the Hertz patch at the instantaneous
+normal load, a(P) = a0 (P/P0)^(1/3) and b(P) = b0 (P/P0)^(1/3) (a0, b0 and the shear modulus from
+[`jaxcorr.contact.geometry`][jaxcorr.contact.geometry]), the longitudinal creepage xi = 1 - Omega R / V of the
+wheel, and the lateral creepage and spin of the system (`contact.lateral_creepage`, `contact.spin`; zero where
+the system has none).
 
 Two laws:
 
-- ``fastsim``: steady FASTSIM at the instantaneous input, :func:`steady` (the march of
-  :func:`jaxcorr.creep.fastsim.fastsim_on_grid`, unrolled over the grid columns so that it fuses into
-  the integrator's step; the same tractions, tested equal).
-- ``transient_fastsim``: the non-steady FASTSIM of J. Alonso & J.G. Giménez, "Non-steady state modelling
+- `fastsim`: steady FASTSIM at the instantaneous input, [`steady`][jaxcorr.timedomain.patch.steady] (the march
+of
+  [`jaxcorr.creep.fastsim.fastsim_on_grid`][jaxcorr.creep.fastsim.fastsim_on_grid], unrolled over the grid
+  columns so that it fuses into the integrator's step; the same tractions, tested equal).
+- `transient_fastsim`: the non-steady FASTSIM of J. Alonso & J.G. Giménez, "Non-steady state modelling
   of wheel–rail contact problem for the dynamic simulation of railway vehicles", Vehicle System Dynamics
-  46 (2008), as in :mod:`jaxcorr.creep.transient`: the traction of every element is carried with the
-  material, which moves one element per time step (dx = V dt), :func:`march`. The traction map is the
-  integrator's state from step to step.
+  46 (2008), as in [`jaxcorr.creep.transient`][jaxcorr.creep.transient]: the traction of every element is
+  carried with the material, which moves one element per time step (dx = V dt),
+  [`march`][jaxcorr.timedomain.patch.march]. The traction map is the integrator's state from step to step.
 
-The grid (:class:`PatchSpec`) is fixed in the moving contact frame and covers the patch up to a normal
-load ``cover`` P0; its strips are fixed lateral positions y_j on the rail (m, from the nominal contact
-line), so each strip wears its own line of the rail. Where P = 0 (loss of contact) force, power and wear
-are zero, with finite gradients.
+The grid ([`PatchSpec`][jaxcorr.timedomain.patch.PatchSpec]) is fixed in the moving contact frame and covers
+the patch up to a normal load `cover` P0; its strips are fixed lateral positions y_j on the rail (m, from the
+nominal contact line), so each strip wears its own line of the rail. Where P = 0 (loss of contact) force,
+power and wear are zero, with finite gradients.
 
 The wear measure is the frictional work of the slip zone, whose Archard wear is k_w p |s| dt / H
 (A. Johansson & J.C.O. Nielsen, "Rail corrugation growth — influence of powered wheelsets with wheel
-tread irregularities", Wear 262 (2007), eq 4). ``transient_fastsim`` takes it element by element (the
-slip-released elastic energy of :func:`jaxcorr.creep.fastsim.element_update`, and the energy the material
-carries out of the contact, :func:`jaxcorr.creep.fastsim.exit_release`), carried with the rail
-material through the patch: in transient rolling the stored elastic energy changes, so only the local
-slip work is the dissipation. ``fastsim`` takes each strip's total by the steady energy balance: the
-material of a strip enters and leaves the patch without traction, so its elastic energy is the same at
-entry and exit and the strip's friction work per passage is its rigid-slip work
-sum_i [(xi - phi y_j) px + (eta + phi x_i) py] dx, which converges with the tractions, while the
-element work needs the slip zone resolved (9.5 % off in W_P on 16 x 16 elements at a tractive ratio
-of 0.5). The frequency-domain law of ``model.creep = "fastsim"`` (:mod:`jaxcorr.creep.law`) uses the same
-strip measure, ``"transient_fastsim"`` (:mod:`jaxcorr.creep.transient_law`) the same element work.
+tread irregularities", Wear 262 (2007), eq 4). `transient_fastsim` takes it element by element (the
+slip-released elastic energy of
+[`jaxcorr.creep.fastsim.element_update`][jaxcorr.creep.fastsim.element_update], and the energy the material
+carries out of the contact, [`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release]),
+carried with the rail material through the patch: in transient rolling the stored elastic energy changes, so
+only the local slip work is the dissipation. `fastsim` takes each strip's total by the steady energy balance:
+the material of a strip enters and leaves the patch without traction, so its elastic energy is the same at
+entry and exit and the strip's friction work per passage is its rigid-slip work sum_i [(xi - phi y_j) px +
+(eta + phi x_i) py] dx, which converges with the tractions, while the element work needs the slip zone
+resolved (9.5 % off in W_P on 16 x 16 elements at a tractive ratio of 0.5). The frequency-domain law of
+`model.creep = "fastsim"` ([`jaxcorr.creep.law`][jaxcorr.creep.law]) uses the same strip measure,
+`"transient_fastsim"` ([`jaxcorr.creep.transient_law`][jaxcorr.creep.transient_law]) the same element work.
 """
 
 from __future__ import annotations
@@ -73,7 +76,8 @@ NEWTON_STEPS = 12
 @dataclasses.dataclass(frozen=True)
 class PatchSpec:
     """The FASTSIM grid of a plan (hashable, concrete SI floats): element length dx and strip width dy
-    (m), and the half-extents a_max, b_max (m) that the element centres cover (:func:`grid`)."""
+    (m), and the half-extents a_max, b_max (m) that the element centres cover
+    ([`grid`][jaxcorr.timedomain.patch.PatchSpec.grid])."""
 
     dx: float
     dy: float
@@ -81,7 +85,8 @@ class PatchSpec:
     b_max: float
 
     def grid(self) -> Grid:
-        """The :class:`jaxcorr.creep.fastsim.Grid` (centres symmetric about the contact point)."""
+        """The [`jaxcorr.creep.fastsim.Grid`][jaxcorr.creep.fastsim.Grid] (centres symmetric about the contact
+        point)."""
         return covering_grid(self.a_max, self.b_max, self.dx, self.dy)
 
     @property
@@ -100,8 +105,8 @@ class PatchSpec:
 
 
 def patch_spec(system, law: str, step_length: float, elements=DEFAULT_ELEMENTS, cover=DEFAULT_COVER):
-    """The grid of a plan (concrete ``system``): nx = elements[0] along the static patch 2 a0 (dx =
-    2 a0 / nx; for ``transient_fastsim`` dx must be the step length V dt, and the caller chooses dt so
+    """The grid of a plan (concrete `system`): nx = elements[0] along the static patch 2 a0 (dx =
+    2 a0 / nx; for `transient_fastsim` dx must be the step length V dt, and the caller chooses dt so
     that it is), ny = elements[1] across 2 b0; covering the patch up to the load cover P0."""
     nx, ny = elements
     g = fd_contact.geometry(system)
@@ -127,7 +132,7 @@ class Patch(NamedTuple):
 
 
 def patch_constants(system) -> Patch:
-    """The :class:`Patch` of ``system``."""
+    """The [`Patch`][jaxcorr.timedomain.patch.Patch] of `system`."""
     g = fd_contact.geometry(system)
     c = system.contact
     return Patch(
@@ -143,7 +148,7 @@ def patch_constants(system) -> Patch:
 
 
 class Traction(NamedTuple):
-    """Traction map carried by ``transient_fastsim``: px, py (Pa, (ny, nx), jaxcorr sign), the
+    """Traction map carried by `transient_fastsim`: px, py (Pa, (ny, nx), jaxcorr sign), the
     semi-axis a (m) of the patch it was computed on, and wear: the frictional energy per unit area that
     the rail material now at each element has received since it entered the grid (J/m^2, (ny, nx))."""
 
@@ -156,10 +161,11 @@ class Traction(NamedTuple):
 class PatchForces(NamedTuple):
     """fx: longitudinal creep force (N, the sign of the creepage, as the Carter law's Q); power:
     frictional power (W); strip_work: frictional energy per unit rail area on each strip (J/m^2, (ny,)):
-    steady (:func:`steady`), what one passage of the patch in this state dissipates (the strip's
-    rigid-slip work, module docstring), so that
-    sum_j strip_work_j dy = power / V; marched (:func:`march`), what the rail point leaving the grid at
-    this step (x = grid.x[-1], behind the patch) received during its whole passage."""
+    steady ([`steady`][jaxcorr.timedomain.patch.steady]), what one passage of the patch in this state
+    dissipates (the strip's rigid-slip work, module docstring), so that
+    sum_j strip_work_j dy = power / V; marched ([`march`][jaxcorr.timedomain.patch.march]), what the rail
+    point leaving the grid at this step (x = grid.x[-1], behind the patch) received during its whole
+    passage."""
 
     fx: Any
     power: Any
@@ -205,9 +211,11 @@ def _reduce(grid: Grid, px, work, fraction, speed, exit_work=None, release=None)
 
 
 def steady_map(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1):
-    """Steady FASTSIM at (load P, creepage xi): (:class:`PatchForces`, :class:`Traction`). The column
-    march of :func:`jaxcorr.creep.fastsim.fastsim_on_grid` (lax.scan over the columns, ``unroll`` of
-    them per iteration), with the element pressures computed for the whole grid before it."""
+    """Steady FASTSIM at (load P, creepage xi): ([`PatchForces`][jaxcorr.timedomain.patch.PatchForces],
+    [`Traction`][jaxcorr.timedomain.patch.Traction]). The column march of
+    [`jaxcorr.creep.fastsim.fastsim_on_grid`][jaxcorr.creep.fastsim.fastsim_on_grid] (lax.scan over the
+    columns, `unroll` of them per iteration), with the element pressures computed for the whole grid before
+    it."""
     s = _input(c, grid, load, xi)
     inc_x, inc_y, spin_y = s.inc
     l1, l2, _ = s.flex
@@ -225,7 +233,7 @@ def steady_map(c: Patch, grid: Grid, load, xi, speed, unroll: int = 1):
     _, (px, py, work) = jax.lax.scan(column, (zero, zero), cols, unroll=unroll)
     px, py, work = (f.T for f in (px, py, work))
     # what the rail material has received on its way through the patch, the energy it carries out
-    # of the contact included (as :func:`march` books it, so that constant input marches to this map)
+    # of the contact included (as `march` books it, so that constant input marches to this map)
     l1, l2, _ = s.flex
     gone = exit_release(_shift(px), _shift(py), _shift(s.fraction * s.touching), s.fraction, l1, l2)
     received = jnp.cumsum(work * s.fraction * grid.dx + gone, axis=-1)
@@ -249,9 +257,10 @@ def _shift(field):
 def march(c: Patch, grid: Grid, traction: Traction, load, xi, speed):
     """One step of the transient FASTSIM (dt = grid.dx / V): the traction of the previous step moved one
     element downstream and scaled by a_prev / a (the displacement u = L p is carried and L scales with
-    a), plus the stick increment, saturated at mu p (:func:`jaxcorr.creep.fastsim.element_update`);
-    the same update as :func:`jaxcorr.creep.transient.transient_fastsim`; the rail material's received
-    friction work moves with it (its ``wear_exit``). Returns (PatchForces, Traction)."""
+    a), plus the stick increment, saturated at mu p
+    ([`jaxcorr.creep.fastsim.element_update`][jaxcorr.creep.fastsim.element_update]); the same update as
+    [`jaxcorr.creep.transient.transient_fastsim`][jaxcorr.creep.transient.transient_fastsim]; the rail
+    material's received friction work moves with it (its `wear_exit`). Returns (PatchForces, Traction)."""
     return _march(grid, _input(c, grid, load, xi), traction, speed, c.b0 / c.a0)
 
 
@@ -301,10 +310,11 @@ def _held(grid: Grid, s: _Input, traction: Traction):
 
 
 def stage_force(c: Patch, grid: Grid, traction: Traction, load, xi, speed, fraction):
-    """fx (N) at a fraction c of the step after the map ``traction``: (1 - c) times the held map
-    (:func:`held_force`) plus c times the marched one (:func:`march`), both at the stage's input; the
-    material moves linearly through the element, so this is second order in dt for the stick part, and the
-    slip part responds to the stage's load at once."""
+    """fx (N) at a fraction c of the step after the map `traction`: (1 - c) times the held map
+    ([`held_force`][jaxcorr.timedomain.patch.held_force]) plus c times the marched one
+    ([`march`][jaxcorr.timedomain.patch.march]), both at the stage's input; the material moves linearly
+    through the element, so this is second order in dt for the stick part, and the slip part responds to the
+    stage's load at once."""
     s = _input(c, grid, load, xi)
     moved = _march(grid, s, traction, speed, c.b0 / c.a0)[0].fx
     if fraction == 1:
@@ -314,14 +324,14 @@ def stage_force(c: Patch, grid: Grid, traction: Traction, load, xi, speed, fract
 
 @functools.partial(jax.jit, static_argnums=(0, 1))
 def rotation_slope(spec: PatchSpec, speed: float, c: Patch, target):
-    """(xi0, dfx/dxi at xi0) of steady FASTSIM on ``spec``'s grid (N), jitted: for the step rule."""
+    """(xi0, dfx/dxi at xi0) of steady FASTSIM on `spec`'s grid (N), jitted: for the step rule."""
     grid = spec.grid()
     xi0 = mean_creepage(c, grid, target)
     return xi0, jax.grad(lambda xi: steady(c, grid, c.load0, xi, speed).fx)(xi0)
 
 
 def mean_creepage(c: Patch, grid: Grid, target, iterations: int = NEWTON_STEPS):
-    """xi0 with steady FASTSIM fx(P0, xi0) = target (N) on ``grid``: Newton from xi = 0 (fx is concave
+    """xi0 with steady FASTSIM fx(P0, xi0) = target (N) on `grid`: Newton from xi = 0 (fx is concave
     and increasing in xi, so the iterates rise monotonically to the root), then one more Newton step
     through which the gradient flows (at the root it is the implicit-function derivative
     (d target - d fx) / (dfx/dxi)); traceable."""

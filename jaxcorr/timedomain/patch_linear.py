@@ -1,17 +1,18 @@
 """The FASTSIM laws of the time-domain model linearised about the steady state, by automatic
 differentiation of the discrete laws on the plan's grid: the small-amplitude reference of the validation
-(:func:`.validate.validation_table`) that shares the simulator's discretisation of the contact and none
-of its time integration.
+([`validate.validation_table`][jaxcorr.timedomain.validate.validation_table]) that shares the simulator's
+discretisation of the contact and none of its time integration.
 
-``fastsim``: Q_P = dFx/dP and Q_Omega = -(R/V) dFx/dxi of steady FASTSIM (:func:`.patch.steady`) at
-(P0, xi0), W_P and W_Omega the same of its frictional power, all real. ``transient_fastsim``: the march
-(:func:`.patch.march`) S_k = F(S_{k-1}, u_k) with u = (P, xi) linearised, dS_k = A dS_{k-1} + B du_k;
-with du_k = U exp(i omega t_k) the periodic response is S = (I - exp(-i omega dt) A)^-1 B U, and
-Fx_k = Fx(S_{k-1}, u_k) gives complex coefficients of omega; W is there the friction work that a rail
-point has received when it leaves the grid (times V per unit length: V sum_j strip_work_j dy), referred
-to the ripple's phase at that point, exp(i k X) with X = x + grid.x[-1], as ``model.creep =
-"transient_fastsim"`` defines it. Both enter the wheel-inertia
-coupling of Afferrante & Ciavarella (2009), eqs 25–28, as :func:`jaxcorr.coupling.transfer` does.
+`fastsim`: Q_P = dFx/dP and Q_Omega = -(R/V) dFx/dxi of steady FASTSIM
+([`patch.steady`][jaxcorr.timedomain.patch.steady]) at (P0, xi0), W_P and W_Omega the same of its frictional
+power, all real. `transient_fastsim`: the march ([`patch.march`][jaxcorr.timedomain.patch.march]) S_k =
+F(S_{k-1}, u_k) with u = (P, xi) linearised, dS_k = A dS_{k-1} + B du_k; with du_k = U exp(i omega t_k) the
+periodic response is S = (I - exp(-i omega dt) A)^-1 B U, and Fx_k = Fx(S_{k-1}, u_k) gives complex
+coefficients of omega; W is there the friction work that a rail point has received when it leaves the grid
+(times V per unit length: V sum_j strip_work_j dy), referred to the ripple's phase at that point, exp(i k X)
+with X = x + grid.x[-1], as ``model.creep = "transient_fastsim"`` defines it. Both enter the wheel-inertia
+coupling of Afferrante & Ciavarella (2009), eqs 25–28, as
+[`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer] does.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ class Linear(NamedTuple):
 
 
 def coefficients(system, plan, omega) -> Linear:
-    """Linearised FASTSIM law of ``plan`` (``fastsim`` or ``transient_fastsim``) at the angular
+    """Linearised FASTSIM law of `plan` (`fastsim` or `transient_fastsim`) at the angular
     frequencies omega (rad/s, (n,)); concrete NumPy."""
     if plan.patch is None:
         raise ValueError(f"creep_law = {plan.creep_law!r}: the plan has no FASTSIM grid")
@@ -90,9 +91,10 @@ def coefficients(system, plan, omega) -> Linear:
 
 
 def response(system, plan, wavelength, amplitude) -> Response:
-    """First-order response to the ripple ``amplitude`` exp(i k x) (m) at the wavelengths (m) with the
-    linearised FASTSIM law of ``plan`` (:func:`coefficients`) in place of eqs 16–19, the steady track
-    and wheel receptances and the Hertz stiffness of :func:`jaxcorr.coupling.response`, no lag."""
+    """First-order response to the ripple `amplitude` exp(i k x) (m) at the wavelengths (m) with the
+    linearised FASTSIM law of `plan` ([`coefficients`][jaxcorr.timedomain.patch_linear.coefficients]) in place
+    of eqs 16–19, the steady track and wheel receptances and the Hertz stiffness of
+    [`jaxcorr.coupling.response`][jaxcorr.coupling.response], no lag."""
     lam = np.atleast_1d(np.asarray(wavelength, dtype=float))
     omega = 2 * np.pi * plan.speed / lam
     lin = coefficients(system, plan, omega)

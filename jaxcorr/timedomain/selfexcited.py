@@ -1,9 +1,9 @@
 """Self-excited oscillation in the time domain: a pass over a smooth rail from the steady state with a
 small kick to the wheel's angular speed, and the growth rate and frequency of what follows.
 
-This is the time-domain check of :mod:`jaxcorr.stability`: with the falling friction law
-(:mod:`jaxcorr.friction`) the nonlinear simulation must grow where the linear loop has a root with
-Re s > 0, at that root's frequency, and decay where it has none.
+This is the time-domain check of [`jaxcorr.stability`][jaxcorr.stability]: with the falling friction law
+([`jaxcorr.friction`][jaxcorr.friction]) the nonlinear simulation must grow where the linear loop has a root
+with Re s > 0, at that root's frequency, and decay where it has none.
 """
 
 from typing import Any, NamedTuple
@@ -26,11 +26,11 @@ class Oscillation(NamedTuple):
 
 
 def fit_oscillation(signal, dt, samples_per_period=12.0, frequency_guess_hz=None) -> Oscillation:
-    """The dominant damped (or growing) sinusoid of ``signal`` (1-D, sampled every dt seconds), by the
+    """The dominant damped (or growing) sinusoid of `signal` (1-D, sampled every dt seconds), by the
     second-order linear prediction of Prony's method: a damped sinusoid obeys
     x[n+1] = 2 r cos(theta) x[n] - r^2 x[n-1] exactly, with r = exp(Re s h), theta = Im s h at the
     sample spacing h; the two coefficients come from least squares. The signal is first decimated to
-    about ``samples_per_period`` samples per period (from ``frequency_guess_hz``, else from the zero
+    about `samples_per_period` samples per period (from `frequency_guess_hz`, else from the zero
     crossings), which keeps that least-squares problem well conditioned. The signal is a deviation from
     the steady state (its mean is not removed)."""
     x = np.asarray(signal, dtype=float)
@@ -63,19 +63,19 @@ class KickedPass(NamedTuple):
 def kicked_pass(
     system, speed, duration, kick=1e-6, settle_time=0.1, f_max_hz=1000.0, margin=5.0, linear_limit=1e-4
 ) -> KickedPass:
-    """Simulate ``duration`` seconds at ``speed`` V (m/s) over a smooth rail twice, once with the wheel's
-    angular speed raised at t = 0 by ``kick`` times its steady value Omega0, and fit the difference of
-    the two angular speeds after ``settle_time`` (s).
+    """Simulate `duration` seconds at `speed` V (m/s) over a smooth rail twice, once with the wheel's
+    angular speed raised at t = 0 by `kick` times its steady value Omega0, and fit the difference of
+    the two angular speeds after `settle_time` (s).
 
     The difference is the free response to the kick: the start of a pass rings the wheel–track system
     too (the moving load's deflection differs slightly from the static one it starts from), near the
     torsional frequency, but the rotation does not act on the vertical dynamics, so that ringing is the
     same in both passes and cancels while the response stays linear. The fit ends at the first sample
-    after ``settle_time`` where either pass's creepage departs from eps0 by more than ``linear_limit``
+    after `settle_time` where either pass's creepage departs from eps0 by more than `linear_limit`
     (a growing oscillation soon reaches the saturation of the creep law and turns into a limit cycle,
     which the linear loop does not describe). f_max_hz: the resolved frequency of
-    :func:`.integrate.make_plan` (the torsional mode is far below it); margin: the rail beyond the travel
-    at each end (m). Both passes share one compiled program.
+    [`integrate.make_plan`][jaxcorr.timedomain.integrate.make_plan] (the torsional mode is far below it);
+    margin: the rail beyond the travel at each end (m). Both passes share one compiled program.
     """
     plan = integrate.make_plan(
         system, speed, speed * duration, margin=margin, f_max_hz=f_max_hz, settle_time=settle_time
@@ -117,12 +117,13 @@ class OnsetComparison(NamedTuple):
 def onset_comparison(
     system, lo, hi, path=None, speed=None, offsets=(-0.03, 0.03), duration=0.4, **kwargs
 ) -> OnsetComparison:
-    """Compare the onset of the linear loop (:func:`jaxcorr.stability.onset`: the zero of its margin
-    between ``lo`` and ``hi``) with the simulation's: the growth rates of :func:`kicked_pass` at the
-    linear onset times (1 + offset) for each offset, interpolated linearly to zero between the first
-    and the last. path None: the onset speed (m/s); a parameter path (e.g. ``contact.tractive_ratio``):
-    its onset value at ``speed`` (m/s; every simulation then shares one compiled pass). kwargs go to
-    :func:`kicked_pass`."""
+    """Compare the onset of the linear loop ([`jaxcorr.stability.onset`][jaxcorr.stability.onset]: the zero of
+    its margin between `lo` and `hi`) with the simulation's: the growth rates of
+    [`kicked_pass`][jaxcorr.timedomain.selfexcited.kicked_pass] at the linear onset times (1 + offset) for
+    each offset, interpolated linearly to zero between the first and the last. path None: the onset speed
+    (m/s); a parameter path (e.g. `contact.tractive_ratio`): its onset value at `speed` (m/s; every simulation
+    then shares one compiled pass). kwargs go to
+    [`kicked_pass`][jaxcorr.timedomain.selfexcited.kicked_pass]."""
     if path is None:
 
         def at(x):

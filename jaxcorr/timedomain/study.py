@@ -1,6 +1,6 @@
-"""The work behind ``jaxcorr simulate``: build the rail profile, run the pass (and the wear iteration),
+"""The work behind `jaxcorr simulate`: build the rail profile, run the pass (and the wear iteration),
 collect the spectra. Plain functions of concrete inputs; the tables the command prints are
-:mod:`jaxcorr.cli.report`'s."""
+[`jaxcorr.cli.report`][jaxcorr.cli.report]'s."""
 
 import numpy as np
 
@@ -11,7 +11,7 @@ from .integrate import make_plan, simulate
 
 
 def build_profile(plan, ripple=None, roughness=None):
-    """Rail profile at ``plan.profile_positions()`` (m): the sum of a ripple (wavelength m, amplitude m)
+    """Rail profile at `plan.profile_positions()` (m): the sum of a ripple (wavelength m, amplitude m)
     Delta cos(2 pi x / lambda) and a measured roughness (x from the leading wheel's start, height; it
     must begin s_max before it for several wheels), linearly interpolated; ValueError if the roughness
     does not cover the pass."""
@@ -44,17 +44,18 @@ def run(
     law=DEFAULT_LAW,
     **plan_options,
 ):
-    """One pass (passes = 0) or the wear iteration loop (``iterations`` iterations of passes/iterations
+    """One pass (passes = 0) or the wear iteration loop (`iterations` iterations of passes/iterations
     passages each). Returns a dict of NumPy arrays: the plan's positions and times, the record of the
     last pass, the initial and final profiles, spectra of P, creepage, and of the wear depth (per
-    passage of the last pass, and after all passages as the profile change) under the wear law ``law``
-    (:mod:`jaxcorr.wear`). plan_options: of
-    :func:`~.integrate.make_plan`, e.g. wheel_offsets; with several wheels the record arrays and the
-    P and creepage spectra have a last axis per wheel, the wear depth spectrum is that of all wheels
-    in rail coordinates (:func:`~.wear.rail_depth`), and x_m is the leading wheel's position. The FASTSIM
-    laws add the strips' lateral positions strip_y_m, the record's strip_work, the lateral wear per
-    passage of the last pass in rail coordinates (profile points x strips, :func:`~.wear.lateral_depth`)
-    and the rail's lateral profile after all passages (:func:`~.wear.lateral_change`)."""
+    passage of the last pass, and after all passages as the profile change) under the wear law `law`
+    ([`jaxcorr.wear`][jaxcorr.wear]). plan_options: of
+    [`make_plan`][jaxcorr.timedomain.integrate.make_plan], e.g. wheel_offsets; with several wheels the record
+    arrays and the P and creepage spectra have a last axis per wheel, the wear depth spectrum is that of all
+    wheels in rail coordinates ([`rail_depth`][jaxcorr.timedomain.wear.rail_depth]), and x_m is the leading
+    wheel's position. The FASTSIM laws add the strips' lateral positions strip_y_m, the record's strip_work,
+    the lateral wear per passage of the last pass in rail coordinates (profile points x strips,
+    [`lateral_depth`][jaxcorr.timedomain.wear.lateral_depth]) and the rail's lateral profile after all
+    passages ([`lateral_change`][jaxcorr.timedomain.wear.lateral_change])."""
     plan = make_plan(system, speed, travel, **plan_options)
     wear.common_end(plan)  # several wheels: the travel must leave a stretch that all of them wear
     profile = build_profile(plan, ripple, roughness)

@@ -1,24 +1,28 @@
 """Finite rail on the supports of the receptance library, by modal superposition.
 
-The rail is a simply supported beam of length L (Euler–Bernoulli or Timoshenko, ``track.beam``) with the
+The rail is a simply supported beam of length L (Euler–Bernoulli or Timoshenko, `track.beam`) with the
 modes w = sum_n W_n sin(k_n x) (and, Timoshenko, the cross-section rotation psi = sum_n Psi_n cos(k_n x)),
-k_n = n pi / L. The supports are those of :mod:`jaxcorr.receptances` with the same parameter pytrees:
+k_n = n pi / L. The supports are those of [`jaxcorr.receptances`][jaxcorr.receptances] with the same parameter
+pytrees:
 
-* :class:`~jaxcorr.params.ContinuousTrack`: the per-support values divided by the spacing, smeared along
+* [`ContinuousTrack`][jaxcorr.params.ContinuousTrack]: the per-support values divided by the spacing, smeared
+along
   the rail. A uniform foundation is diagonal in the sine modes, so each mode n has its own pad (and, with
   two layers, its own modal sleeper layer of mass m_s L / (2 s) on the ballast).
-* :class:`~jaxcorr.params.DiscreteTrack`: one pad, sleeper mass and ballast per sleeper, at
+* [`DiscreteTrack`][jaxcorr.params.DiscreteTrack]: one pad, sleeper mass and ballast per sleeper, at
   x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j). Phi is an S x S sine
   block B after folding the modes onto S rows (n -> 2S - n and n -> n + 2S repeat the sleeper pattern,
-  :func:`_sine_block`), and B has orthogonal rows, so in the sleeper modes zeta (z = zeta B) each pad
-  force is diagonal: the integrator works in those coordinates (:func:`track_forces_in_sleeper_modes`),
-  with no matrix product per step.
+  `_sine_block`), and B has orthogonal rows, so in the sleeper modes zeta (z = zeta B) each pad
+  force is diagonal: the integrator works in those coordinates
+  ([`track_forces_in_sleeper_modes`][jaxcorr.timedomain.track.track_forces_in_sleeper_modes]), with no matrix
+  product per step.
 
 Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping of
 ratio eta/2 in every mode of the free rail, C = eta M^1/2 (M^-1/2 K M^-1/2)^1/2 M^1/2 per mode block
 (C_n = eta sqrt(K_n M_n) for Euler): hysteretic damping has no causal time-domain form, and this equals
-it at each mode's resonance. Pad and ballast loss factors are refused by :func:`check_track` for that reason.
-Mass-normalisation is not used: the modal mass of a sine mode is m L / 2.
+it at each mode's resonance. Pad and ballast loss factors are refused by
+[`check_track`][jaxcorr.timedomain.track.check_track] for that reason. Mass-normalisation is not used: the
+modal mass of a sine mode is m L / 2.
 """
 
 import functools
@@ -38,7 +42,7 @@ class ModalTrack(NamedTuple):
     k: wavenumbers (N,) (rad/m); m_w: rail modal mass (kg); kww, cww: rail modal stiffness/damping on W
     (N,); m_psi, kwp, kpp, cwp, cpp: the Timoshenko rotation terms (None for Euler); proj: (N, n_pts)
     sin(k_n x_j) for discrete supports, None for continuous (identity); fold: the (S, S) block of
-    which proj is the folded form (:func:`_sine_block`), None for continuous; kp, cp: pad stiffness/damping
+    which proj is the folded form (`_sine_block`), None for continuous; kp, cp: pad stiffness/damping
     per point; ms, kb, cb: sleeper mass and ballast per point (None for one layer).
     """
 
@@ -61,7 +65,7 @@ class ModalTrack(NamedTuple):
 
 
 def check_track(track):
-    """ParameterError unless ``track`` can be simulated in the time domain (concrete values)."""
+    """ParameterError unless `track` can be simulated in the time domain (concrete values)."""
     if not isinstance(track, (ContinuousTrack, DiscreteTrack)):
         raise ParameterError(
             f"the time-domain model needs a supported track (model = continuous or "
@@ -106,9 +110,9 @@ def bending_frequencies(track, length, n_modes, xp=jnp):
 
 
 def modal_track(track, length, n_modes, n_supports=None):
-    """The :class:`ModalTrack` of ``track`` on a rail of ``length`` (m) with ``n_modes`` modes and, for a
-    discrete track, ``n_supports`` sleepers (default: length / spacing, which needs a concrete
-    spacing); the sizes are static, and it is differentiable in every parameter of ``track``."""
+    """The [`ModalTrack`][jaxcorr.timedomain.track.ModalTrack] of `track` on a rail of `length` (m) with
+    `n_modes` modes and, for a discrete track, `n_supports` sleepers (default: length / spacing, which needs a
+    concrete spacing); the sizes are static, and it is differentiable in every parameter of `track`."""
     if isinstance(track, DiscreteTrack) and n_supports is None:
         n_supports = int(round(length / float(track.spacing)))
     return _modal_track(track, length, n_modes, n_supports)
@@ -174,8 +178,9 @@ def _sine_block(n_sup):
     """The S x S block sin(r pi (j + 1/2) / S), r = 1..S, j = 0..S-1. With sleepers at the bay centres
     of a rail of S bays, sin(n pi (j + 1/2) / S) repeats in n: n -> 2S - n keeps it, n -> n + 2S flips
     its sign, n = 2S m gives zero; so the N x S coupling is this block after folding the N modes onto S
-    rows (:func:`_fold_modes`); in sleeper-mode coordinates (:func:`to_sleeper_modes`) it drops out of
-    the pad forces altogether."""
+    rows (`_fold_modes`); in sleeper-mode coordinates
+    ([`to_sleeper_modes`][jaxcorr.timedomain.track.to_sleeper_modes]) it drops out of the pad forces
+    altogether."""
     j = np.arange(n_sup)
     return jnp.asarray(np.sin(np.arange(1, n_sup + 1)[:, None] * np.pi * (j[None, :] + 0.5) / n_sup))
 
@@ -203,14 +208,14 @@ def _fold_tables(n_modes, n_sup):
 
 def _fold_modes(values, n_sup):
     """values (..., N) of modes n = 1..N -> (..., S), so that values @ proj = fold(values) @ block
-    (:func:`_sine_block`): one gather and a sum over at most ceil(N / S) + 1 modes per row, which
+    (`_sine_block`): one gather and a sum over at most ceil(N / S) + 1 modes per row, which
     XLA fuses (a scatter or a dense N x S product costs several times more per RK4 stage)."""
     _, _, index, sign = _fold_tables(values.shape[-1], n_sup)
     return jnp.sum(values[..., index] * sign, axis=-2)
 
 
 def _unfold_modes(block_values, n_modes):
-    """The transpose of :func:`_fold_modes`: proj @ pad = unfold(block @ pad), a signed gather."""
+    """The transpose of `_fold_modes`: proj @ pad = unfold(block @ pad), a signed gather."""
     row, sign, _, _ = _fold_tables(n_modes, block_values.shape[-1])
     return block_values[..., row] * sign
 
@@ -253,7 +258,7 @@ def track_forces(tm, w, wd, psi, psid, z, zd):
 
 
 def sleeper_mode_norms(tm):
-    """n_r = sum_j B_rj^2 of the sine block B (:func:`_sine_block`): S/2 for r < S, S for r = S
+    """n_r = sum_j B_rj^2 of the sine block B (`_sine_block`): S/2 for r < S, S for r = S
     (the rows of B are orthogonal, B B^T = diag(n_r)). Shape (S,)."""
     n_sup = tm.fold.shape[0]
     return jnp.full(n_sup, 0.5 * n_sup).at[-1].set(float(n_sup))
@@ -261,24 +266,26 @@ def sleeper_mode_norms(tm):
 
 def to_sleeper_modes(tm, z):
     """Sleeper displacements z_j (..., S) of a discrete track -> sleeper-mode amplitudes zeta_r with
-    z = zeta B (:func:`_sine_block`): zeta = z B^T / n_r. The identity for a continuous track."""
+    z = zeta B (`_sine_block`): zeta = z B^T / n_r. The identity for a continuous track."""
     return z if tm.fold is None or z.shape[-1] == 0 else (z @ tm.fold.T) / sleeper_mode_norms(tm)
 
 
 def from_sleeper_modes(tm, zeta):
-    """The inverse of :func:`to_sleeper_modes`: z = zeta B."""
+    """The inverse of [`to_sleeper_modes`][jaxcorr.timedomain.track.to_sleeper_modes]: z = zeta B."""
     return zeta if tm.fold is None or zeta.shape[-1] == 0 else zeta @ tm.fold
 
 
 def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
-    """:func:`track_forces` with a discrete track's sleepers in sleeper-mode coordinates (zeta, zetad:
-    :func:`to_sleeper_modes`; f_Z is returned per sleeper mode, to be divided by the sleeper mass).
+    """[`track_forces`][jaxcorr.timedomain.track.track_forces] with a discrete track's sleepers in
+    sleeper-mode coordinates (zeta, zetad: [`to_sleeper_modes`][jaxcorr.timedomain.track.to_sleeper_modes];
+    f_Z is returned per sleeper mode, to be divided by the sleeper mass).
 
     With uniform sleepers at the bay centres, z = zeta B and rail displacement at the sleepers
     u = fold(W) B, so the pad forces are pi B with pi = k_p (fold(W) - zeta) + c_p (fold(Wd) - zetad),
     the rail feels -unfold(B B^T pi) = -unfold(n_r pi), and each sleeper mode obeys
     m_s zeta_r'' = pi_r - k_b zeta_r - c_b zeta_r': the same model with every S x S product gone
-    (tested against :func:`track_forces`). A continuous track is already in this form.
+    (tested against [`track_forces`][jaxcorr.timedomain.track.track_forces]). A continuous track is already in
+    this form.
     """
     if tm.proj is None:
         return track_forces(tm, w, wd, psi, psid, zeta, zetad)
@@ -295,7 +302,8 @@ def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
 @jax.jit
 def dense_matrices(tm):
     """Dense mass (diagonal, as a vector), stiffness and damping matrices of the track alone, ordered
-    [W, Psi (Timoshenko), Z (two layers)]. The same model as :func:`track_forces` (tested)."""
+    [W, Psi (Timoshenko), Z (two layers)]. The same model as
+    [`track_forces`][jaxcorr.timedomain.track.track_forces] (tested)."""
     n, p = tm.k.shape[0], n_points(tm)
     proj = jnp.eye(n) if tm.proj is None else tm.proj
     blocks_k = [[jnp.diag(tm.kww) + tm.kp * proj @ proj.T]]
@@ -342,7 +350,8 @@ def frf(tm, omega, x):
 @jax.jit
 def static_deflection(tm, force, x):
     """Static track state under a downward force (N) at x (m): the full DOF vector ordered as
-    :func:`dense_matrices`. x may be an array of positions (several wheels), each loaded by ``force``."""
+    [`dense_matrices`][jaxcorr.timedomain.track.dense_matrices]. x may be an array of positions (several
+    wheels), each loaded by `force`."""
     _, stiff, _ = dense_matrices(tm)
     n = tm.k.shape[0]
     load = force * mode_shapes(tm, x)
@@ -369,7 +378,7 @@ def residual_compliance(track, tm, length, x, phi=None):
     b = L - x, minus the sum of its retained modes. The supports barely load the left-out modes (their
     stiffness is orders above the pads'), so this restores the point receptance well below the highest
     retained mode (tested against the infinite-track receptance). It acts in series with the contact.
-    phi: :func:`mode_shapes` at x, if already evaluated.
+    phi: [`mode_shapes`][jaxcorr.timedomain.track.mode_shapes] at x, if already evaluated.
     """
     rail = track.rail
     ej = rail.youngs_modulus * rail.second_moment

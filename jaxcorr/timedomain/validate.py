@@ -2,14 +2,16 @@
 
 With a small ripple Delta cos(k x) the settled time histories are harmonic in the wheel position; the
 complex harmonic X1 with X(x) ~ X0 + Re(X1 exp(i k x)) is extracted by least squares over a whole number
-of wavelengths of the settled record (:func:`harmonic`), which is the convention of
-:func:`jaxcorr.coupling.response` (exp(+i omega t), x = V t, ripple Delta exp(i k x)). The linear
-reference is that response with the steady contact law (``model.transient = False``) and no dissipation
-lag (``model.lag = "none"``): what an instantaneous creep law linearises to.
+of wavelengths of the settled record ([`harmonic`][jaxcorr.timedomain.validate.harmonic]), which is the
+convention of [`jaxcorr.coupling.response`][jaxcorr.coupling.response] (exp(+i omega t), x = V t, ripple Delta
+exp(i k x)). The linear reference is that response with the steady contact law (`model.transient = False`) and
+no dissipation
+lag (`model.lag = "none"`): what an instantaneous creep law linearises to.
 
 Two differences are physical, not numerical: the linear model uses the stationary point receptance of
-the infinite track, while the wheel moves (Doppler; :func:`moving_receptance` quantifies it); and on a
-discrete track the wheel sees the receptance change along each bay (sleeper-passing modulation).
+the infinite track, while the wheel moves (Doppler;
+[`moving_receptance`][jaxcorr.timedomain.validate.moving_receptance] quantifies it); and on a discrete track
+the wheel sees the receptance change along each bay (sleeper-passing modulation).
 """
 
 import dataclasses
@@ -39,10 +41,10 @@ QUANTITIES = (
 
 
 def steady_linear(system, amplitude, creep_law="carter"):
-    """``system`` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
+    """`system` with the steady contact law, no lag and ripple amplitude Delta (m): the linear model
     that the instantaneous time-domain contact linearises to; the model options it does not set (the
-    friction law, the wheel rotation, the FASTSIM grid and pressure) are kept. creep_law ``fastsim`` or
-    ``transient_fastsim``: that ``model.creep``; any other law: the Carter law."""
+    friction law, the wheel rotation, the FASTSIM grid and pressure) are kept. creep_law `fastsim` or
+    `transient_fastsim`: that `model.creep`; any other law: the Carter law."""
     creep = creep_law if creep_law in FASTSIM_LAWS else "carter"
     model = dataclasses.replace(system.model, lag="none", transient=False, creep=creep)
     return dataclasses.replace(system, model=model, ripple=Ripple(amplitude=amplitude))
@@ -71,9 +73,11 @@ class Validation(NamedTuple):
     -> complex (n,); magnitude_error = |sim|/|linear| - 1 and phase_error_deg = arg(sim/linear) (deg),
     same keys; doppler: |H_moving/H| - 1 and its phase (deg) on a continuous track, else None;
     plan: the Plan of the passes; moving: several wheels on a continuous track, sim / the moving-load
-    bogie reference (:func:`moving_bogie_response`), same keys, complex (n, n_wheels), else None;
-    reference: what ``linear`` is; patch: for the FASTSIM laws, sim / the law linearised on the plan's
-    own grid (:func:`.patch_linear.response`), same keys, complex (n,), else None."""
+    bogie reference ([`moving_bogie_response`][jaxcorr.timedomain.validate.moving_bogie_response]), same keys,
+    complex (n, n_wheels), else None;
+    reference: what `linear` is; patch: for the FASTSIM laws, sim / the law linearised on the plan's
+    own grid ([`patch_linear.response`][jaxcorr.timedomain.patch_linear.response]), same keys, complex (n,),
+    else None."""
 
     frequency_hz: Any
     wavelength: Any
@@ -89,12 +93,12 @@ class Validation(NamedTuple):
 
 
 def static_elements(system, spec) -> int:
-    """Elements of the FASTSIM grid ``spec`` along the static patch 2 a0 (nearest whole number)."""
+    """Elements of the FASTSIM grid `spec` along the static patch 2 a0 (nearest whole number)."""
     return round(2 * float(fd_contact.geometry(system).a0) / spec.dx)
 
 
 def ripple_profiles(plan, wavelengths, amplitude):
-    """Delta cos(2 pi x / lambda) at ``plan.profile_positions()``: (len(wavelengths), 2 n + 1)."""
+    """Delta cos(2 pi x / lambda) at `plan.profile_positions()`: (len(wavelengths), 2 n + 1)."""
     x = plan.profile_positions()
     return amplitude * np.cos(2 * np.pi * x[None, :] / np.asarray(wavelengths)[:, None])
 
@@ -110,24 +114,28 @@ def validation_table(
     wheel_offsets=(0.0,),
     **plan_options,
 ):
-    """Simulate one pass per frequency (batched with vmap) with a ripple of ``amplitude`` (m) at
-    wavelength V/f, and compare P1, Q1, Omega1, W1 with the steady linear model (:class:`Validation`).
+    """Simulate one pass per frequency (batched with vmap) with a ripple of `amplitude` (m) at
+    wavelength V/f, and compare P1, Q1, Omega1, W1 with the steady linear model
+    ([`Validation`][jaxcorr.timedomain.validate.Validation]).
     wheel_offsets: several wheels s_j behind the leading one (m): the reference is then
-    :func:`jaxcorr.bogie.bogie_response`, and every table entry has shape (n_freq, n_wheels), each
-    wheel's harmonics in the leading wheel's time frame (x = V t), as the bogie model gives them.
+    [`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response], and every table entry has shape (n_freq,
+    n_wheels), each wheel's harmonics in the leading wheel's time frame (x = V t), as the bogie model gives
+    them.
     window_time: settled record used for the fit (s); margin (m) and settle_time (s): as in
-    :func:`make_plan`, larger by default than for a plain pass, because lightly damped tracks ring for
-    long after the start and send waves back from the rail ends; plan_options: passed to make_plan.
+    [`make_plan`][jaxcorr.timedomain.integrate.make_plan], larger by default than for a plain pass, because
+    lightly damped tracks ring for long after the start and send waves back from the rail ends; plan_options:
+    passed to make_plan.
 
-    FASTSIM laws (``creep_law="fastsim"`` or ``"transient_fastsim"``, one wheel): the reference is
-    :func:`jaxcorr.coupling.response` with that ``model.creep``; ``patch`` holds the ratios to the law
-    linearised on the plan's grid (:func:`.patch_linear.response`). Both domains use one grid: n x n
-    elements on the static patch with n = ``model.creep_grid`` (``patch_elements`` defaults to (n, n));
-    where the transient step rule needs more elements along (2 a0 / (V dt), even), the pass and the
-    reference both take that number, n x n (the reference's ``model.creep_grid`` is then set to it).
-    ``transient_fastsim``: W1 is the harmonic of the friction work that each rail point received in its
+    FASTSIM laws (`creep_law="fastsim"` or `"transient_fastsim"`, one wheel): the reference is
+    [`jaxcorr.coupling.response`][jaxcorr.coupling.response] with that `model.creep`; `patch` holds the ratios
+    to the law linearised on the plan's grid
+    ([`patch_linear.response`][jaxcorr.timedomain.patch_linear.response]). Both domains use one grid: n x n
+    elements on the static patch with n = `model.creep_grid` (`patch_elements` defaults to (n, n)); where the
+    transient step rule needs more elements along (2 a0 / (V dt), even), the pass and the reference both take
+    that number, n x n (the reference's `model.creep_grid` is then set to it).
+    `transient_fastsim`: W1 is the harmonic of the friction work that each rail point received in its
     passage of the patch, V sum_j strip_work_j dy, at the rail point where it landed
-    (``plan.strip_offset`` behind the contact), which is what that ``model.creep`` calls W1 (the wear
+    (`plan.strip_offset` behind the contact), which is what that `model.creep` calls W1 (the wear
     deposited at a fixed rail point, in watts)."""
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if np.any(f <= 0):
@@ -219,8 +227,9 @@ def validation_table(
 
 def _dynamic_stiffness(track, k, omega):
     """D(k, Omega) and numerator N(k, Omega) of the rail on its smeared foundation: w^ = N / D per unit
-    force (the Fourier transforms behind :mod:`jaxcorr.receptances.rail_continuous`). Loss factors act
-    with the sign of Omega (a real time signal)."""
+    force (the Fourier transforms behind
+    [`jaxcorr.receptances.rail_continuous`][jaxcorr.receptances.rail_continuous]). Loss factors act with the
+    sign of Omega (a real time signal)."""
     rail = track.rail
     sign = np.sign(omega)
     tr = dataclasses.replace(
@@ -243,17 +252,18 @@ def _dynamic_stiffness(track, k, omega):
 
 
 def moving_receptance(track, omega, speed, k_max=400.0, n=400_001, distance=0.0):
-    """Receptance seen by a harmonic load exp(i omega t) moving at ``speed`` (m/s) along the infinite
+    """Receptance seen by a harmonic load exp(i omega t) moving at `speed` (m/s) along the infinite
     continuously supported rail, H_V(omega) = (1/2 pi) int N/D(k, omega - k V) dk (m/N, complex).
 
     distance d (m): the transfer receptance to a point moving with the load d behind it (d < 0: ahead),
     (1/2 pi) int N/D(k, omega - k V) exp(-i k d) dk; unlike the point receptance it changes to first
     order in V (waves run to a trailing wheel against the motion, to a leading one with it), which
-    the stationary cross-receptances of :mod:`jaxcorr.bogie` leave out.
+    the stationary cross-receptances of [`jaxcorr.bogie`][jaxcorr.bogie] leave out.
 
-    At V = 0 it is :func:`jaxcorr.receptances.receptance` (tested). Trapezoid rule on |k| <= k_max (rad/m)
-    with n points (the integrand's peaks have a width of the decay rate, > 0.1 rad/m on a damped
-    track) and the analytic k^-4 (Euler) or k^-2 (Timoshenko) tail beyond. Concrete NumPy, not jitted.
+    At V = 0 it is [`jaxcorr.receptances.receptance`][jaxcorr.receptances.receptance] (tested). Trapezoid rule
+    on |k| <= k_max (rad/m) with n points (the integrand's peaks have a width of the decay rate, > 0.1 rad/m
+    on a damped track) and the analytic k^-4 (Euler) or k^-2 (Timoshenko) tail beyond. Concrete NumPy, not
+    jitted.
     """
     if not isinstance(track, ContinuousTrack):
         raise ParameterError("moving_receptance needs a continuous track")
@@ -291,7 +301,8 @@ class Nonlinearity(NamedTuple):
 
 def nonlinearity(system, speed, wavelength, amplitudes, window_time=0.04, **plan_options):
     """Passes at growing ripple amplitudes (m) at one wavelength (m): how far the first harmonics depart
-    from the linear model, and how much of the time the wheel leaves the rail (:class:`Nonlinearity`)."""
+    from the linear model, and how much of the time the wheel leaves the rail
+    ([`Nonlinearity`][jaxcorr.timedomain.validate.Nonlinearity])."""
     amplitudes = np.atleast_1d(np.asarray(amplitudes, dtype=float))
     settle = plan_options.pop("settle_time", 0.03)
     plan = make_plan(system, speed, speed * (settle + window_time), settle_time=settle, **plan_options)
@@ -337,10 +348,11 @@ def smeared(track):
 
 
 def moving_bogie_response(system, speed, wavelength, spacings):
-    """:func:`jaxcorr.bogie.bogie_response` (p1, q1, omega1, w1: complex (n_wavelength, n_wheels)) with
-    the receptances between the contacts of the moving loads (:func:`moving_receptance`, continuous
-    track) in place of the stationary ones: the linear reference that keeps the convection of the
-    track's response by V, to separate that physical difference from the numerics. Concrete NumPy."""
+    """[`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response] (p1, q1, omega1, w1: complex
+    (n_wavelength, n_wheels)) with the receptances between the contacts of the moving loads
+    ([`moving_receptance`][jaxcorr.timedomain.validate.moving_receptance], continuous track) in place of the
+    stationary ones: the linear reference that keeps the convection of the track's response by V, to separate
+    that physical difference from the numerics. Concrete NumPy."""
     from ..bogie import check_spacings
     from ..contact import geometry
     from ..coupling import transfer

@@ -2,38 +2,40 @@
 and the Cologne Egg paper (Fig 4): simulate a pass, scale its wear to a number of passages, update the
 rail profile, repeat.
 
-Wear law: a wear-law object of :mod:`jaxcorr.wear` (:class:`~jaxcorr.wear.EnergyWear`, the default,
-or :class:`~jaxcorr.wear.ArchardWear`), as in :func:`jaxcorr.wear.growth_exponent`: the depth worn per
-passage at rail position x is k_E W(x) / (rho 2b V), the energy dissipated per metre of rail, W/V,
-spread over the contact width 2b (Johansson & Nielsen 2007, eq 3 for Archard's law; the Cologne Egg
-paper's frictional-work law with K = 1e-9 kg/(N m)). The record's start (``plan.settle``, the
-transient from the static initial state) is excluded, as Johansson & Nielsen exclude the first sleeper
-bays. The uniform part of the wear (its mean
+Wear law: a wear-law object of [`jaxcorr.wear`][jaxcorr.wear] ([`EnergyWear`][jaxcorr.wear.EnergyWear], the
+default, or [`ArchardWear`][jaxcorr.wear.ArchardWear]), as in
+[`jaxcorr.wear.growth_exponent`][jaxcorr.wear.growth_exponent]: the depth worn per passage at rail position x
+is k_E W(x) / (rho 2b V), the energy dissipated per metre of rail, W/V, spread over the contact width 2b
+(Johansson & Nielsen 2007, eq 3 for Archard's law; the Cologne Egg paper's frictional-work law with K = 1e-9
+kg/(N m)). The record's start (`plan.settle`, the transient from the static initial state) is excluded, as
+Johansson & Nielsen exclude the first sleeper bays. The uniform part of the wear (its mean
 over the settled window) is removed before the profile update: it lowers the rail head uniformly and
 does not excite the wheel; a short cosine taper just before the window keeps the update continuous
 (nothing beyond the end of the record is simulated, so the end needs none).
 
-Several wheels (``plan.wheel_offsets``): each wheel wears the rail at its own position x - s_j, and the
-depths are summed in rail coordinates (:func:`rail_depth`). Only the stretch that every wheel has
-crossed after settling, [x_start + settle, x_end - s_max], is worn (a taper at both ends), so the
-travel must exceed s_max + settle.
+Several wheels (`plan.wheel_offsets`): each wheel wears the rail at its own position x - s_j, and the
+depths are summed in rail coordinates ([`rail_depth`][jaxcorr.timedomain.wear.rail_depth]). Only the stretch
+that every wheel has crossed after settling, [x_start + settle, x_end - s_max], is worn (a taper at both
+ends), so the travel must exceed s_max + settle.
 
-The FASTSIM laws (:mod:`.patch`) also give the wear across the rail: each strip y_j of the patch grid
-(``plan.patch.strip_positions()``) dissipates the frictional energy ``record.strip_work`` per unit rail
-area in one passage of the patch in the state of the step, and wears k_E / rho times it
-(:func:`strip_depth`; for Archard's law Johansson & Nielsen 2007, eq 4, k_w p |s| dx / H summed over the
-strip's elements). ``fastsim``: like the scalar depth, it is put at the rail point under the contact at
-that step, on the strip's line (:func:`lateral_depth`), and the strips' sum sum_j depth_j dy / (2b) is
-the scalar depth of :func:`wear_depth` (both from the patch's frictional power, which the FASTSIM laws
-record as the dissipation). ``transient_fastsim``: the friction work is carried with the rail material
-through the patch, and what each rail point received is put at that point as it leaves the grid
-(``plan.strip_offset`` behind the contact); over a pass it sums to the scalar wear, less what the patch
-holds at the end and plus what it held at the start. The wheel rolls on the scalar profile, which
-:func:`iterate` wears by :func:`line_depth`: for ``transient_fastsim`` the received work across the
-width, landed where it was received (not the patch's instantaneous power put at the contact point:
-in non-steady rolling the two differ in amplitude and phase, and the received work is the wear, which
-is also what the frequency-domain ``model.creep = "transient_fastsim"`` calls W1). :func:`iterate` also
-keeps the rail's lateral profile, the worn depth of every strip along the rail, uniform part included.
+The FASTSIM laws ([`patch`][jaxcorr.timedomain.patch]) also give the wear across the rail: each strip y_j of
+the patch grid (`plan.patch.strip_positions()`) dissipates the frictional energy `record.strip_work` per unit
+rail area in one passage of the patch in the state of the step, and wears k_E / rho times it
+([`strip_depth`][jaxcorr.timedomain.wear.strip_depth]; for Archard's law Johansson & Nielsen 2007, eq 4, k_w p
+|s| dx / H summed over the strip's elements). `fastsim`: like the scalar depth, it is put at the rail point
+under the contact at that step, on the strip's line
+([`lateral_depth`][jaxcorr.timedomain.wear.lateral_depth]), and the strips' sum sum_j depth_j dy / (2b) is the
+scalar depth of [`wear_depth`][jaxcorr.timedomain.wear.wear_depth] (both from the patch's frictional power,
+which the FASTSIM laws record as the dissipation). `transient_fastsim`: the friction work is carried with the
+rail material through the patch, and what each rail point received is put at that point as it leaves the grid
+(`plan.strip_offset` behind the contact); over a pass it sums to the scalar wear, less what the patch holds at
+the end and plus what it held at the start. The wheel rolls on the scalar profile, which
+[`iterate`][jaxcorr.timedomain.wear.iterate] wears by [`line_depth`][jaxcorr.timedomain.wear.line_depth]: for
+`transient_fastsim` the received work across the width, landed where it was received (not the patch's
+instantaneous power put at the contact point: in non-steady rolling the two differ in amplitude and phase, and
+the received work is the wear, which is also what the frequency-domain `model.creep = "transient_fastsim"`
+calls W1). [`iterate`][jaxcorr.timedomain.wear.iterate] also keeps the rail's lateral profile, the worn depth
+of every strip along the rail, uniform part included.
 """
 
 from typing import Any, NamedTuple
@@ -49,8 +51,8 @@ TAPER = 0.05  # m, cosine taper before the worn window
 
 
 def wear_depth(system, plan, record, law=DEFAULT_LAW):
-    """Depth worn by one passage at ``record.x`` (m, (n_steps,)): k_E W / (rho 2b V), with k_E (kg/J) and
-    rho (kg/m^3) of the wear law ``law`` (default k_E = 1e-9 kg/J, rho = 7800 kg/m^3); b is the static
+    """Depth worn by one passage at `record.x` (m, (n_steps,)): k_E W / (rho 2b V), with k_E (kg/J) and
+    rho (kg/m^3) of the wear law `law` (default k_E = 1e-9 kg/J, rho = 7800 kg/m^3); b is the static
     contact half-width."""
     b = geometry(system).b
     return energy_coefficient(system, law) * record.dissipation / (law.density * 2 * b * plan.speed)
@@ -58,7 +60,7 @@ def wear_depth(system, plan, record, law=DEFAULT_LAW):
 
 def strip_depth(system, plan, record, law=DEFAULT_LAW):
     """Depth worn per passage on each strip (m): k_E strip_work / rho, (n_steps, ny) ((n_steps, n_wheels,
-    ny) for several wheels), strips at ``plan.patch.strip_positions()``. ValueError for a record of a
+    ny) for several wheels), strips at `plan.patch.strip_positions()`. ValueError for a record of a
     scalar creep law (no strips)."""
     if record.strip_work is None:
         raise ValueError(
@@ -69,11 +71,13 @@ def strip_depth(system, plan, record, law=DEFAULT_LAW):
 
 
 def line_depth(system, plan, record, law=DEFAULT_LAW):
-    """Depth worn per passage on the line the wheel rolls on (m, shape of :func:`wear_depth`), at the
-    rail points ``plan.wheel_positions() + plan.strip_offset``. ``transient_fastsim``: the wear each rail
-    point received in its passage of the patch, averaged over the contact width, sum_j depth_j dy / (2b)
-    (:func:`strip_depth`; b the static half-width, as in :func:`wear_depth`); the other laws:
-    :func:`wear_depth` (strip_offset is 0 for them)."""
+    """Depth worn per passage on the line the wheel rolls on (m, shape of
+    [`wear_depth`][jaxcorr.timedomain.wear.wear_depth]), at the rail points `plan.wheel_positions() +
+    plan.strip_offset`. `transient_fastsim`: the wear each rail point received in its passage of the patch,
+    averaged over the contact width, sum_j depth_j dy / (2b)
+    ([`strip_depth`][jaxcorr.timedomain.wear.strip_depth]; b the static half-width, as in
+    [`wear_depth`][jaxcorr.timedomain.wear.wear_depth]); the other laws:
+    [`wear_depth`][jaxcorr.timedomain.wear.wear_depth] (strip_offset is 0 for them)."""
     if plan.creep_law != "transient_fastsim":
         return wear_depth(system, plan, record, law)
     b = geometry(system).b
@@ -82,8 +86,9 @@ def line_depth(system, plan, record, law=DEFAULT_LAW):
 
 def lateral_depth(plan, depth):
     """Depth worn per passage by all wheels, on each strip in rail coordinates (m, (2 n_steps + 1 +
-    lead, ny) at ``plan.profile_positions()``): as :func:`rail_depth`, each strip's column of
-    :func:`strip_depth` put at the rail points x - s_j + ``plan.strip_offset`` where it landed."""
+    lead, ny) at `plan.profile_positions()`): as [`rail_depth`][jaxcorr.timedomain.wear.rail_depth], each
+    strip's column of [`strip_depth`][jaxcorr.timedomain.wear.strip_depth] put at the rail points x - s_j +
+    `plan.strip_offset` where it landed."""
     xp = jnp.asarray(plan.profile_positions())
     depth = jnp.reshape(jnp.asarray(depth), (plan.n_steps, -1, jnp.shape(depth)[-1]))
     xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1)) + plan.strip_offset
@@ -102,9 +107,10 @@ def lateral_depth(plan, depth):
 
 
 def lateral_change(plan, depth, passages):
-    """Change of the rail's lateral profile (m, (profile points, ny)) after ``passages`` passages that
-    each wear ``depth`` (:func:`strip_depth`): minus the windowed :func:`lateral_depth` (the window of
-    :func:`profile_change`), the uniform part kept."""
+    """Change of the rail's lateral profile (m, (profile points, ny)) after `passages` passages that
+    each wear `depth` ([`strip_depth`][jaxcorr.timedomain.wear.strip_depth]): minus the windowed
+    [`lateral_depth`][jaxcorr.timedomain.wear.lateral_depth] (the window of
+    [`profile_change`][jaxcorr.timedomain.wear.profile_change]), the uniform part kept."""
     xp = plan.profile_positions()
     wgt = window_weights(plan, xp)
     if plan.n_wheels > 1:
@@ -122,10 +128,10 @@ def window_weights(plan, x):
 
 
 def rail_depth(plan, depth, offset=0.0):
-    """Depth worn per passage by all wheels together, in rail coordinates at ``plan.profile_positions()``
+    """Depth worn per passage by all wheels together, in rail coordinates at `plan.profile_positions()`
     (m): sum_j depth_j interpolated at x - s_j + offset, zero where wheel j did not run. depth:
-    (n_steps, n_wheels) from :func:`wear_depth` (offset 0) or :func:`line_depth` (offset
-    ``plan.strip_offset``); one wheel: (n_steps,)."""
+    (n_steps, n_wheels) from [`wear_depth`][jaxcorr.timedomain.wear.wear_depth] (offset 0) or
+    [`line_depth`][jaxcorr.timedomain.wear.line_depth] (offset `plan.strip_offset`); one wheel: (n_steps,)."""
     xp = jnp.asarray(plan.profile_positions())
     depth = jnp.reshape(jnp.asarray(depth), (plan.n_steps, -1))
     xw = np.reshape(plan.wheel_positions(), (plan.n_steps, -1)) + float(offset)
@@ -149,11 +155,12 @@ def common_end(plan):
 
 
 def profile_change(plan, depth, passages, offset=0.0):
-    """Change of the rail profile (m, at ``plan.profile_positions()``) after ``passages`` passages that
-    each wear ``depth`` (at ``plan.positions() + offset``, (n_steps, n_wheels) for several wheels):
-    minus the windowed, mean-free depth times passages (several wheels: of :func:`rail_depth`). offset:
-    where the depth lands relative to the contact point (m; ``plan.strip_offset`` for :func:`line_depth`);
-    with one wheel the rail beyond the last landing point is not worn."""
+    """Change of the rail profile (m, at `plan.profile_positions()`) after `passages` passages that
+    each wear `depth` (at `plan.positions() + offset`, (n_steps, n_wheels) for several wheels):
+    minus the windowed, mean-free depth times passages (several wheels: of
+    [`rail_depth`][jaxcorr.timedomain.wear.rail_depth]). offset: where the depth lands relative to the contact
+    point (m; `plan.strip_offset` for [`line_depth`][jaxcorr.timedomain.wear.line_depth]); with one wheel the
+    rail beyond the last landing point is not worn."""
     if plan.n_wheels > 1:
         xp = plan.profile_positions()
         end = common_end(plan)
@@ -176,10 +183,11 @@ def profile_change(plan, depth, passages, offset=0.0):
 
 
 class Iteration(NamedTuple):
-    """Result of :func:`iterate`: profiles (iterations + 1, 2 n + 1) at ``plan.profile_positions()``
-    (m), the wear depth per passage of each iteration (iterations, n_steps) (m, :func:`line_depth`), and
-    the last Record; lateral: for the FASTSIM laws the rail's lateral profile, the height change of every strip
-    (iterations + 1, 2 n + 1, ny) (m, :func:`lateral_change` accumulated; None for the scalar laws)."""
+    """Result of [`iterate`][jaxcorr.timedomain.wear.iterate]: profiles (iterations + 1, 2 n + 1) at
+    `plan.profile_positions()` (m), the wear depth per passage of each iteration (iterations, n_steps) (m,
+    [`line_depth`][jaxcorr.timedomain.wear.line_depth]), and the last Record; lateral: for the FASTSIM laws
+    the rail's lateral profile, the height change of every strip (iterations + 1, 2 n + 1, ny) (m,
+    [`lateral_change`][jaxcorr.timedomain.wear.lateral_change] accumulated; None for the scalar laws)."""
 
     profiles: Any
     depths: Any
@@ -188,10 +196,10 @@ class Iteration(NamedTuple):
 
 
 def iterate(system, plan, profile, iterations, passages_per_iteration, progress=None, law=DEFAULT_LAW):
-    """The wear iteration loop: ``iterations`` times, simulate a pass over the current profile, scale
-    its wear to ``passages_per_iteration`` passages and update the profile. progress: called as
+    """The wear iteration loop: `iterations` times, simulate a pass over the current profile, scale
+    its wear to `passages_per_iteration` passages and update the profile. progress: called as
     progress(i, iterations, rms_profile_m) after each iteration (e.g. to print). law: the wear law of
-    :func:`wear_depth`."""
+    [`wear_depth`][jaxcorr.timedomain.wear.wear_depth]."""
     profiles, depths = [jnp.asarray(profile)], []
     lateral = None if plan.patch is None else [jnp.zeros((profiles[0].shape[0], plan.patch.ny))]
     record = None
@@ -217,7 +225,7 @@ def spectrum(plan, values, at_profile=False):
     """Single-sided amplitude spectrum of a record (or a profile, at_profile=True) over the settled
     window, rectangular window: returns (wavelengths (m), amplitudes), the DC term dropped. A record of
     several wheels (n_steps, n_wheels) gives amplitudes (n_wavelengths, n_wheels); with several wheels
-    a profile's window ends at :func:`common_end`."""
+    a profile's window ends at [`common_end`][jaxcorr.timedomain.wear.common_end]."""
     x = plan.profile_positions() if at_profile else plan.positions()
     y = np.asarray(values)
     keep = (x >= plan.x_start + plan.settle) & (x <= (common_end(plan) if at_profile else np.inf))
@@ -230,8 +238,9 @@ def spectrum(plan, values, at_profile=False):
 
 def multisine(plan, wavelengths, amplitude, seed=0):
     """A broadband test roughness: sum_j amplitude cos(2 pi x / lambda_j + phi_j) with random phases
-    (seeded) at ``plan.profile_positions()`` (m). Choose wavelengths that fit a whole number of times in
-    the settled window so that each component is separated exactly by :func:`component`."""
+    (seeded) at `plan.profile_positions()` (m). Choose wavelengths that fit a whole number of times in
+    the settled window so that each component is separated exactly by
+    [`component`][jaxcorr.timedomain.wear.component]."""
     rng = np.random.default_rng(seed)
     x = plan.profile_positions()
     phases = rng.uniform(0, 2 * np.pi, len(wavelengths))
@@ -241,14 +250,14 @@ def multisine(plan, wavelengths, amplitude, seed=0):
 
 def window_wavelengths(plan, shortest, longest):
     """Wavelengths L_w / j (m) that fit a whole number j of times in the settled window of length L_w,
-    between ``shortest`` and ``longest``."""
+    between `shortest` and `longest`."""
     length = plan.step_length * plan.n_steps - plan.settle
     j = np.arange(max(1, int(np.ceil(length / longest))), int(np.floor(length / shortest)) + 1)
     return length / j
 
 
 def component(plan, x, values, wavelength):
-    """Complex Fourier coefficient c of ``values`` at ``wavelength`` over the settled window
+    """Complex Fourier coefficient c of `values` at `wavelength` over the settled window
     [x_start + settle, x_start + settle + L_w): values ~ Re(c exp(2 pi i x / wavelength)) + ..."""
     x, y = np.asarray(x), np.asarray(values)
     start = plan.x_start + plan.settle

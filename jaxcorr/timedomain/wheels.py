@@ -15,8 +15,8 @@ from .. import friction
 
 def mean_tangential_force(system, speed=None):
     """Q0 = tau mu P0 (N): the torque Q0 R sets the mean tractive ratio. With a falling friction law
-    (``model.friction_law``) and the speed V (m/s), Q0 = tau mu phi(V eps0) P0
-    (:func:`jaxcorr.friction.mean_force`), which keeps the mean creepage at eps0."""
+    (`model.friction_law`) and the speed V (m/s), Q0 = tau mu phi(V eps0) P0
+    ([`jaxcorr.friction.mean_force`][jaxcorr.friction.mean_force]), which keeps the mean creepage at eps0."""
     if speed is not None and system.model.friction_law != "constant":
         return friction.mean_force(system, speed)
     c = system.contact
@@ -38,7 +38,8 @@ def vertical_accelerations(wheel, suspension, static_load, contact_force, zw, zw
 
 def angular_acceleration(system, tangential_force, speed=None):
     """dOmega/dt = (Q - Q0) R / I_w (rad/s^2); zero for I_w = inf (constant creepage). speed: V (m/s)
-    for the mean force of a falling friction law (:func:`mean_tangential_force`)."""
+    for the mean force of a falling friction law
+    ([`mean_tangential_force`][jaxcorr.timedomain.wheels.mean_tangential_force])."""
     inertia = jnp.asarray(system.wheel.inertia)
     infinite = jnp.isinf(inertia)
     safe = jnp.where(infinite, 1.0, inertia)
@@ -48,11 +49,11 @@ def angular_acceleration(system, tangential_force, speed=None):
 
 def torsion_accelerations(system, drive, tangential_force, speed, om, twist, om_drive):
     """(dOmega/dt, dphi/dt, dOmega_d/dt) of a wheel on an elastic axle to a drive (rad/s^2, rad/s,
-    rad/s^2), the model of :mod:`jaxcorr.stability`: I_w dOmega/dt = Q R - k_t phi - c_t (Omega - Omega_d),
-    dphi/dt = Omega - Omega_d, and (drive, a finite ``wheel.drive_inertia``) the drive's share I_d/2 per
-    wheel, which carries the mean torque: (I_d/2) dOmega_d/dt = k_t phi + c_t (Omega - Omega_d) - Q0 R.
-    A speed-controlled drive (I_d = inf) keeps Omega_d constant. One simulated wheel on one rail stands
-    for both wheels of the wheelset moving together (the symmetric motions)."""
+    rad/s^2), the model of [`jaxcorr.stability`][jaxcorr.stability]: I_w dOmega/dt = Q R - k_t phi - c_t
+    (Omega - Omega_d), dphi/dt = Omega - Omega_d, and (drive, a finite `wheel.drive_inertia`) the drive's
+    share I_d/2 per wheel, which carries the mean torque: (I_d/2) dOmega_d/dt = k_t phi + c_t (Omega -
+    Omega_d) - Q0 R. A speed-controlled drive (I_d = inf) keeps Omega_d constant. One simulated wheel on one
+    rail stands for both wheels of the wheelset moving together (the symmetric motions)."""
     w = system.wheel
     shaft = w.axle_torsional_stiffness * twist + w.axle_torsional_damping * (om - om_drive)
     acc = (tangential_force * w.radius - shaft) / w.inertia

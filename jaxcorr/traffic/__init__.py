@@ -1,1 +1,2 @@
-"""Shipped traffic files for :func:`jaxcorr.evolution.read_traffic` (package data)."""
+"""Shipped traffic files for [`jaxcorr.evolution.read_traffic`][jaxcorr.evolution.read_traffic] (package
+data)."""

@@ -9,16 +9,17 @@ Fig 17), near the modes of its wheelset-track model at 141.7, 173.8, 355.1 and 5
 What this module computes (docs/validation_cologne.md):
 
 - the growth exponent per wheelset passage r(f) of the leading wheelset on each rail, 20-600 Hz, with
-  the ``metro_cologne_egg`` preset and the contact of :mod:`.cologne_case` (steady-curving creepages),
-  the energy wear law of the paper's eq 5 (K = 1e-9 kg/J, :class:`jaxcorr.wear.EnergyWear`) and the
-  linearised transient FASTSIM (``model.creep = "transient_fastsim"``: the only creep law of the library
-  that carries the lateral creepage and the spin of a curving wheel into the transient contact, with the
-  wear deposited where the mechanics puts it), on the Hertz (elliptic) pressure
-  (:data:`.cologne_case.PRESSURE`);
+  the `metro_cologne_egg` preset and the contact of [`cologne_case`][jaxcorr.validation.cologne_case]
+  (steady-curving creepages), the energy wear law of the paper's eq 5 (K = 1e-9 kg/J,
+  [`jaxcorr.wear.EnergyWear`][jaxcorr.wear.EnergyWear]) and the linearised transient FASTSIM (`model.creep =
+  "transient_fastsim"`: the only creep law of the library that carries the lateral creepage and the spin of a
+  curving wheel into the transient contact, with the wear deposited where the mechanics puts it), on the Hertz
+  (elliptic) pressure (`cologne_case.PRESSURE`);
 - the one-third-octave band growth: the mean of r over the band (log-spaced wavelengths), and a
   forecast by year 0..6 of the band levels from the ISO 3095 limit spectrum under an assumed traffic
   (assumption (ours): the paper gives none), with the leading and the trailing wheelsets of each bogie
-  as two classes (:class:`jaxcorr.evolution.VehicleClass`), each with its own creepages;
+  as two classes ([`jaxcorr.evolution.VehicleClass`][jaxcorr.evolution.VehicleClass]), each with its own
+  creepages;
 - the statements of the paper with our numbers, and the ablations in the key bands 20, 31.5, 63, 80 mm.
 """
 
@@ -62,7 +63,7 @@ def _no_modes(system: System) -> System:
 
 
 def band_grid(bands: np.ndarray, points: int) -> np.ndarray:
-    """Wavelengths (m), shape (n_bands, points): ``points`` log-spaced values inside each band's edges
+    """Wavelengths (m), shape (n_bands, points): `points` log-spaced values inside each band's edges
     (cell centres, so that their mean is the band mean of a function smooth on the grid)."""
     lo, hi = band_edges(bands)
     u = (np.arange(points) + 0.5) / points
@@ -70,27 +71,27 @@ def band_grid(bands: np.ndarray, points: int) -> np.ndarray:
 
 
 def band_growth(system: System, bands: np.ndarray, points: int) -> np.ndarray:
-    """Growth exponent per passage of ``system`` at 40 km/h averaged over each band, shape (n_bands,)."""
+    """Growth exponent per passage of `system` at 40 km/h averaged over each band, shape (n_bands,)."""
     lam = band_grid(bands, points)
     traffic = (VehicleClass(system, (SPEED,), (1.0,), 1.0),)
     return np.asarray(class_exponents(traffic, lam.ravel(), LAW)[0]).reshape(lam.shape).mean(axis=1)
 
 
 def growth_spectrum(system: System, frequencies: np.ndarray) -> np.ndarray:
-    """Growth exponent per passage at 40 km/h at the passing frequencies ``frequencies`` (Hz)."""
+    """Growth exponent per passage at 40 km/h at the passing frequencies `frequencies` (Hz)."""
     traffic = (VehicleClass(system, (SPEED,), (1.0,), 1.0),)
     return np.asarray(class_exponents(traffic, SPEED / np.asarray(frequencies), LAW)[0])
 
 
 def coupled_resonances(system: System, frequencies: np.ndarray) -> np.ndarray:
     """Frequencies (Hz) of the peaks of one wheel's contact force per unit roughness |P1/Delta| =
-    1/|H_r + H_w + 1/k_H| on the grid ``frequencies``: the resonances of the wheel on the track."""
+    1/|H_r + H_w + 1/k_H| on the grid `frequencies`: the resonances of the wheel on the track."""
     m = np.abs(np.asarray(contact_force_matrix(system, 2 * np.pi * frequencies, (0.0,)))[:, 0, 0])
     return local_maxima(frequencies, m)
 
 
 def wheel_resonances(system: System, frequencies: np.ndarray) -> np.ndarray:
-    """Frequencies (Hz) of the peaks of the wheel's receptance |H_w| on the grid ``frequencies``."""
+    """Frequencies (Hz) of the peaks of the wheel's receptance |H_w| on the grid `frequencies`."""
     return local_maxima(
         frequencies, np.abs(np.asarray(wheel_receptance(system.wheel, 2 * np.pi * frequencies)))
     )
@@ -107,7 +108,7 @@ def _fmt_mm(values) -> str:
 def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> Study:
     """The Cologne Egg study (module docstring). quick: FASTSIM grid 16 instead of 32, 3 instead of 9
     wavelengths per band, 5 Hz instead of 1 Hz steps of the growth spectrum; same statements and rows.
-    The numbers of docs/validation_cologne.md are in double precision (``jax_enable_x64``, which the
+    The numbers of docs/validation_cologne.md are in double precision (`jax_enable_x64`, which the
     command line switches on; the library does not switch it on by itself)."""
     say = progress or (lambda msg: None)
     t0 = time.perf_counter()

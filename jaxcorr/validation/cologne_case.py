@@ -1,26 +1,28 @@
 """The set-up of the Cologne Egg study: the contact of the leading wheelset on the inner and the outer rail of
-the 350 m curve, from the steady-curving creepages of :func:`jaxcorr.curving_cases.metro_creepages`.
+the 350 m curve, from the steady-curving creepages of
+[`jaxcorr.curving_cases.metro_creepages`][jaxcorr.curving_cases.metro_creepages].
 
 Z. Wang, Z. Lei, Y. Zhao, Y. Xu (2020), "Rail corrugation characteristics of Cologne Egg fastener section
 in small radius curve", Shock and Vibration: a metro type A vehicle at 40 km/h (Sec 2, 5.1), the guiding
 wheelset with its flange on the outer rail at an offset of 9-10 mm, the inner wheel on the middle of the
 rail head with a contact angle near zero, the outer wheel on the rail shoulder (Sec 5.2, Figs 9-13).
 
-Each rail gets its own :class:`jaxcorr.params.System`: the ``metro_cologne_egg`` preset (track, wheel,
-friction) with the contact of that rail's wheel:
+Each rail gets its own [`jaxcorr.params.System`][jaxcorr.params.System]: the `metro_cologne_egg` preset
+(track, wheel, friction) with the contact of that rail's wheel:
 
 - normal load N = Q cos(gamma) + Y sin(gamma): the static wheel load Q of the preset and, on the outer
   wheel, the flange force Y of the curving model, resolved on the normal of a contact inclined at gamma
   (the equilibrium of a contact normal and a tangential force in the contact plane; assumption (ours):
   the creep forces stay in the contact plane, the vertical dynamics act along the normal). At the
-  balancing cant (``curving_cases.METRO_CANT``, ours) there is no quasi-static load transfer between
+  balancing cant (`curving_cases.METRO_CANT`, ours) there is no quasi-static load transfer between
   the rails, so the outer wheel carries more only through its flange force;
 - contact shape d/a0 = 2 (R_r / R)^(2/3) (eq 14 of the library's geometry, docs/model.md) with the rail's
   transverse radius R_r where the wheel touches: the 300 mm crown of the CN60 head on the inner rail
   (wear maximum at -1.1 mm, Sec 5.2) and its 80 mm shoulder arc on the outer rail (wear maximum at
   23.1 mm, Sec 5.2); the CN60 head radii are those of the Chinese 60 kg/m rail profile (TB/T 2344), the
   wheel taken as straight across (assumption (ours): the LMA tread's transverse radius is not given);
-- lateral creepage eta and spin phi of that wheel (Kalker's convention, :class:`jaxcorr.curving.Creepages`);
+- lateral creepage eta and spin phi of that wheel (Kalker's convention,
+[`jaxcorr.curving.Creepages`][jaxcorr.curving.Creepages]);
 - tractive ratio tau = |Fx| / (mu N), Fx the steady FASTSIM force at the wheel's (xi, eta, phi) on the
   system's grid, so that the model's mean creepage (FASTSIM Fx(xi0, eta, phi) = tau mu N) is |xi| again.
   Only |xi| enters: (xi, eta, phi) and (-xi, eta, phi) are mirror images (y -> -y with every tangential
@@ -115,7 +117,7 @@ def rail_contacts(wheelset: int = 0, base: System | None = None) -> dict[str, Ra
 
 
 def fastsim_tractive_ratio(system: System, xi: float) -> float:
-    """tau = |Fx| / (mu N): the steady FASTSIM longitudinal force at (|xi|, eta, phi) of ``system``'s
+    """tau = |Fx| / (mu N): the steady FASTSIM longitudinal force at (|xi|, eta, phi) of `system`'s
     contact (its load, Hertz semi-axes, friction, lateral creepage and spin, grid and pressure shape)."""
     g = geometry(system)
     c, m = system.contact, system.model
@@ -143,9 +145,9 @@ def rail_system(
     grid: int = 32,
     pressure: str = PRESSURE,
 ) -> System:
-    """``base`` (the preset by default) with the contact of ``contact``, model.creep = ``creep``,
-    model.creep_grid = ``grid`` and model.creep_pressure = ``pressure``; the tractive ratio from
-    :func:`fastsim_tractive_ratio`."""
+    """`base` (the preset by default) with the contact of `contact`, model.creep = `creep`,
+    model.creep_grid = `grid` and model.creep_pressure = `pressure`; the tractive ratio from
+    [`fastsim_tractive_ratio`][jaxcorr.validation.cologne_case.fastsim_tractive_ratio]."""
     base = load_preset(PRESET) if base is None else base
     s = replace(
         base,
@@ -166,8 +168,9 @@ def rail_system(
 def rail_systems(
     wheelset: int = 0, creep: str = "transient_fastsim", grid: int = 32, pressure: str = PRESSURE
 ) -> dict[str, System]:
-    """{"inner": System, "outer": System} of one wheelset (0 leading, 1 trailing): :func:`rail_system` of
-    each :func:`rail_contacts`."""
+    """{"inner": System, "outer": System} of one wheelset (0 leading, 1 trailing):
+    [`rail_system`][jaxcorr.validation.cologne_case.rail_system] of each
+    [`rail_contacts`][jaxcorr.validation.cologne_case.rail_contacts]."""
     return {
         k: rail_system(v, creep=creep, grid=grid, pressure=pressure)
         for k, v in rail_contacts(wheelset).items()

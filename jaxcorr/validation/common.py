@@ -24,9 +24,9 @@ class BandLevels(NamedTuple):
 
 
 class Statement(NamedTuple):
-    """A statement of the paper and what the model gives: ``statement`` (the paper's finding, with its
-    section or figure), ``paper`` (its number, as text with units), ``ours`` (ours, the same way),
-    ``reproduced``: True, False, or None where the two cannot be compared (say why in ``note``)."""
+    """A statement of the paper and what the model gives: `statement` (the paper's finding, with its
+    section or figure), `paper` (its number, as text with units), `ours` (ours, the same way),
+    `reproduced`: True, False, or None where the two cannot be compared (say why in `note`)."""
 
     statement: str
     paper: str
@@ -36,9 +36,9 @@ class Statement(NamedTuple):
 
 
 class Ablation(NamedTuple):
-    """The study with one ingredient changed: ``ingredient`` (what is switched off or replaced),
-    ``growth_per_pass`` in the study's key bands (-, shape (n_key_bands,), the wavelengths of
-    :attr:`Study.key_wavelengths`), and ``note`` (what it shows)."""
+    """The study with one ingredient changed: `ingredient` (what is switched off or replaced),
+    `growth_per_pass` in the study's key bands (-, shape (n_key_bands,), the wavelengths of
+    `Study.key_wavelengths`), and `note` (what it shows)."""
 
     ingredient: str
     growth_per_pass: np.ndarray
@@ -46,11 +46,11 @@ class Ablation(NamedTuple):
 
 
 class Study(NamedTuple):
-    """The result of one validation study: ``name`` (as in :data:`jaxcorr.validation.STUDIES`), ``title``
-    (a line for the figure), ``spectra`` (every model and rail), ``statements`` (the comparison with the
-    paper), ``key_wavelengths`` (m, the bands the ablations report), ``ablations`` (the first row the
-    study itself), ``marks`` (wavelength ranges (lo_m, hi_m, label) the paper names, drawn on the figure)
-    and ``extra`` (further named arrays the command writes to ``<study>_extra.npz``)."""
+    """The result of one validation study: `name` (as in `jaxcorr.validation.STUDIES`), `title`
+    (a line for the figure), `spectra` (every model and rail), `statements` (the comparison with the
+    paper), `key_wavelengths` (m, the bands the ablations report), `ablations` (the first row the
+    study itself), `marks` (wavelength ranges (lo_m, hi_m, label) the paper names, drawn on the figure)
+    and `extra` (further named arrays the command writes to `<study>_extra.npz`)."""
 
     name: str
     title: str

@@ -12,7 +12,7 @@ def local_maxima(x, y) -> np.ndarray:
 
 
 def nearest_peaks(peaks, targets) -> np.ndarray:
-    """For each of ``targets`` (any shape), the nearest entry of ``peaks`` (1-D; nan if there is none)."""
+    """For each of `targets` (any shape), the nearest entry of `peaks` (1-D; nan if there is none)."""
     peaks, targets = np.asarray(peaks, dtype=float), np.asarray(targets, dtype=float)
     if peaks.size == 0:
         return np.full(targets.shape, np.nan)

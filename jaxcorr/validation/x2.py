@@ -1,14 +1,15 @@
 """The X2 field study: the linear forecast of the rail roughness under X2 power bogies at 200 km/h, compared
 point by point with A. Johansson and J. C. O. Nielsen (2007), "Rail corrugation growth - influence of
 powered wheelsets with wheel tread irregularities", Wear 262, 1296-1307, and the ablations that explain
-the difference. The set-up (every number and its source): :mod:`jaxcorr.validation.x2_case`; the page:
-docs/validation_x2.md.
+the difference. The set-up (every number and its source):
+[`jaxcorr.validation.x2_case`][jaxcorr.validation.x2_case]; the page: docs/validation_x2.md.
 
-The linear model (:mod:`jaxcorr.evolution`): each Fourier component of the rail profile grows by
-exp(r) per wheelset passage, r the bogie's growth exponent per wheelset (:func:`jaxcorr.wear.
-bogie_growth_exponent` over 2), so L_k(y) = L_k(0) + (20 / ln 10) n r(lambda_k) y with n wheelset
-passages a year. The contact force follows the roughness through the coupled receptances of the two
-wheels and the rail (:func:`jaxcorr.bogie.bogie_response`), so in a band it grows as the roughness does.
+The linear model ([`jaxcorr.evolution`][jaxcorr.evolution]): each Fourier component of the rail profile grows
+by exp(r) per wheelset passage, r the bogie's growth exponent per wheelset
+([`jaxcorr.wear.bogie_growth_exponent`][jaxcorr.wear.bogie_growth_exponent] over 2), so L_k(y) = L_k(0) + (20
+/ ln 10) n r(lambda_k) y with n wheelset passages a year. The contact force follows the roughness through the
+coupled receptances of the two wheels and the rail
+([`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response]), so in a band it grows as the roughness does.
 """
 
 from __future__ import annotations
@@ -72,12 +73,13 @@ def _core(system, lam_f, lam_key, omega_track, spacings):
 
 
 def core(system: System, spacings=case.SPACINGS, freq_hz=FREQ_HZ, key_bands=case.KEY_BANDS) -> dict:
-    """One jitted evaluation of everything the study needs from one system at :data:`case.SPEED`:
-    p1 (n_f, n) the contact force of each wheel per ripple (N, complex; ripple of ``ripple.amplitude``),
-    m (n_f, n, n) the contact-force matrix (N/m), r_f (n_f,) and r_key (n_key,) the growth exponents per
-    wheelset passage (-) at V / freq_hz and at the key bands, track_mid (n_t,) |receptance| at mid-span
-    (m/N) on :data:`TRACK_FREQ_HZ`. spacings: the wheelsets (m); None is one wheelset (spacings (0,),
-    the bogie formulas of one wheel). Recompiled once per model option set and spacings."""
+    """One jitted evaluation of everything the study needs from one system at
+    [`case.SPEED`][jaxcorr.validation.x2_case.SPEED]: p1 (n_f, n) the contact force of each wheel per ripple
+    (N, complex; ripple of `ripple.amplitude`), m (n_f, n, n) the contact-force matrix (N/m), r_f (n_f,) and
+    r_key (n_key,) the growth exponents per wheelset passage (-) at V / freq_hz and at the key bands,
+    track_mid (n_t,) |receptance| at mid-span (m/N) on [`TRACK_FREQ_HZ`][jaxcorr.validation.x2.TRACK_FREQ_HZ].
+    spacings: the wheelsets (m); None is one wheelset (spacings (0,), the bogie formulas of one wheel).
+    Recompiled once per model option set and spacings."""
     sp = (0.0,) if spacings is None else tuple(float(x) for x in spacings)
     out = _core(
         system,
@@ -90,13 +92,16 @@ def core(system: System, spacings=case.SPACINGS, freq_hz=FREQ_HZ, key_bands=case
 
 
 def growth_per_pass(system: System, spacings=case.SPACINGS) -> np.ndarray:
-    """Growth exponent per wheelset passage (-; > 0 grows) in :data:`case.KEY_BANDS` at :data:`case.SPEED`
-    with Archard's law of the study; spacings: the wheelsets of the bogie (m), None for one wheelset."""
+    """Growth exponent per wheelset passage (-; > 0 grows) in
+    [`case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS] at
+    [`case.SPEED`][jaxcorr.validation.x2_case.SPEED] with Archard's law of the study; spacings: the wheelsets
+    of the bogie (m), None for one wheelset."""
     return core(system, spacings)["r_key"]
 
 
 def linear_spectra(system: System, years: int = case.YEARS):
-    """The linear forecast of the study: (:class:`jaxcorr.evolution.Forecast`, its BandLevels)."""
+    """The linear forecast of the study: ([`jaxcorr.evolution.Forecast`][jaxcorr.evolution.Forecast], its
+    BandLevels)."""
     fc = forecast(
         [case.vehicle_class(system)], case.BANDS, case.initial_levels(case.BANDS), years, law=case.wear_law()
     )
@@ -112,8 +117,9 @@ def linear_spectra(system: System, years: int = case.YEARS):
 
 
 def force_spectra(system: System, freq_hz=FREQ_HZ) -> dict:
-    """Contact-force spectra on ``freq_hz``: the bogie's coupled response to a unit ripple
-    (:func:`jaxcorr.bogie.bogie_response`), its growth per wheelset passage and after 4 years."""
+    """Contact-force spectra on `freq_hz`: the bogie's coupled response to a unit ripple
+    ([`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response]), its growth per wheelset passage and
+    after 4 years."""
     c = core(system, case.SPACINGS, freq_hz)
     amp = float(system.ripple.amplitude)
     return {
@@ -137,7 +143,7 @@ def _window_mean(f: np.ndarray, y: np.ndarray, centre: float, width: float) -> f
 
 
 def _ranges(f: np.ndarray, mask: np.ndarray, shortest: float = 20.0) -> str:
-    """The contiguous ranges of f (Hz) where mask holds, at least ``shortest`` wide, as text."""
+    """The contiguous ranges of f (Hz) where mask holds, at least `shortest` wide, as text."""
     m = np.concatenate([[False], np.asarray(mask, dtype=bool), [False]]).astype(int)
     starts, ends = np.nonzero(np.diff(m) == 1)[0], np.nonzero(np.diff(m) == -1)[0] - 1
     wide = [(f[i], f[j]) for i, j in zip(starts, ends, strict=True) if f[j] - f[i] >= shortest]
@@ -145,7 +151,7 @@ def _ranges(f: np.ndarray, mask: np.ndarray, shortest: float = 20.0) -> str:
 
 
 def _years_to(level: float, start: np.ndarray, rate: np.ndarray) -> str:
-    """Fewest years for any band starting at ``start`` (dB) growing at ``rate`` (dB/year) to ``level``."""
+    """Fewest years for any band starting at `start` (dB) growing at `rate` (dB/year) to `level`."""
     grows = rate > 0
     if not np.any(grows):
         return "never (no band grows)"
@@ -395,8 +401,9 @@ def ablation_cases(quick: bool) -> list[tuple[str, dict, tuple | None, str]]:
 
 
 def ablations(system: System, quick: bool, progress, base_key: np.ndarray) -> tuple[Ablation, ...]:
-    """The ablation rows: growth per wheelset passage in :data:`case.KEY_BANDS`. system: the study's
-    (with its grid); base_key: its own key-band growth (the first row, not recomputed)."""
+    """The ablation rows: growth per wheelset passage in
+    [`case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS]. system: the study's (with its grid); base_key:
+    its own key-band growth (the first row, not recomputed)."""
     out = []
     for ingredient, updates, spacings, note in ablation_cases(quick):
         if not updates and spacings == case.SPACINGS:

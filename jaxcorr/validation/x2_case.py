@@ -2,7 +2,7 @@
 influence of powered wheelsets with wheel tread irregularities", Wear 262, 1296-1307.
 
 The line: tangent track, UIC60 900A rails inclined 1:30 on Pandrol fastenings and concrete monobloc
-sleepers (250 kg) at 0.65 m on ballast (Sec 2.2, Tables A.1-A.2: the ``x2_uic60`` preset); one-way
+sleepers (250 kg) at 0.65 m on ballast (Sec 2.2, Tables A.1-A.2: the `x2_uic60` preset); one-way
 traffic of X2 trains at 200 km/h (Sec 2.2). Only the powered wheelsets of the X2 power units are
 simulated (Sec 5.2.1): a bogie of two rigid wheelsets of 1390 kg, 2.9 m apart (Sec 5.1), on round
 wheels with the new S1002 profile (Sec 3.2), each wheelset exerting a quarter of the 55 kN traction of
@@ -47,15 +47,16 @@ YEARS = 6
 
 TRACTIVE_FORCE_PER_WHEEL = 55e3 / 4 / 2
 """N: 55 kN of one power unit over its four powered wheelsets (Sec 2.2), shared by the two wheels of a
-wheelset (6875 N); the preset's ``contact.tractive_ratio`` is this over mu P0."""
+wheelset (6875 N); the preset's `contact.tractive_ratio` is this over mu P0."""
 
 SPIN = math.sin(X2_CONTACT_ANGLE) / X2_ROLLING_RADIUS
 """Spin creepage (1/m) of a centred wheelset on tangent track, sin(gamma) / r (Kalker's kinematics,
-:func:`jaxcorr.curving_cases.x2_creepages`): rolling radius r = 3.46 m / (2 pi) = 0.551 m (Sec 5.2.1: one
-wheel circumference is 3.46 m); contact angle gamma = atan(1/30), assumption (ours): a new S1002 wheel
-(Sec 3.2) on UIC60 inclined 1:30 (Table A.1) touches near the crown of the rail, where the rail's
-surface is inclined by the rail inclination; the paper gives no contact angle. 0.0605 1/m. The right
-rail has the opposite sign; the longitudinal results are symmetric in it, so one rail is computed."""
+[`jaxcorr.curving_cases.x2_creepages`][jaxcorr.curving_cases.x2_creepages]): rolling radius r = 3.46 m / (2
+pi) = 0.551 m (Sec 5.2.1: one wheel circumference is 3.46 m); contact angle gamma = atan(1/30), assumption
+(ours): a new S1002 wheel (Sec 3.2) on UIC60 inclined 1:30 (Table A.1) touches near the crown of the rail,
+where the rail's surface is inclined by the rail inclination; the paper gives no contact angle. 0.0605 1/m.
+The right rail has the opposite sign; the longitudinal results are symmetric in it, so one rail is
+computed."""
 
 LATERAL_CREEPAGE = 0.0
 """Lateral creepage (-) of a centred wheelset on tangent track (no yaw, no lateral velocity: Sec 5.2.2
@@ -68,11 +69,13 @@ WHEELSET_PASSES_PER_YEAR = 2 * 44_000 / 4
 
 
 def system(**updates: Any) -> System:
-    """The study's system: the ``x2_uic60`` preset (Tables A.1-A.2, Sec 5.1) with the linearised transient
-    FASTSIM creep law (``model.creep = "transient_fastsim"``; the paper computes its wear with FASTSIM
-    and Archard's law, Sec 1 and 4, in the time domain), the lateral creepage and spin of :data:`LATERAL_CREEPAGE`
-    and :data:`SPIN`, and the tractive force of :data:`TRACTIVE_FORCE_PER_WHEEL`. updates: {"path": value}
-    overrides on top (e.g. ``system(**{"contact.spin": 0.0})``; dotted paths need the dict form)."""
+    """The study's system: the `x2_uic60` preset (Tables A.1-A.2, Sec 5.1) with the linearised transient
+    FASTSIM creep law (`model.creep = "transient_fastsim"`; the paper computes its wear with FASTSIM
+    and Archard's law, Sec 1 and 4, in the time domain), the lateral creepage and spin of
+    [`LATERAL_CREEPAGE`][jaxcorr.validation.x2_case.LATERAL_CREEPAGE] and
+    [`SPIN`][jaxcorr.validation.x2_case.SPIN], and the tractive force of
+    [`TRACTIVE_FORCE_PER_WHEEL`][jaxcorr.validation.x2_case.TRACTIVE_FORCE_PER_WHEEL]. updates: {"path":
+    value} overrides on top (e.g. `system(**{"contact.spin": 0.0})`; dotted paths need the dict form)."""
     base = load_preset("x2_uic60")
     study = {
         "model.creep": "transient_fastsim",
@@ -86,12 +89,13 @@ def system(**updates: Any) -> System:
 
 def wear_law() -> ArchardWear:
     """Archard's law of Sec 4 (eq 3): k_w = 1.0e-4 and rail hardness H = 2.65 GPa (Sec 5.2.1); rail density
-    7800 kg/m^3 (:data:`jaxcorr.wear.RAIL_DENSITY`; it cancels in the depth)."""
+    7800 kg/m^3 (`jaxcorr.wear.RAIL_DENSITY`; it cancels in the depth)."""
     return ArchardWear(wear_coefficient=1.0e-4, hardness=2.65e9)
 
 
 def passes_per_year() -> float:
-    """Powered wheelset passages per year over the rail (:data:`WHEELSET_PASSES_PER_YEAR`, 22,000)."""
+    """Powered wheelset passages per year over the rail
+    ([`WHEELSET_PASSES_PER_YEAR`][jaxcorr.validation.x2_case.WHEELSET_PASSES_PER_YEAR], 22,000)."""
     return WHEELSET_PASSES_PER_YEAR
 
 
@@ -100,9 +104,11 @@ def vehicle_class(
     spacings: tuple[float, ...] | None = SPACINGS,
     passes_per_year: float | None = None,
 ) -> VehicleClass:
-    """The X2 power bogie as a forecast class: one speed (:data:`SPEED`), wheelsets at ``spacings`` (m;
-    None: independent wheelsets). sys: default :func:`system`; passes_per_year: wheelset passages a year,
-    default :data:`WHEELSET_PASSES_PER_YEAR`."""
+    """The X2 power bogie as a forecast class: one speed ([`SPEED`][jaxcorr.validation.x2_case.SPEED]),
+    wheelsets at `spacings` (m;
+    None: independent wheelsets). sys: default [`system`][jaxcorr.validation.x2_case.system]; passes_per_year:
+    wheelset passages a year, default
+    [`WHEELSET_PASSES_PER_YEAR`][jaxcorr.validation.x2_case.WHEELSET_PASSES_PER_YEAR]."""
     return VehicleClass(
         system=system() if sys is None else sys,
         speeds=(SPEED,),
@@ -121,14 +127,16 @@ def initial_levels(bands=BANDS) -> np.ndarray:
 
 
 def initial_profile(seed: int = 0, length: float = 25 * 0.65, spacing: float = 1e-3) -> tuple:
-    """A random-phase initial rail profile with the levels of :func:`initial_levels` in :data:`BANDS`
-    (:func:`jaxcorr.roughness.synthetic_profile`): (x, z), m, shape (n,) each, n = length / spacing.
-    Default length: 25 sleeper bays (the wear evaluation length of Fig 9)."""
+    """A random-phase initial rail profile with the levels of
+    [`initial_levels`][jaxcorr.validation.x2_case.initial_levels] in
+    [`BANDS`][jaxcorr.validation.x2_case.BANDS]
+    ([`jaxcorr.roughness.synthetic_profile`][jaxcorr.roughness.synthetic_profile]): (x, z), m, shape (n,)
+    each, n = length / spacing. Default length: 25 sleeper bays (the wear evaluation length of Fig 9)."""
     return synthetic_profile(initial_levels(BANDS), BANDS, length, spacing, seed=seed)
 
 
 def band_centres(bands=BANDS) -> np.ndarray:
-    """The centre wavelengths (m) of ``bands``."""
+    """The centre wavelengths (m) of `bands`."""
     return band_wavelengths(bands)
 
 

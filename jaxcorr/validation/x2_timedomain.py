@@ -1,25 +1,28 @@
 """The X2 field study in the time domain: the wear iteration loop of A. Johansson and J. C. O. Nielsen
 (2007), "Rail corrugation growth - influence of powered wheelsets with wheel tread irregularities", Wear
-262, 1296-1307 (Fig 4), on the case of :mod:`.x2_case`, by :func:`jaxcorr.timedomain.forecast.roughness_forecast`.
+262, 1296-1307 (Fig 4), on the case of [`x2_case`][jaxcorr.validation.x2_case], by
+[`jaxcorr.timedomain.forecast.roughness_forecast`][jaxcorr.timedomain.forecast.roughness_forecast].
 
-The power bogie's two wheelsets (:data:`.x2_case.SPACINGS`) on round wheels roll over a random-phase ISO
-3095 initial roughness (several seeds); each iteration simulates one pass and scales its wear (Archard,
-:func:`.x2_case.wear_law`) to one year or to half a year of powered-wheelset passages
-(:func:`.x2_case.passes_per_year`), as the paper does (Sec 4, Sec 5.2.2). Creep law: ``transient_fastsim``
-(:data:`CREEP_LAW`), Kalker's FASTSIM with the contact's own memory, the time-domain counterpart of the
-study's linearised transient FASTSIM (``model.creep = "transient_fastsim"``): at 200 km/h its step (the
-material moves one element of the patch per step) costs about what steady ``fastsim`` costs (about 1.3 s
-a pass of 7.7 m on the development machine, both), so the cheaper law buys nothing.
+The power bogie's two wheelsets ([`x2_case.SPACINGS`][jaxcorr.validation.x2_case.SPACINGS]) on round wheels
+roll over a random-phase ISO 3095 initial roughness (several seeds); each iteration simulates one pass and
+scales its wear (Archard, [`x2_case.wear_law`][jaxcorr.validation.x2_case.wear_law]) to one year or to half a
+year of powered-wheelset passages ([`x2_case.passes_per_year`][jaxcorr.validation.x2_case.passes_per_year]),
+as the paper does (Sec 4, Sec 5.2.2). Creep law: `transient_fastsim` (`CREEP_LAW`), Kalker's FASTSIM with the
+contact's own memory, the time-domain counterpart of the study's linearised transient FASTSIM (`model.creep =
+"transient_fastsim"`): at 200 km/h its step (the material moves one element of the patch per step) costs about
+what steady `fastsim` costs (about 1.3 s a pass of 7.7 m on the development machine, both), so the cheaper law
+buys nothing.
 
 The linear reference is the model the time-domain contact linearises to (steady, no dissipation lag:
-:func:`jaxcorr.timedomain.validate.steady_linear` with the creep law ``transient_fastsim``) on the pass's
-own FASTSIM grid (:data:`GRID` x :data:`GRID` elements on the static patch in both domains), in two forms:
-:func:`jaxcorr.evolution.forecast` of the same bogie and traffic (each band at its centre wavelength, the
-wheel at ``track.position``), and :func:`jaxcorr.timedomain.forecast.linear_levels`, the same iteration
+[`jaxcorr.timedomain.validate.steady_linear`][jaxcorr.timedomain.validate.steady_linear] with the creep law
+`transient_fastsim`) on the pass's own FASTSIM grid (`GRID` x `GRID` elements on the static patch in both
+domains), in two forms: [`jaxcorr.evolution.forecast`][jaxcorr.evolution.forecast] of the same bogie and
+traffic (each band at its centre wavelength, the wheel at `track.position`), and
+[`jaxcorr.timedomain.forecast.linear_levels`][jaxcorr.timedomain.forecast.linear_levels], the same iteration
 applied to each Fourier component of the time domain's measured window, the wear rate averaged over the
-wheel's position in the sleeper bay. The second is what the time domain must reproduce at small
-amplitude; what it leaves out (the coupling of components by the sleeper passing, which depends on the
-random phases) shows as the scatter over the seeds.
+wheel's position in the sleeper bay. The second is what the time domain must reproduce at small amplitude;
+what it leaves out (the coupling of components by the sleeper passing, which depends on the random phases)
+shows as the scatter over the seeds.
 """
 
 from __future__ import annotations
@@ -56,15 +59,16 @@ def run(
     bands: tuple[int, ...] | None = None,
 ) -> tuple[tuple[BandLevels, ...], tuple[Statement, ...], dict]:
     """The time-domain forecast of the X2 case. Returns (spectra, statements, extra): spectra one
-    :class:`~.common.BandLevels` (model "time_domain", rail "", half a year per iteration, seeds
-    energy-averaged); statements (the scaling per iteration, the time domain against the linear
-    forecast, the frequencies where the contact force grows); extra: named arrays (the one-year
+    [`BandLevels`][jaxcorr.validation.common.BandLevels] (model "time_domain", rail "", half a year per
+    iteration, seeds energy-averaged); statements (the scaling per iteration, the time domain against the
+    linear forecast, the frequencies where the contact force grows); extra: named arrays (the one-year
     levels, per-seed levels, the contact-force levels by year, the linear levels).
 
-    quick: one seed, the key bands (:data:`.x2_case.KEY_BANDS`; a shorter travel), a coarser FASTSIM grid
-    (:data:`QUICK_GRID`), one year (default); years:
-    default :data:`.x2_case.YEARS` (1 when quick); bands: default :data:`.x2_case.BANDS` (the key bands
-    when quick). progress: called as progress(message) after each iteration."""
+    quick: one seed, the key bands ([`x2_case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS]; a shorter
+    travel), a coarser FASTSIM grid (`QUICK_GRID`), one year (default); years:
+    default [`x2_case.YEARS`][jaxcorr.validation.x2_case.YEARS] (1 when quick); bands: default
+    [`x2_case.BANDS`][jaxcorr.validation.x2_case.BANDS] (the key bands when quick). progress: called as
+    progress(message) after each iteration."""
     years = (1 if quick else case.YEARS) if years is None else int(years)
     bands = tuple(case.KEY_BANDS if quick else case.BANDS) if bands is None else tuple(bands)
     seeds = SEEDS[:1] if quick else SEEDS
@@ -149,10 +153,11 @@ def scaling_statement(one: TimeDomainForecast, half: TimeDomainForecast) -> Stat
 def linear_agreement(levels: np.ndarray, seed_levels: np.ndarray, bin_levels: np.ndarray) -> dict:
     """The time domain against its per-component linear counterpart after the last year, per band (dB).
     levels (n_y + 1, n_b): the seed-averaged time-domain levels; seed_levels (n_s, n_y + 1, n_b): each
-    seed's; bin_levels (n_y + 1, n_b): :func:`jaxcorr.timedomain.forecast.linear_levels`. Returns the
-    difference of the levels, the largest linear change, the standard error over the seeds of the
-    per-seed difference of the changes (NaN with one seed) and the allowance :data:`NUMERICS` times the
-    largest change plus two standard errors."""
+    seed's; bin_levels (n_y + 1, n_b):
+    [`jaxcorr.timedomain.forecast.linear_levels`][jaxcorr.timedomain.forecast.linear_levels]. Returns the
+    difference of the levels, the largest linear change, the standard error over the seeds of the per-seed
+    difference of the changes (NaN with one seed) and the allowance `NUMERICS` times the largest change plus
+    two standard errors."""
     lin_change = bin_levels[-1] - bin_levels[0]
     diff = levels[-1] - bin_levels[-1]
     per_seed = seed_levels[:, -1] - seed_levels[:, 0] - lin_change
@@ -169,7 +174,8 @@ def linear_agreement(levels: np.ndarray, seed_levels: np.ndarray, bin_levels: np
 
 def linear_statement(half: TimeDomainForecast, bin_levels: np.ndarray, grid: int) -> Statement:
     """The time domain against the linear model of the same contact, grid, traffic and wear law, on the
-    same Fourier components (:func:`jaxcorr.timedomain.forecast.linear_levels`)."""
+    same Fourier components
+    ([`jaxcorr.timedomain.forecast.linear_levels`][jaxcorr.timedomain.forecast.linear_levels])."""
     a = linear_agreement(half.levels, half.seed_levels, bin_levels)
     td = half.levels[-1] - half.levels[0]
     li = bin_levels[-1] - bin_levels[0]
@@ -194,7 +200,7 @@ def linear_statement(half: TimeDomainForecast, bin_levels: np.ndarray, grid: int
 
 
 def force_statement(half: TimeDomainForecast) -> Statement:
-    """The bands where the contact force grows from year 0 to :data:`FORCE_YEAR` (or the last year)."""
+    """The bands where the contact force grows from year 0 to `FORCE_YEAR` (or the last year)."""
     year = min(FORCE_YEAR, len(half.years) - 1)
     force = energy_mean(half.force_levels, axis=0)
     growth = force[year] - force[0]
