@@ -15,8 +15,8 @@ its minimum over a wavelength band is found in four steps:
    lower f is rejected (the grid point is kept), and a minimum on the band edge stays there
    (`refine`). Newton converges quadratically from the parabola's vertex;
 4. derivatives, with the parameters theta held fixed during 1-3: the envelope theorem for the minimum
-   value, d min f / d theta = partial f / partial theta at lambda* (`envelope_value`), and the
-   implicit-function theorem for the minimiser, d lambda* / d theta = -f_lambda,theta / f_lambda,lambda
+   value, d min f / d theta = partial f / partial theta at `λ*` (`envelope_value`), and the
+   implicit-function theorem for the minimiser, `dλ*/dθ` = -f_lambda,theta / f_lambda,lambda
    (0 on a band edge; `implicit_minimiser`; on the costly track models its lambda-derivatives are
    five-point central differences of f and of its exact parameter derivative). Both are custom JVP
    rules, so they hold in forward and reverse mode and cost a few points, not a differentiated grid;
@@ -156,9 +156,9 @@ def stencil(lam):
 
 
 def five_point(f, step):
-    """(f0, f', f'') at the centre from f at the five points of `stencil` (last axis): the
-    fourth-order central differences (f-2 - f2 + 8 (f1 - f-1)) / 12h and
-    (16 (f-1 + f1) - (f-2 + f2) - 30 f0) / 12h^2, errors h^4 f^(5)/30 and h^4 f^(6)/90."""
+    """(f0, f', f'') at the centre from f at the five points of `stencil` (last axis): the fourth-order
+    central differences (f-2 - f2 + 8 (f1 - f-1)) / 12h and (16 (f-1 + f1) - (f-2 + f2) - 30 f0) / 12h^2,
+    errors h^4 f^(5)/30 and h^4 f^(6)/90."""
     d1 = (f[..., 0] - f[..., 4] + 8 * (f[..., 3] - f[..., 1])) / (12 * step)
     d2 = (16 * (f[..., 1] + f[..., 3]) - (f[..., 0] + f[..., 4]) - 30 * f[..., 2]) / (12 * step * step)
     return f[..., 2], d1, d2
@@ -172,15 +172,15 @@ def _newton_step(x, d1, d2, lo, hi):
 def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
     """Refined minimiser of `fun` (scalar lambda -> scalar, parameters fixed) near the grid minimum of
     `row` = fun on `wavelengths`: parabola, then `N_NEWTON` Newton steps clipped to the neighbouring
-    cells, rejected if fun there is not <= the grid minimum. Returns (lambda*, fun(lambda*), interior,
-    width): interior = 1.0 where lambda* is strictly inside the neighbouring cells (not on the band edge),
+    cells, rejected if fun there is not <= the grid minimum. Returns (`λ*`, `fun(λ*)`, interior,
+    width): interior = 1.0 where `λ*` is strictly inside the neighbouring cells (not on the band edge),
     else 0.0; width, the two cells' width (m).
 
     derivatives: "exact", the Newton derivatives by automatic differentiation of `newton_fun` (default
     fun; e.g. the same function on a receptance table that a large grid has built anyway); "difference", by
     five-point central differences of step `DIFFERENCE_STEP` times the two cells' width, from one
     evaluation of fun at five points per step inside the loop (so the costly track models compile one
-    evaluation of fun, not its second derivative; the last pass evaluates f(lambda*) and its step is
+    evaluation of fun, not its second derivative; the last pass evaluates `f(λ*)` and its step is
     discarded)."""
     i, lo, hi, x0 = bracket(wavelengths, row)
     if derivatives == "exact":
@@ -205,7 +205,7 @@ def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
 
 
 def accepted(x, fx, grid_lambda, grid_value, lo, hi):
-    """(lambda*, f(lambda*), interior, width) of a refinement x, f(x) from the grid minimum (grid_lambda,
+    """(`λ*`, `f(λ*)`, interior, width) of a refinement x, f(x) from the grid minimum (grid_lambda,
     grid_value) within the cells [lo, hi]: the grid point where the refinement does not lower f, interior
     = 1.0 strictly inside the cells, width = hi - lo (m)."""
     better = fx <= grid_value
@@ -228,7 +228,7 @@ def refine_point(system, fun, wavelengths, row, table=None):
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(0,))
 def envelope_value(fun, args, lam, value):
-    """`value` = fun(*args, lam) at the minimiser lam; its derivative is the envelope theorem,
+    """`value` = `fun(*args, lam)` at the minimiser lam; its derivative is the envelope theorem,
     d value = partial fun / partial args . d args at fixed lam (the tangents of lam and value are not
     used: both were found with the parameters fixed)."""
     return value
@@ -243,7 +243,7 @@ def _envelope_jvp(fun, primals, tangents):
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(0, 1))
 def implicit_minimiser(fun, by_differences, args, lam, interior, width):
-    """`lam`, the minimiser of fun(*args, .); its derivative is the implicit-function theorem,
+    """`lam`, the minimiser of `fun(*args, .)`; its derivative is the implicit-function theorem,
     d lam = -(d f_lambda / d args . d args) / f_lambda,lambda where `interior` > 0 and the curvature is
     positive, 0 on a band edge.
 
@@ -278,8 +278,8 @@ def _implicit_jvp(fun, by_differences, primals, tangents):
 @jax.jit
 def summarise(system, speeds, wavelengths, re_t, table=None):
     """Per-speed refined minima of a grid `re_t` (n_l, n_s) from `grid` (`table`: the one the
-    grid used, or None). Returns (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, lambda* (n_s,) m,
-    f* = V / lambda* (n_s,) Hz), the minimum and lambda* differentiable (envelope and implicit-function
+    grid used, or None). Returns (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, `λ*` (n_s,) m,
+    `f* = V / λ*` (n_s,) Hz), the minimum and `λ*` differentiable (envelope and implicit-function
     theorems) in `system` and `speeds`."""
     fixed = jax.lax.stop_gradient(system)
     table = None if table is None else jax.lax.stop_gradient(table)
@@ -300,7 +300,7 @@ def summarise(system, speeds, wavelengths, re_t, table=None):
 class Located(NamedTuple):
     """The minimum of f over the band, found with the parameters fixed (no derivatives): coeffs (n_s,)
     the c_s of f there (the unit vector of the worst speed when the speeds are not weighted); wavelength
-    lambda* (m); value f(lambda*) (W); interior (1.0 inside the band, 0.0 on its edge); speed_index (the
+    `λ*` (m); value `f(λ*)` (W); interior (1.0 inside the band, 0.0 on its edge); speed_index (the
     worst speed, -1 for weighted speeds); width: the two grid cells around the grid minimum (m)."""
 
     coeffs: Any
@@ -399,7 +399,7 @@ def located_value(system, speeds, coeffs, wavelengths):
 
 @objective_jit
 def located_minimiser(system, speeds, coeffs, wavelengths):
-    """lambda* (m) of `located_value`, with the implicit-function derivative (0 on a band edge)."""
+    """`λ*` (m) of `located_value`, with the implicit-function derivative (0 on a band edge)."""
     p = locate(system, speeds, coeffs, wavelengths)
     return implicit_minimiser(
         weighted_re_w1, tabulated(system.track), (system, speeds, p.coeffs), p.wavelength, p.interior, p.width

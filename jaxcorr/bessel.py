@@ -75,7 +75,7 @@ def _large(ax):
 def _split(x):
     """(small?, x for the series branch, |x| for the Hankel branch): both branches always see valid
     inputs, so neither produces NaN values or gradients (see jaxcorr._numerics). The series branch
-    keeps the sign of x: it depends on x**2 only, and autodiff through abs() would lose the even
+    keeps the sign of x: it depends on `x**2` only, and autodiff through abs() would lose the even
     derivatives at 0."""
     ax = jnp.abs(x)
     small = ax <= _c.X_SPLIT

@@ -7,12 +7,11 @@ each wheel (eq 31 of Afferrante & Ciavarella 2009 for one wheel) becomes the sma
 
     sum_l [H_r(x_j, x_l) + delta_jl (H_w + 1/k_H)] P_l = Delta exp(-i k s_j),
 
-with H_r(x_j, x_l) the rail deflection at wheel j per unit force at wheel l (stationary loads: the
-convection of the track's response by V is neglected, as in the one-wheel model). Each wheel's W1_j then
-follows from its P_j through the same chain as one wheel
-([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]). Wheel j passes rail point x at t = (x + s_j)/V, so
-its wear there is proportional to Re(W1_j exp(i k s_j) exp(i k x)): the bogie's dissipation fluctuation in the
-rail's frame, with the phase of the ripple, is
+with H_r(x_j, x_l) the rail deflection at wheel j per unit force at wheel l (stationary loads: the convection
+of the track's response by V is neglected, as in the one-wheel model). Each wheel's W1_j then follows from its
+P_j through the same chain as one wheel ([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]). Wheel j
+passes rail point x at t = (x + s_j)/V, so its wear there is proportional to Re(W1_j exp(i k s_j) exp(i k x)):
+the bogie's dissipation fluctuation in the rail's frame, with the phase of the ripple, is
 
     W1_rail = sum_j W1_j exp(+i k s_j),
 

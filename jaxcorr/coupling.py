@@ -160,8 +160,8 @@ def transfer(system, speed, wavelength):
 
 
 def response(system, speed, wavelength, table=None):
-    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together.
-    table: optional log-frequency table of the track receptance
+    """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together. table:
+    optional log-frequency table of the track receptance
     ([`jaxcorr.receptances.grid_table`][jaxcorr.receptances.grid_table]) to interpolate instead of evaluating
     the track model at every point of a map."""
     t = transfer(system, speed, wavelength)

@@ -40,11 +40,10 @@ passage. The strips of the FASTSIM patch
    and wear alike, and averages the tilt and curvature shapes of Müller's eq 1 out of a ripple uniform
    across the running band, which is the ripple the longitudinal model carries.
 
-With `model.geometric_filter = "muller"` the wear fluctuation W1 of every growth computation is
-filtered, the load part W_P P1 by the gain of the load shares dD_j/dN and the creepage part
-W_Omega Omega1 by that of the creepage shares dD_j/dxi
-([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]), so growth maps, forecasts and the design
-objectives all minimise the filtered field.
+With `model.geometric_filter = "muller"` the wear fluctuation W1 of every growth computation is filtered, the
+load part W_P P1 by the gain of the load shares dD_j/dN and the creepage part W_Omega Omega1 by that of the
+creepage shares dD_j/dxi ([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]), so growth maps, forecasts
+and the design objectives all minimise the filtered field.
 """
 
 from __future__ import annotations
@@ -107,8 +106,8 @@ def load_shares(eta, b, pressure: str):
 
 def lateral_shapes(system) -> LateralShapes:
     """The [`LateralShapes`][jaxcorr.geometric_filter.LateralShapes] of `system`'s FASTSIM patch at its
-    operating point (any
-    `model.creep`: the shapes come from steady FASTSIM on the `model.creep_grid` grid)."""
+    operating point (any `model.creep`: the shapes come from steady FASTSIM on the `model.creep_grid`
+    grid)."""
     from .creep import law  # the FASTSIM modules are imported on first use
 
     grid = law.strip_grid(system)

@@ -44,8 +44,8 @@ class GrowthMap:
     """A speed–wavelength map of Re(W1) (a registered pytree: every field is data).
 
     speeds (n_s,) m/s; wavelengths (n_l,) m; re_w1 (n_s, n_l) W; min_re_w1 (n_s,) W, the minimum over
-    wavelength at each speed, refined below the grid spacing; dominant_wavelength (n_s,) m, lambda*;
-    dominant_frequency (n_s,) Hz, f* = V / lambda*.
+    wavelength at each speed, refined below the grid spacing; dominant_wavelength (n_s,) m, `λ*`;
+    dominant_frequency (n_s,) Hz, `f* = V / λ*`.
     """
 
     speeds: Any
@@ -68,10 +68,10 @@ def _concrete(*arrays):
 
 
 def growth_map(system, speeds, wavelengths):
-    """Re(W1) on the grid speeds x wavelengths, with per-speed minimum, lambda* and f*.
+    """Re(W1) on the grid speeds x wavelengths, with per-speed minimum, `λ*` and `f*`.
 
     speeds (n_s,) m/s; wavelengths (n_l,) m, strictly increasing, n_l >= 3. Compiles once per (shapes,
-    dtypes, model options) and is differentiable: the minimum by the envelope theorem, lambda* by the
+    dtypes, model options) and is differentiable: the minimum by the envelope theorem, `λ*` by the
     implicit-function theorem (`jaxcorr._worst`). Returns a [`GrowthMap`][jaxcorr.growth.GrowthMap].
     """
     check_grid(speeds, wavelengths)

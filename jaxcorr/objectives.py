@@ -8,20 +8,18 @@ a sleeper, mid-span, ...). Two aggregations:
 - no weights: g = min over speeds, wavelengths (and positions) of Re(W1), the most unstable operating
   point (what [`jaxcorr.worst_re_w1`][jaxcorr.growth.worst_re_w1] returns for one position);
 - weights w_s (passages at speed V_s): a corrugation is a fixed wavelength on the rail, crossed by every
-  train, so the objective is the most unstable rail wavelength of the traffic mix,
-  g = min over lambda of sum_s c_s Re(W1(V_s, lambda)), c_s = (w_s / V_s) / sum_r (w_r / V_r).
-  The depth worn per passage is proportional to Re(W1)/V (the frictional-energy wear law,
-  [`jaxcorr.wear`][jaxcorr.wear]), hence the 1/V; the
-  normalisation makes one speed give its own Re(W1).
+  train, so the objective is the most unstable rail wavelength of the traffic mix, g = min over lambda of
+  sum_s c_s Re(W1(V_s, lambda)), c_s = (w_s / V_s) / sum_r (w_r / V_r). The depth worn per passage is
+  proportional to Re(W1)/V (the frictional-energy wear law, [`jaxcorr.wear`][jaxcorr.wear]), hence the 1/V;
+  the normalisation makes one speed give its own Re(W1).
 
-Gradients (the worst-point engine, `jaxcorr._worst`). The minimiser lambda* (refined below the grid
-spacing by a parabola and Newton steps) and the worst speed are located with the parameters held fixed;
-by the envelope theorem dg/dtheta = partial f/partial theta at the minimiser, so the gradient costs a
-handful of points, not a differentiated map, in forward and reverse mode.
-[`worst_wavelength`][jaxcorr.objectives.worst_wavelength] carries the implicit-function derivative d lambda*/d
-theta = -f_lambda,theta / f_lambda,lambda. Each function is a thin check around compiled programs that take
-the System pytree and arrays as
-arguments: a call with new values, or its gradient, does not trace the engine again.
+Gradients (the worst-point engine, `jaxcorr._worst`). The minimiser `λ*` (refined below the grid spacing by a
+parabola and Newton steps) and the worst speed are located with the parameters held fixed; by the envelope
+theorem dg/dtheta = partial f/partial theta at the minimiser, so the gradient costs a handful of points, not a
+differentiated map, in forward and reverse mode. [`worst_wavelength`][jaxcorr.objectives.worst_wavelength]
+carries the implicit-function derivative `dλ*/dθ = -f_λθ / f_λλ`. Each function is a thin check around
+compiled programs that take the System pytree and arrays as arguments: a call with new values, or its
+gradient, does not trace the engine again.
 
 All values in W (Re(W1) for the system's ripple amplitude); negative means growth.
 """
@@ -86,7 +84,7 @@ class Conditions:
 
 
 class Worst(NamedTuple):
-    """Where the objective is attained: value g (W), lambda* (m), index of the worst speed (-1 for a
+    """Where the objective is attained: value g (W), `λ*` (m), index of the worst speed (-1 for a
     traffic-weighted objective), index of the worst position (0 without positions)."""
 
     value: Any
@@ -219,7 +217,7 @@ def worst_growth_and_grad(system, conditions):
 
 
 def worst_wavelength(system, conditions):
-    """lambda* (m) of the worst growth, differentiable: d lambda*/d theta = -f_lambda,theta /
+    """`λ*` (m) of the worst growth, differentiable: `dλ*/dθ` = -f_lambda,theta /
     f_lambda,lambda at an interior minimiser (0 on a band edge). At the worst position if several."""
     arrays = _arrays(conditions)
     systems = _systems(system, conditions)

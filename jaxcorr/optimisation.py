@@ -1,12 +1,12 @@
 """Design optimisation with optax: raise the worst growth g (make Re(W1) less negative) over chosen
 parameters within bounds, with constraints, several starts, a convergence history and a stopping rule.
 
-Bounded parameters are reparametrised smoothly, p = lo + (hi - lo) sigmoid(u) (or the same in log p when
-the bounds span a decade or more, lo > 0), so every u is feasible and Adam works on an unconstrained u.
-The loss is -g / |g0| (g0: g of the starting system) plus quadratic penalties for violated constraints
-c(system) >= 0 (parameter values, the rail deflection, the stability margin of the wheel's rotational
-loop); g is [`jaxcorr.objectives.worst_growth`][jaxcorr.objectives.worst_growth] (exact minimum,
-envelope-theorem gradient) or, with a temperature,
+Bounded parameters are reparametrised smoothly, p = lo + (hi - lo) sigmoid(u) (or the same in log p when the
+bounds span a decade or more, lo > 0), so every u is feasible and Adam works on an unconstrained u. The loss
+is -g / |g0| (g0: g of the starting system) plus quadratic penalties for violated constraints c(system) >= 0
+(parameter values, the rail deflection, the stability margin of the wheel's rotational loop); g is
+[`jaxcorr.objectives.worst_growth`][jaxcorr.objectives.worst_growth] (exact minimum, envelope-theorem
+gradient) or, with a temperature,
 [`jaxcorr.objectives.soft_worst_growth`][jaxcorr.objectives.soft_worst_growth]. Stopping rule: a start ends
 when its best loss has not improved by more than `tol` for `patience` iterations (converged) or after
 `max_iter` iterations.
@@ -126,13 +126,12 @@ def minimum_stability_margin(speeds, minimum=0.0, scale=1.0):
 class Result:
     """Outcome of [`optimise`][jaxcorr.optimisation.optimise]. system: the best design (feasible if any start
     found one); value: its g (W, exact worst growth, over `others` too); initial_value: g of the starting
-    system(s) (W); parameters {path: value};
-    history: {column: array} over all iterations (start, iteration, loss, worst_growth_w (g at that
-    iterate; soft value when a temperature is used), violation, grad_norm, one column per varied
-    path); converged: per start, whether the stopping rule ended it; iterations: per start;
-    feasible: whether the best design satisfies every constraint (to 1e-6). Not a pytree: the record of
-    a host-side optimisation loop (Python floats, lists and a dict of NumPy columns), nothing to trace
-    or differentiate."""
+    system(s) (W); parameters {path: value}; history: {column: array} over all iterations (start, iteration,
+    loss, worst_growth_w (g at that iterate; soft value when a temperature is used), violation, grad_norm, one
+    column per varied path); converged: per start, whether the stopping rule ended it; iterations: per start;
+    feasible: whether the best design satisfies every constraint (to 1e-6). Not a pytree: the record of a
+    host-side optimisation loop (Python floats, lists and a dict of NumPy columns), nothing to trace or
+    differentiate."""
 
     system: Any
     value: float
@@ -170,12 +169,11 @@ def optimise(
     ([`minimum_value`][jaxcorr.optimisation.minimum_value],
     [`maximum_value`][jaxcorr.optimisation.maximum_value],
     [`maximum_deflection`][jaxcorr.optimisation.maximum_deflection]); penalty: weight of sum(min(c, 0)^2) in
-    the loss.
-    starts: number of starts, the first from the system's own values (clipped into the bounds), the others
-    uniform in u in [-2.5, 2.5] (seeded by `seed`). learning_rate: Adam step in u. temperature: None for
-    the exact objective, else the soft-minimum temperature (W). others: further Systems (e.g. other
-    presets: another track or vehicle) that receive the same varied values; g is then the worst over all
-    of them, and constraints apply to each. Every other parameter stays fixed. Returns a
+    the loss. starts: number of starts, the first from the system's own values (clipped into the bounds), the
+    others uniform in u in [-2.5, 2.5] (seeded by `seed`). learning_rate: Adam step in u. temperature: None
+    for the exact objective, else the soft-minimum temperature (W). others: further Systems (e.g. other
+    presets: another track or vehicle) that receive the same varied values; g is then the worst over all of
+    them, and constraints apply to each. Every other parameter stays fixed. Returns a
     [`Result`][jaxcorr.optimisation.Result] (its `system` is `system` with the best values).
     """
     family = [system, *others]

@@ -85,7 +85,7 @@ def map_columns(m):
 
 
 def dominant_columns(m):
-    """Per-speed columns of a GrowthMap: lambda*, f* and the minimum of Re(W1)."""
+    """Per-speed columns of a GrowthMap: `λ*`, `f*` and the minimum of Re(W1)."""
     return {
         "speed_m_s": m.speeds,
         "dominant_wavelength_m": m.dominant_wavelength,

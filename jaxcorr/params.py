@@ -11,8 +11,8 @@ Each field is described once, by [`param`][jaxcorr.params.param] (a dynamic leaf
 [`group`][jaxcorr.params.group] (a nested group). The pytree registration,
 [`check_value`][jaxcorr.params.check_value], [`validate`][jaxcorr.params.validate],
 [`parameter_paths`][jaxcorr.params.parameter_paths], the error messages and the documentation tables are all
-derived from that metadata, so adding a parameter is one line, e.g.
-`spin: Scalar = param(0.0, unit="1/m", range="(-inf, inf)", doc="spin creepage")`.
+derived from that metadata, so adding a parameter is one line, e.g. `spin: Scalar = param(0.0, unit="1/m",
+range="(-inf, inf)", doc="spin creepage")`.
 """
 
 from __future__ import annotations
@@ -584,7 +584,7 @@ def _registry():
 
 
 PARAMETERS: dict[str, FieldInfo] = _registry()
-"""public dotted path -> FieldInfo of every parameter and option (track.* over all track models)."""
+"""public dotted path -> FieldInfo of every parameter and option (`track.*` over all track models)."""
 
 # path -> (lower, upper, lower_inclusive, upper_inclusive, unit) of the dynamic parameters, derived from
 # the field metadata (kept for callers that read bounds).

@@ -36,7 +36,7 @@ def system_label(system, skip=()):
 
 def draw_map(ax, m, valid_hz=None, lines_hz=REFERENCE_LINES_HZ, levels=10):
     """Afferrante & Ciavarella (2009) Fig 3 style: filled contours of -Re(W1) from 0 to its maximum in
-    `levels` levels, lambda* markers per speed, dashed constant-frequency lines, and, where
+    `levels` levels, `λ*` markers per speed, dashed constant-frequency lines, and, where
     `valid_hz` is given (Hz, e.g. [`tail_valid_hz`][jaxcorr.plots.tail_valid_hz] of the map's track), the f <
     valid_hz region hatched as outside the track model's validity."""
     speeds = np.asarray(m.speeds)
@@ -125,7 +125,7 @@ def receptance_figure(freq_hz, curves, title):
 
 def tornado_figure(sens, top, title):
     """Tornado plot of a [`jaxcorr.sensitivities.Sensitivity`][jaxcorr.sensitivities.Sensitivity]:
-    elasticities of the worst growth g and of lambda* for the `top` parameters ranked by |elasticity of g|."""
+    elasticities of the worst growth g and of `λ*` for the `top` parameters ranked by |elasticity of g|."""
     n = min(top, len(sens.paths))
     fig = Figure(figsize=(9.0, 0.35 * n + 1.6), layout="constrained")
     ax_g, ax_l = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2, sharey=None)

@@ -60,7 +60,7 @@ def fig3(system):
 
 
 def fig4(system):
-    """min Re(W1) and f* against V for d = 3, 6, 9, 12 a0 (tau = 0.1)."""
+    """min Re(W1) and `f*` against V for d = 3, 6, 9, 12 a0 (tau = 0.1)."""
     mins, freqs, cols = {}, {}, {}
     for n in (3.0, 6.0, 9.0, 12.0):
         m = _map(system, {"contact.d_over_a": n, "contact.tractive_ratio": 0.1})
@@ -84,7 +84,7 @@ FIG5_CURVE_TAUS = (0.1, 0.3, 0.5, 0.7, 0.9)
 
 
 def fig5(system):
-    """(a) lambda* against tau at several speeds; (b) min Re(W1) against V for several tau (d = 3 a0)."""
+    """(a) `λ*` against tau at several speeds; (b) min Re(W1) against V for several tau (d = 3 a0)."""
     idx = [int(np.argmin(np.abs(SPEEDS - v))) for v in FIG5_SPEEDS]
     lam = np.array(
         [

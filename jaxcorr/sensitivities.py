@@ -1,4 +1,4 @@
-"""Sensitivity of the worst growth g and of its wavelength lambda* to every numeric parameter of a
+"""Sensitivity of the worst growth g and of its wavelength `λ*` to every numeric parameter of a
 System: gradients (one reverse pass each, envelope / implicit-function theorems,
 [`objectives`][jaxcorr.objectives]), elasticities d ln|g| / d ln p = (p / g) dg/dp, and central finite
 differences beside them as a check.
@@ -20,9 +20,9 @@ FD_STEP = 1e-4  # relative step of the finite-difference column (absolute 1e-6 S
 class Sensitivity:
     """One row per parameter, ranked by |elasticity of g| (largest first). Arrays (n_params,):
     paths (dotted, public spelling), values (SI), gradient dg/dp (W per unit of p), fd_gradient (central
-    finite difference), elasticity (p/g) dg/dp (-), lambda_gradient d lambda*/dp (m per unit),
-    fd_lambda_gradient, lambda_elasticity (p/lambda*) d lambda*/dp (-); worst (W) and wavelength (m):
-    g and lambda* of the system; skipped: {path: reason} for parameters not differentiated. Not a
+    finite difference), elasticity (p/g) dg/dp (-), lambda_gradient `dλ*/dp` (m per unit),
+    fd_lambda_gradient, lambda_elasticity `(p/λ*) dλ*/dp` (-); worst (W) and wavelength (m):
+    g and `λ*` of the system; skipped: {path: reason} for parameters not differentiated. Not a
     pytree: a host-side table (strings and NumPy columns, ranked), the end product of a gradient
     computation rather than something to trace."""
 
@@ -94,11 +94,10 @@ def finite_difference(fun, system, path, value):
 
 
 def sensitivity(system, conditions, finite_differences=True, progress=None):
-    """Gradient, finite difference and elasticity of the worst growth g and of lambda* for every numeric
+    """Gradient, finite difference and elasticity of the worst growth g and of `λ*` for every numeric
     parameter of `system` over `conditions`
-    ([`jaxcorr.objectives.Conditions`][jaxcorr.objectives.Conditions]).
-    progress: optional callable(i, n) for the finite-difference loop. Returns a
-    [`Sensitivity`][jaxcorr.sensitivities.Sensitivity]."""
+    ([`jaxcorr.objectives.Conditions`][jaxcorr.objectives.Conditions]). progress: optional callable(i, n) for
+    the finite-difference loop. Returns a [`Sensitivity`][jaxcorr.sensitivities.Sensitivity]."""
     paths, skipped = numeric_paths(system)
 
     def g_fun(s):

@@ -110,7 +110,7 @@ def map_chunked(
 @dataclasses.dataclass(frozen=True)
 class Sweep:
     """Worst growth of each system of a parameter sweep. values: {path: (n,)} the swept values;
-    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, lambda* there;
+    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, `λ*` there;
     speed (n,) m/s, the worst speed; shape: the grid shape for [`product`][jaxcorr.sweep.product] sweeps, else
     (n,). A registered pytree (shape is static)."""
 
@@ -167,7 +167,7 @@ def _sweep_fn(axes):
 def parameter_sweep(
     system, values, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, progress=False
 ):
-    """Worst growth (min over the speeds x wavelengths grid, lambda* refined) for each system of a sweep.
+    """Worst growth (min over the speeds x wavelengths grid, `λ*` refined) for each system of a sweep.
 
     values: {path: (n,)} zipped values (use [`product`][jaxcorr.sweep.product] for every combination); each
     value is checked against the parameter's valid range first. The n systems are evaluated with `vmap` in

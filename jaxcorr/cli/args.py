@@ -138,8 +138,8 @@ def request_devices(n: int | None) -> None:
 
 def compilation_cache(off: bool = False) -> None:
     """Switch on the persistent compilation cache in the user's cache directory
-    ([`enable_compilation_cache`][jaxcorr.compilation_cache.enable_compilation_cache]) unless `off` (`--no-cache`);
-    `JAXCORR_NO_CACHE` and `JAXCORR_CACHE_DIR` are honoured there."""
+    ([`enable_compilation_cache`][jaxcorr.compilation_cache.enable_compilation_cache]) unless `off`
+    (`--no-cache`); `JAXCORR_NO_CACHE` and `JAXCORR_CACHE_DIR` are honoured there."""
     if off:
         return
     from ..compilation_cache import enable_compilation_cache

@@ -1,7 +1,7 @@
 """`jaxcorr stability`: the stability map of the wheel's rotational loop over speed x tractive ratio
 ([`jaxcorr.stability`][jaxcorr.stability]: self-excited oscillation), beside the worst wear-driven growth on
-the same grid
-([`jaxcorr.growth.growth_map`][jaxcorr.growth.growth_map]: the most unstable wavelength's -min Re(W1))."""
+the same grid ([`jaxcorr.growth.growth_map`][jaxcorr.growth.growth_map]: the most unstable wavelength's -min
+Re(W1))."""
 
 import time
 

@@ -18,13 +18,12 @@ centre. Every output then changes smoothly as the patch boundary crosses an elem
 transient model) and the discretisation error is second order. `patch_grid` fits nx x ny elements to
 the patch [-a, a] x [-b, b].
 
-Sign convention: the creepages (xi, eta, phi) are Kalker's. Kalker's forces (on the body whose slip is
-the creepage) are Fx = -G a b C11 xi at small creepage; jaxcorr reports the opposite sign, the force that
-the friction exerts in the direction of the slip, so Fx = +G a b C11 xi, Fy = +G a b (C22 eta +
-sqrt(ab) C23 phi), and the same sign as the project's Carter law Q(eps)
-([`jaxcorr.contact`][jaxcorr.contact]). The tractions (traction_x, traction_y) and moments follow the same
-convention; the slip (slip_x, slip_y) is Kalker's slip and with our sign the traction is parallel to it in the
-slip zone.
+Sign convention: the creepages (xi, eta, phi) are Kalker's. Kalker's forces (on the body whose slip is the
+creepage) are Fx = -G a b C11 xi at small creepage; jaxcorr reports the opposite sign, the force that the
+friction exerts in the direction of the slip, so Fx = +G a b C11 xi, Fy = +G a b (C22 eta + sqrt(ab) C23 phi),
+and the same sign as the project's Carter law Q(eps) ([`jaxcorr.contact`][jaxcorr.contact]). The tractions
+(traction_x, traction_y) and moments follow the same convention; the slip (slip_x, slip_y) is Kalker's slip
+and with our sign the traction is parallel to it in the slip zone.
 """
 
 from __future__ import annotations
@@ -65,15 +64,13 @@ class Fastsim(NamedTuple):
     """Steady FASTSIM solution (jaxcorr sign, see module docstring; maps are (ny, nx), row j = strip y_j,
     column i = element x_i).
 
-    fx, fy (N); mz (N m, about the patch centre); traction_x, traction_y (Pa); pressure: mean Hertz
-    pressure over the element's part inside the patch (Pa); fraction: that part's share of the element
-    (-, > 0 in the patch); slip: element slips (bool, False in stick and outside);
-    slip_x, slip_y: slip velocity (m/s, Kalker's slip times the rolling speed);
-    power_density: frictional power per unit area (W/m^2), the elastic energy released by the slip
-    (-> mu p |s| V as the grid is refined); power: its integral (W);
-    centroid: x of the dissipation centroid (m; 0 where nothing slips); wear: Archard depth worn per
-    strip in one passage of the patch over a rail point (ny,) (m); grid: the
-    [`Grid`][jaxcorr.creep.fastsim.Grid].
+    fx, fy (N); mz (N m, about the patch centre); traction_x, traction_y (Pa); pressure: mean Hertz pressure
+    over the element's part inside the patch (Pa); fraction: that part's share of the element (-, > 0 in the
+    patch); slip: element slips (bool, False in stick and outside); slip_x, slip_y: slip velocity (m/s,
+    Kalker's slip times the rolling speed); power_density: frictional power per unit area (W/m^2), the elastic
+    energy released by the slip (-> mu p |s| V as the grid is refined); power: its integral (W); centroid: x
+    of the dissipation centroid (m; 0 where nothing slips); wear: Archard depth worn per strip in one passage
+    of the patch over a rail point (ny,) (m); grid: the [`Grid`][jaxcorr.creep.fastsim.Grid].
     """
 
     fx: Any
@@ -502,8 +499,8 @@ def patch_tables(nx: int, ny: int, shape: str = "elliptic") -> PatchTables:
     """[`PatchTables`][jaxcorr.creep.fastsim.PatchTables] of an nx x ny grid fitted to the patch, for pressure
     shape "elliptic" or "parabolic".
 
-    On the grid fitted to the patch, x_i / a, y_j / b, a(y_j) / a and the element overlaps with the
-    strips do not depend on a and b, and the element pressure of
+    On the grid fitted to the patch, x_i / a, y_j / b, a(y_j) / a and the element overlaps with the strips do
+    not depend on a and b, and the element pressure of
     [`element_pressure`][jaxcorr.creep.fastsim.element_pressure] is p0 = p(0, 0) times the exact element
     average of the unit patch's pressure; so the march of a batch needs the element geometry (and the elliptic
     pressure's antiderivatives) once, not once per state.
@@ -538,7 +535,7 @@ def _patch_forces(
     patch, for contact states of any common shape S (every argument broadcasts to S; returns fields of shape
     S).
 
-    The working arrays are (strips, *S), the states inner; the loop over the columns is unrolled and the
+    The working arrays are `(strips, *S)`, the states inner; the loop over the columns is unrolled and the
     per-strip sums go to one reduction over the strips, which XLA compiles into a single fused loop (no
     (strips x states) temporaries in memory). The strips are marched in two halves written as separate
     operations: their dependency chains (sqrt and divide in every element step) then interleave, which
@@ -562,7 +559,7 @@ def _patch_forces(
     power_area = tables.inv_step * tables.area
 
     def march(rows: slice):
-        """The five per-strip sums of the strips in rows, (strips, *S)."""
+        """The five per-strip sums of the strips in rows, `(strips, *S)`."""
         lead = (rows.stop - rows.start,) + (1,) * len(s)
 
         def table(v, i):

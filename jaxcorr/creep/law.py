@@ -81,9 +81,8 @@ def steady_creepage(system):
 @jax.jit
 def linearisation(system) -> Linearisation:
     """[`jaxcorr.creep.operating.Linearisation`][jaxcorr.creep.operating.Linearisation] of the system's
-    FASTSIM contact at tau mu P0.
-    Jitted (the System is a pytree, its options static): eager growth calls reuse one compiled program
-    per set of model options, and inside a traced computation it is inlined."""
+    FASTSIM contact at tau mu P0. Jitted (the System is a pytree, its options static): eager growth calls
+    reuse one compiled program per set of model options, and inside a traced computation it is inlined."""
     m, c = system.model, system.contact
     n = m.creep_grid
     target = c.tractive_ratio * c.friction * c.normal_load

@@ -13,8 +13,8 @@ with u = (p_x, p_y) the traction, q^n = (xi, eta, phi, N) the input at step n, N
 earlier (the carried traction is scaled by a(t - dt)/a(t), a ∝ N^(1/3)) and E_i the element rule of
 [`jaxcorr.creep.fastsim.element_update`][jaxcorr.creep.fastsim.element_update] (stick increment, Coulomb bound
 mu p_n). The outputs of step n (force, frictional power, its first moment, the Archard wear of each element)
-are functions of the same arguments, element by element. About the steady state u*_i = E_i(u*_{i-1}, N0, q0) a
-small input perturbation q^n = q0 + Re(q̂ e^{i w t_n}) gives, to first order, u_i^n = u*_i + Re(û_i e^{i w
+are functions of the same arguments, element by element. About the steady state `u*_i = E_i(u*_{i-1}, N0, q0)`
+a small input perturbation q^n = q0 + Re(q̂ e^{i w t_n}) gives, to first order, u_i^n = `u*_i` + Re(û_i e^{i w
 t_n}) with
 
     û_i = J_i z û_{i-1} + K_i q̂ + z P_i N̂,        z = e^{-i w dx / V} = e^{-i zeta / nx},
@@ -33,15 +33,14 @@ strips (a second `lax.scan`) for both drives and every zeta at once. zeta = 2 w 
 explain the 'enigma'?", Wear (2009), eq 8), dx = 2 a0 / nx.
 
 Outputs, per unit relative perturbation (drive "load": N = N0 (1 + e^{i w t}) at fixed creepage; drive
-"creepage": xi = xi0 (1 + e^{i w t}) at fixed load), are sums over the elements of the output harmonics.
-The wear at a fixed rail point X collects what each element deposits as the point passes it: element i
-at time t wears the rail point X = V t + x_i, so the wear harmonic referred to e^{i k X} (k = w / V) is
-sum_i ŵ_i e^{-i k x_i}, the convention of
-[`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer] (whose exit correction
-e^{-i w x_exit} leads to the same sum). At zeta = 0 (z = 1, no phase) the recursion is the derivative of
-steady FASTSIM, the quasi-steady response. The ratios of `rolling_transfer` follow by division
-([`transfer_ratios`][jaxcorr.creep.linear_transient.transfer_ratios]); they agree with it to the nonlinearity
-of its finite amplitude.
+"creepage": xi = xi0 (1 + e^{i w t}) at fixed load), are sums over the elements of the output harmonics. The
+wear at a fixed rail point X collects what each element deposits as the point passes it: element i at time t
+wears the rail point X = V t + x_i, so the wear harmonic referred to e^{i k X} (k = w / V) is sum_i ŵ_i e^{-i
+k x_i}, the convention of [`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer]
+(whose exit correction e^{-i w x_exit} leads to the same sum). At zeta = 0 (z = 1, no phase) the recursion is
+the derivative of steady FASTSIM, the quasi-steady response. The ratios of `rolling_transfer` follow by
+division ([`transfer_ratios`][jaxcorr.creep.linear_transient.transfer_ratios]); they agree with it to the
+nonlinearity of its finite amplitude.
 
 The elastic energy the material carries out of the contact is booked as slip work where it leaves
 ([`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release], with the upstream element's share
@@ -104,9 +103,8 @@ class LinearTransient(NamedTuple):
     load, creepage: [`Harmonics`][jaxcorr.creep.linear_transient.Harmonics], complex, of zeta's shape
     (wear_strips: zeta's shape + (ny,)), for the drives N = N0 (1 + e^{i w t}) and xi = xi0 (1 + e^{i w t});
     load_steady, creepage_steady: their quasi-steady limits (zeta -> 0, real, the derivative of steady FASTSIM
-    by the relative input);
-    mean: the steady state itself (real; power and moment at the given speed); zeta: 2 w a0 / V (-);
-    xi0: the mean longitudinal creepage (-); y: the strip centres (m, (ny,)).
+    by the relative input); mean: the steady state itself (real; power and moment at the given speed); zeta: 2
+    w a0 / V (-); xi0: the mean longitudinal creepage (-); y: the strip centres (m, (ny,)).
     """
 
     load: Harmonics
@@ -145,18 +143,18 @@ def linear_transient(
 ) -> LinearTransient:
     """First-order harmonic response of the transient FASTSIM about its steady state, for both drives.
 
-    xi0, eta (-), phi (1/m): steady creepages; normal_load N0 (N); a0, b: semi-axes at N0 (m; both scale
-    as (N/N0)^(1/3), the flexibilities with a); friction mu (-); shear_modulus G (Pa); poisson_ratio (-);
-    zeta: 2 w a0 / V, any shape, >= 0; speed V (m/s: scales power and moment only). nx, ny: elements of
-    the grid [`jaxcorr.creep.fastsim.patch_grid`][jaxcorr.creep.fastsim.patch_grid] (dx = 2 a0 / nx = V dt;
-    for even nx and ny the element centres of
+    xi0, eta (-), phi (1/m): steady creepages; normal_load N0 (N); a0, b: semi-axes at N0 (m; both scale as
+    (N/N0)^(1/3), the flexibilities with a); friction mu (-); shear_modulus G (Pa); poisson_ratio (-); zeta: 2
+    w a0 / V, any shape, >= 0; speed V (m/s: scales power and moment only). nx, ny: elements of the grid
+    [`jaxcorr.creep.fastsim.patch_grid`][jaxcorr.creep.fastsim.patch_grid] (dx = 2 a0 / nx = V dt; for even nx
+    and ny the element centres of
     [`jaxcorr.creep.transfer.rolling_transfer`][jaxcorr.creep.transfer.rolling_transfer]'s grid, which only
     adds empty elements; with odd ny the central strip ends on an element edge, where the response has a
     kink). flexibility, pressure_shape, wear_coefficient, hardness: as in
-    [`jaxcorr.creep.fastsim.fastsim`][jaxcorr.creep.fastsim.fastsim].
-    patch_follows_load: True (Hertz) lets a and b follow (N/N0)^(1/3); False holds the patch at its mean
-    size, so that only the pressure (and the traction bound mu p_n) follows the load: an ablation that
-    isolates the effect of the varying patch size on the response.
+    [`jaxcorr.creep.fastsim.fastsim`][jaxcorr.creep.fastsim.fastsim]. patch_follows_load: True (Hertz) lets a
+    and b follow (N/N0)^(1/3); False holds the patch at its mean size, so that only the pressure (and the
+    traction bound mu p_n) follows the load: an ablation that isolates the effect of the varying patch size on
+    the response.
 
     Pure and differentiable in every float argument (jit with nx, ny, flexibility, pressure_shape
     static; bad concrete input raises ValueError). The stick/slip map is that of the steady state: the

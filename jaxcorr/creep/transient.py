@@ -10,17 +10,16 @@ its surface displacement, s = w + (1/V) Du/Dt. With the time step chosen so that
 point moves exactly one grid element per step, so Du/Dt is the difference between the element's
 displacement now and the displacement its material had one element upstream one step earlier.
 
-What is carried is the displacement u = L p of each material point; the flexibilities L1, L2, L3 all
-scale with the semi-axis a (a/b is fixed when a and b both follow N^(1/3)), so the traction carried from
-the previous step is multiplied by a(t - dt)/a(t) before the stick increment is added. Material that
-enters the patch starts from zero displacement. Material that leaves it slips free (the Coulomb bound
-mu p falls to zero at the trailing edge), and the elastic energy it carried out is booked as slip work
-on the element where it left ([`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release];
-docs/contact.md, "The energy that leaves the patch"). The grid is fixed to the moving patch and must cover the
-largest patch of the run ([`covering_grid`][jaxcorr.creep.transient.covering_grid]); with constant input the
-march is the steady FASTSIM of
-[`jaxcorr.creep.fastsim.fastsim_on_grid`][jaxcorr.creep.fastsim.fastsim_on_grid] (`release=True`) on the same
-grid, to round-off, once the first material in contact has left the grid (nx steps).
+What is carried is the displacement u = L p of each material point; the flexibilities L1, L2, L3 all scale
+with the semi-axis a (a/b is fixed when a and b both follow N^(1/3)), so the traction carried from the
+previous step is multiplied by a(t - dt)/a(t) before the stick increment is added. Material that enters the
+patch starts from zero displacement. Material that leaves it slips free (the Coulomb bound mu p falls to zero
+at the trailing edge), and the elastic energy it carried out is booked as slip work on the element where it
+left ([`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release]; docs/contact.md, "The energy
+that leaves the patch"). The grid is fixed to the moving patch and must cover the largest patch of the run
+([`covering_grid`][jaxcorr.creep.transient.covering_grid]); with constant input the march is the steady
+FASTSIM of [`jaxcorr.creep.fastsim.fastsim_on_grid`][jaxcorr.creep.fastsim.fastsim_on_grid] (`release=True`)
+on the same grid, to round-off, once the first material in contact has left the grid (nx steps).
 """
 
 from __future__ import annotations
@@ -111,12 +110,11 @@ def transient_fastsim(
 ) -> Transient:
     """March the transient FASTSIM through time steps dt = grid.dx / speed.
 
-    xi, eta (-), phi (1/m), normal_load (N): arrays of shape (n_steps,), the input at each step. The
-    semi-axes are a0 (N/load0)^(1/3) and b0 (N/load0)^(1/3) (Hertz at fixed curvatures), the pressure
-    has the given shape ([`jaxcorr.creep.fastsim.pressure`][jaxcorr.creep.fastsim.pressure]). friction mu,
-    shear_modulus G (Pa),
-    poisson_ratio: constants. grid: fixed to the patch and covering its largest extent. At t = 0 the patch
-    carries no tangential traction (creepage applied suddenly). Returns
+    xi, eta (-), phi (1/m), normal_load (N): arrays of shape (n_steps,), the input at each step. The semi-axes
+    are a0 (N/load0)^(1/3) and b0 (N/load0)^(1/3) (Hertz at fixed curvatures), the pressure has the given
+    shape ([`jaxcorr.creep.fastsim.pressure`][jaxcorr.creep.fastsim.pressure]). friction mu, shear_modulus G
+    (Pa), poisson_ratio: constants. grid: fixed to the patch and covering its largest extent. At t = 0 the
+    patch carries no tangential traction (creepage applied suddenly). Returns
     [`Transient`][jaxcorr.creep.transient.Transient]. Differentiable; vmap over the inputs for several runs.
     """
     xi, eta, phi, normal_load = jnp.broadcast_arrays(*(jnp.asarray(v) for v in (xi, eta, phi, normal_load)))

@@ -1,7 +1,7 @@
-"""The transient FASTSIM creep law of the growth model (`model.creep = "transient_fastsim"`): the
-coefficients Q_P, Q_Omega, W_P, W_Omega of Afferrante & Ciavarella (2009, "Short-pitch rail corrugation:
-a possible resonance-free regime as a step forward to explain the 'enigma'?", Wear, eq 6) from the
-frequency-domain linearisation of the transient FASTSIM
+"""The transient FASTSIM creep law of the growth model (`model.creep = "transient_fastsim"`): the coefficients
+Q_P, Q_Omega, W_P, W_Omega of Afferrante & Ciavarella (2009, "Short-pitch rail corrugation: a possible
+resonance-free regime as a step forward to explain the 'enigma'?", Wear, eq 6) from the frequency-domain
+linearisation of the transient FASTSIM
 ([`jaxcorr.creep.linear_transient.linear_transient`][jaxcorr.creep.linear_transient.linear_transient]), at the
 mean creepage of [`jaxcorr.creep.law.steady_creepage`][jaxcorr.creep.law.steady_creepage].
 
@@ -12,8 +12,8 @@ fixed rail point (referred to the ripple's phase e^{i k X}). With xi = 1 - Omega
     Q_P = Fx^load / N0,             Q_Omega = -(R / V) Fx^creepage / xi0,
     W_P = c V wear^load / N0,       W_Omega = -R c wear^creepage / xi0,       c = mu H / k_w,
 
-where wear is the worn cross-section per passage (m^2) and c V converts it to the dissipation scale:
-with Archard's law the worn volume per metre of rail is k_w W / (mu H V)
+where wear is the worn cross-section per passage (m^2) and c V converts it to the dissipation scale: with
+Archard's law the worn volume per metre of rail is k_w W / (mu H V)
 ([`jaxcorr.creep.law`][jaxcorr.creep.law]), so c V wear is the frictional power that deposits that wear. W1 is
 then the wear that the rail point receives, in watts: the place where the dissipation lands is part of the
 mechanics, and the lag factor of `model.lag` is not applied (nor the Carter/Barber functions:
@@ -23,9 +23,9 @@ material carries out of the patch, booked as slip work where it leaves
 together meet the creepage work even where the slip zone is a fraction of an element (docs/contact.md, "The
 energy that leaves the patch"; grid: `model.creep_grid`).
 
-The responses depend on the wavelength through zeta = 4 pi a0 / lambda only. They are computed once per
-system on `N_NODES` equally spaced nodes 0 <= zeta <= `ZETA_MAX` (values and their zeta-derivatives by
-forward-mode AD) and interpolated by cubic Hermite polynomials
+The responses depend on the wavelength through zeta = 4 pi a0 / lambda only. They are computed once per system
+on `N_NODES` equally spaced nodes 0 <= zeta <= `ZETA_MAX` (values and their zeta-derivatives by forward-mode
+AD) and interpolated by cubic Hermite polynomials
 ([`tabulated_response`][jaxcorr.creep.transient_law.tabulated_response]): a map, the Newton refinement of its
 minima and every growth computation then cost one table, not one transient linearisation per point, and the
 interpolant is C1 in zeta (Newton needs its first two derivatives). The interpolation error is of fourth order

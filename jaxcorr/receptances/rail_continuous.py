@@ -7,8 +7,8 @@ Euler–Bernoulli beam (Afferrante & Ciavarella
 [`timoshenko_on_foundation`][jaxcorr.receptances.rail_continuous.timoshenko_on_foundation]: the rail on a
 smeared support of
   dynamic stiffness k_f(omega) = K(omega)/L per metre (one or two layers,
-  [`support`][jaxcorr.receptances.support]).
-  References: Thompson, Railway Noise and Vibration (2nd ed.), ch. 3; Grassie et al. (1982).
+  [`support`][jaxcorr.receptances.support]). References: Thompson, Railway Noise and Vibration (2nd ed.), ch.
+  3; Grassie et al. (1982).
 
 Both foundation models are the residue sum of the Fourier integral of the point-force response:
 w(x) = -i sum_j N(k_j) e^{-i k_j |x|} / D'(k_j) over the two wavenumbers with Im k_j <= 0 (outgoing or

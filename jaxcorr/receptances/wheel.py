@@ -12,8 +12,8 @@ def rigid_wheel(wheel, omega):
 
 
 def suspension_stiffness(wheel, omega):
-    """Dynamic stiffness the primary suspension adds at the wheel: k* in series with the sprung mass,
-    K = k* (-M_b w^2) / (k* - M_b w^2), k* = k1 + i w c1; zero without suspension or sprung mass."""
+    """Dynamic stiffness the primary suspension adds at the wheel: `k*` in series with the sprung mass,
+    K = `k*` (-M_b w^2) / (`k*` - M_b w^2), `k*` = k1 + i w c1; zero without suspension or sprung mass."""
     k = wheel.suspension_stiffness + 1j * omega * wheel.suspension_damping
     mb = wheel.sprung_mass * omega**2
     return safe_div(-k * mb, k - mb, 0j)

@@ -26,8 +26,8 @@ def hertz_constant(system):
 
 
 def normal_force(c_hertz, approach, compliance):
-    """Hertz force P = C_H max(delta, 0)^1.5 (N) with delta = approach - compliance P: the contact in
-    series with the rail's residual compliance (m/N, >= 0,
+    """Hertz force P = C_H max(delta, 0)^1.5 (N) with delta = approach - compliance P: the contact in series
+    with the rail's residual compliance (m/N, >= 0,
     [`track.residual_compliance`][jaxcorr.timedomain.track.residual_compliance]).
 
     approach: wheel displacement minus modal rail displacement plus roughness (m). Solved by Newton on

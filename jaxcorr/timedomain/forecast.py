@@ -94,11 +94,10 @@ def energy_mean(levels, axis=0):
 
 
 def default_travel(speed, bands, wheel_offsets=(0.0,), settle_time=0.03, bay=0.0):
-    """The travel (m) that gives a measured window of WINDOW_WAVELENGTHS times the longest band
-    wavelength (at least three FFT bins in every band: a band holds 0.23 L_w / lambda_k of them) after
-    the settling distance settle_time V and the wheel spacing s_max, plus the two tapers and one sleeper
-    bay `bay` (m; 0 for a continuous track), which
-    [`measured_window`][jaxcorr.timedomain.forecast.measured_window] may trim."""
+    """The travel (m) that gives a measured window of WINDOW_WAVELENGTHS times the longest band wavelength (at
+    least three FFT bins in every band: a band holds 0.23 L_w / lambda_k of them) after the settling distance
+    settle_time V and the wheel spacing s_max, plus the two tapers and one sleeper bay `bay` (m; 0 for a
+    continuous track), which [`measured_window`][jaxcorr.timedomain.forecast.measured_window] may trim."""
     longest = float(np.max(band_edges(bands)[1]))
     window = WINDOW_WAVELENGTHS * longest + bay
     return settle_time * float(speed) + float(wheel_offsets[-1]) + 2 * TAPER + window
@@ -186,18 +185,18 @@ def roughness_forecast(
     iteration loop, `iterations_per_year` simulated passes a year, each scaled to passes_per_year /
     (iterations_per_year n_wheels) passes of the wheels at `wheel_offsets` (m, a bogie's wheelsets).
 
-    system: the System (concrete; its wheel, contact and track); speed V (m/s); bands: one-third-octave
-    band indices k; initial_levels: dB re 1 um, one per band (e.g.
-    [`jaxcorr.roughness.iso3095_limit`][jaxcorr.roughness.iso3095_limit]);
-    passes_per_year: wheelset passages a year (>= 0); seeds: of the random phases; law: the wear law
-    ([`jaxcorr.wear`][jaxcorr.wear], e.g. ArchardWear()); travel (m): default
-    [`default_travel`][jaxcorr.timedomain.forecast.default_travel], a measured window of 15 times the longest
-    band wavelength (>= 3 FFT bins per band) after the settling distance and s_max; plan_options: of
-    [`make_plan`][jaxcorr.timedomain.integrate.make_plan] (creep_law, f_max_hz: default
-    [`default_f_max`][jaxcorr.timedomain.forecast.default_f_max], 1.2 V / lambda at the shortest band's lower
-    edge, ...). Every band must be resolved by the window and lie below f_max (ValueError naming `bands`
-    otherwise). progress: called as progress(done, total, note) after each iteration. contact_force: run one
-    more pass per seed over the final profile for the last row of `force_levels`.
+    system: the System (concrete; its wheel, contact and track); speed V (m/s); bands: one-third-octave band
+    indices k; initial_levels: dB re 1 um, one per band (e.g.
+    [`jaxcorr.roughness.iso3095_limit`][jaxcorr.roughness.iso3095_limit]); passes_per_year: wheelset passages
+    a year (>= 0); seeds: of the random phases; law: the wear law ([`jaxcorr.wear`][jaxcorr.wear], e.g.
+    ArchardWear()); travel (m): default [`default_travel`][jaxcorr.timedomain.forecast.default_travel], a
+    measured window of 15 times the longest band wavelength (>= 3 FFT bins per band) after the settling
+    distance and s_max; plan_options: of [`make_plan`][jaxcorr.timedomain.integrate.make_plan] (creep_law,
+    f_max_hz: default [`default_f_max`][jaxcorr.timedomain.forecast.default_f_max], 1.2 V / lambda at the
+    shortest band's lower edge, ...). Every band must be resolved by the window and lie below f_max
+    (ValueError naming `bands` otherwise). progress: called as progress(done, total, note) after each
+    iteration. contact_force: run one more pass per seed over the final profile for the last row of
+    `force_levels`.
 
     One plan for every pass: [`simulate`][jaxcorr.timedomain.integrate.simulate] compiles once for the whole
     loop. Cost: (years iterations_per_year + contact_force) passes per seed, each n_steps = travel / (V dt)

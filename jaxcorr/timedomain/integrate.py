@@ -1,7 +1,7 @@
 """Fixed-step time integration of the wheel–track model in `lax.scan`.
 
-Scheme: classical fourth-order Runge–Kutta on the first-order system (rail modes, sleepers, wheel,
-suspension, wheel rotation, optionally the lagged creep force). Step rule
+Scheme: classical fourth-order Runge–Kutta on the first-order system (rail modes, sleepers, wheel, suspension,
+wheel rotation, optionally the lagged creep force). Step rule
 ([`make_plan`][jaxcorr.timedomain.integrate.make_plan]):
 
     dt = min(1 / (10 f_max), 2.5 / r_max)
@@ -127,8 +127,8 @@ class Plan:
         return x if self.n_wheels == 1 else x[:, None] - np.asarray(self.wheel_offsets)[None, :]
 
     def profile_positions(self):
-        """Where a rail profile is sampled (m, rail coordinates): every half step, 2 n_steps + 1 points
-        from the leading wheel's start for one wheel; for several,
+        """Where a rail profile is sampled (m, rail coordinates): every half step, 2 n_steps + 1 points from
+        the leading wheel's start for one wheel; for several,
         [`profile_lead`][jaxcorr.timedomain.integrate.Plan.profile_lead] more before it, so that the grid
         covers the last wheel (each wheel reads it by linear interpolation, exact when s_j is a multiple of V
         dt / 2)."""
@@ -163,15 +163,15 @@ class State(NamedTuple):
 
 
 class Record(NamedTuple):
-    """Per-step time histories (n_steps,), SI: position x (m), normal_force P (N), tangential_force Q
-    (N), creepage eps (-), angular_speed Omega (rad/s), dissipation W = V eps Q (W), wheel_displacement
-    (m, down), rail_displacement at the contact (m, down). The FASTSIM laws record the frictional power
-    of the patch as the dissipation (-> V eps Q at zero lateral creepage and spin) and strip_work: the
-    frictional energy per unit rail area on each strip (J/m^2, (n_steps, ny), strips at
-    `plan.patch.strip_positions()`; None for the scalar laws), at the rail point x + plan.strip_offset:
-    for `fastsim` one passage of the patch in the state of the step, for `transient_fastsim` what the
-    rail point leaving the grid received in its passage. With several wheels every field but x has shape (n_steps, n_wheels)
-    (strip_work (n_steps, n_wheels, ny)); x stays the leading wheel's position."""
+    """Per-step time histories (n_steps,), SI: position x (m), normal_force P (N), tangential_force Q (N),
+    creepage eps (-), angular_speed Omega (rad/s), dissipation W = V eps Q (W), wheel_displacement (m, down),
+    rail_displacement at the contact (m, down). The FASTSIM laws record the frictional power of the patch as
+    the dissipation (-> V eps Q at zero lateral creepage and spin) and strip_work: the frictional energy per
+    unit rail area on each strip (J/m^2, (n_steps, ny), strips at `plan.patch.strip_positions()`; None for the
+    scalar laws), at the rail point x + plan.strip_offset: for `fastsim` one passage of the patch in the state
+    of the step, for `transient_fastsim` what the rail point leaving the grid received in its passage. With
+    several wheels every field but x has shape (n_steps, n_wheels) (strip_work (n_steps, n_wheels, ny)); x
+    stays the leading wheel's position."""
 
     x: Any
     normal_force: Any
@@ -410,11 +410,11 @@ def _start_positions(plan):
 
 
 def initial_state(system, plan, profile):
-    """Static equilibrium under P0 at each wheel's start, the wheels rolling at the mean creepage eps0
-    (of the plan's creep law: for the FASTSIM laws the xi0 of
+    """Static equilibrium under P0 at each wheel's start, the wheels rolling at the mean creepage eps0 (of the
+    plan's creep law: for the FASTSIM laws the xi0 of
     [`patch.mean_creepage`][jaxcorr.timedomain.patch.mean_creepage] on the plan's grid, with
-    `transient_fastsim`'s traction map the steady one there).
-    profile: as for [`simulate`][jaxcorr.timedomain.integrate.simulate] (at `plan.profile_positions()`)."""
+    `transient_fastsim`'s traction map the steady one there). profile: as for
+    [`simulate`][jaxcorr.timedomain.integrate.simulate] (at `plan.profile_positions()`)."""
     return _initial_state(system, plan, _wheel_profiles(plan, profile)[0])
 
 

@@ -26,10 +26,9 @@ the patch up to a normal load `cover` P0; its strips are fixed lateral positions
 nominal contact line), so each strip wears its own line of the rail. Where P = 0 (loss of contact) force,
 power and wear are zero, with finite gradients.
 
-The wear measure is the frictional work of the slip zone, whose Archard wear is k_w p |s| dt / H
-(A. Johansson & J.C.O. Nielsen, "Rail corrugation growth — influence of powered wheelsets with wheel
-tread irregularities", Wear 262 (2007), eq 4). `transient_fastsim` takes it element by element (the
-slip-released elastic energy of
+The wear measure is the frictional work of the slip zone, whose Archard wear is k_w p |s| dt / H (A. Johansson
+& J.C.O. Nielsen, "Rail corrugation growth — influence of powered wheelsets with wheel tread irregularities",
+Wear 262 (2007), eq 4). `transient_fastsim` takes it element by element (the slip-released elastic energy of
 [`jaxcorr.creep.fastsim.element_update`][jaxcorr.creep.fastsim.element_update], and the energy the material
 carries out of the contact, [`jaxcorr.creep.fastsim.exit_release`][jaxcorr.creep.fastsim.exit_release]),
 carried with the rail material through the patch: in transient rolling the stored elastic energy changes, so
@@ -159,13 +158,12 @@ class Traction(NamedTuple):
 
 
 class PatchForces(NamedTuple):
-    """fx: longitudinal creep force (N, the sign of the creepage, as the Carter law's Q); power:
-    frictional power (W); strip_work: frictional energy per unit rail area on each strip (J/m^2, (ny,)):
-    steady ([`steady`][jaxcorr.timedomain.patch.steady]), what one passage of the patch in this state
-    dissipates (the strip's rigid-slip work, module docstring), so that
-    sum_j strip_work_j dy = power / V; marched ([`march`][jaxcorr.timedomain.patch.march]), what the rail
-    point leaving the grid at this step (x = grid.x[-1], behind the patch) received during its whole
-    passage."""
+    """fx: longitudinal creep force (N, the sign of the creepage, as the Carter law's Q); power: frictional
+    power (W); strip_work: frictional energy per unit rail area on each strip (J/m^2, (ny,)): steady
+    ([`steady`][jaxcorr.timedomain.patch.steady]), what one passage of the patch in this state dissipates (the
+    strip's rigid-slip work, module docstring), so that sum_j strip_work_j dy = power / V; marched
+    ([`march`][jaxcorr.timedomain.patch.march]), what the rail point leaving the grid at this step (x =
+    grid.x[-1], behind the patch) received during its whole passage."""
 
     fx: Any
     power: Any
@@ -256,8 +254,8 @@ def _shift(field):
 
 def march(c: Patch, grid: Grid, traction: Traction, load, xi, speed):
     """One step of the transient FASTSIM (dt = grid.dx / V): the traction of the previous step moved one
-    element downstream and scaled by a_prev / a (the displacement u = L p is carried and L scales with
-    a), plus the stick increment, saturated at mu p
+    element downstream and scaled by a_prev / a (the displacement u = L p is carried and L scales with a),
+    plus the stick increment, saturated at mu p
     ([`jaxcorr.creep.fastsim.element_update`][jaxcorr.creep.fastsim.element_update]); the same update as
     [`jaxcorr.creep.transient.transient_fastsim`][jaxcorr.creep.transient.transient_fastsim]; the rail
     material's received friction work moves with it (its `wear_exit`). Returns (PatchForces, Traction)."""

@@ -44,17 +44,16 @@ def run(
     law=DEFAULT_LAW,
     **plan_options,
 ):
-    """One pass (passes = 0) or the wear iteration loop (`iterations` iterations of passes/iterations
-    passages each). Returns a dict of NumPy arrays: the plan's positions and times, the record of the
-    last pass, the initial and final profiles, spectra of P, creepage, and of the wear depth (per
-    passage of the last pass, and after all passages as the profile change) under the wear law `law`
-    ([`jaxcorr.wear`][jaxcorr.wear]). plan_options: of
-    [`make_plan`][jaxcorr.timedomain.integrate.make_plan], e.g. wheel_offsets; with several wheels the record
-    arrays and the P and creepage spectra have a last axis per wheel, the wear depth spectrum is that of all
-    wheels in rail coordinates ([`rail_depth`][jaxcorr.timedomain.wear.rail_depth]), and x_m is the leading
-    wheel's position. The FASTSIM laws add the strips' lateral positions strip_y_m, the record's strip_work,
-    the lateral wear per passage of the last pass in rail coordinates (profile points x strips,
-    [`lateral_depth`][jaxcorr.timedomain.wear.lateral_depth]) and the rail's lateral profile after all
+    """One pass (passes = 0) or the wear iteration loop (`iterations` iterations of passes/iterations passages
+    each). Returns a dict of NumPy arrays: the plan's positions and times, the record of the last pass, the
+    initial and final profiles, spectra of P, creepage, and of the wear depth (per passage of the last pass,
+    and after all passages as the profile change) under the wear law `law` ([`jaxcorr.wear`][jaxcorr.wear]).
+    plan_options: of [`make_plan`][jaxcorr.timedomain.integrate.make_plan], e.g. wheel_offsets; with several
+    wheels the record arrays and the P and creepage spectra have a last axis per wheel, the wear depth
+    spectrum is that of all wheels in rail coordinates ([`rail_depth`][jaxcorr.timedomain.wear.rail_depth]),
+    and x_m is the leading wheel's position. The FASTSIM laws add the strips' lateral positions strip_y_m, the
+    record's strip_work, the lateral wear per passage of the last pass in rail coordinates (profile points x
+    strips, [`lateral_depth`][jaxcorr.timedomain.wear.lateral_depth]) and the rail's lateral profile after all
     passages ([`lateral_change`][jaxcorr.timedomain.wear.lateral_change])."""
     plan = make_plan(system, speed, travel, **plan_options)
     wear.common_end(plan)  # several wheels: the travel must leave a stretch that all of them wear

@@ -10,19 +10,18 @@ along
   the rail. A uniform foundation is diagonal in the sine modes, so each mode n has its own pad (and, with
   two layers, its own modal sleeper layer of mass m_s L / (2 s) on the ballast).
 * [`DiscreteTrack`][jaxcorr.params.DiscreteTrack]: one pad, sleeper mass and ballast per sleeper, at
-  x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j). Phi is an S x S sine
-  block B after folding the modes onto S rows (n -> 2S - n and n -> n + 2S repeat the sleeper pattern,
-  `_sine_block`), and B has orthogonal rows, so in the sleeper modes zeta (z = zeta B) each pad
-  force is diagonal: the integrator works in those coordinates
+  x_j = (j + 1/2) s; the pads couple the rail modes through Phi_jn = sin(k_n x_j). Phi is an S x S sine block
+  B after folding the modes onto S rows (n -> 2S - n and n -> n + 2S repeat the sleeper pattern,
+  `_sine_block`), and B has orthogonal rows, so in the sleeper modes zeta (z = zeta B) each pad force is
+  diagonal: the integrator works in those coordinates
   ([`track_forces_in_sleeper_modes`][jaxcorr.timedomain.track.track_forces_in_sleeper_modes]), with no matrix
   product per step.
 
-Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping of
-ratio eta/2 in every mode of the free rail, C = eta M^1/2 (M^-1/2 K M^-1/2)^1/2 M^1/2 per mode block
-(C_n = eta sqrt(K_n M_n) for Euler): hysteretic damping has no causal time-domain form, and this equals
-it at each mode's resonance. Pad and ballast loss factors are refused by
-[`check_track`][jaxcorr.timedomain.track.check_track] for that reason. Mass-normalisation is not used: the
-modal mass of a sine mode is m L / 2.
+Damping: the viscous pad and ballast dampers as they are; the rail loss factor eta as modal damping of ratio
+eta/2 in every mode of the free rail, C = eta M^1/2 (M^-1/2 K M^-1/2)^1/2 M^1/2 per mode block (C_n = eta
+sqrt(K_n M_n) for Euler): hysteretic damping has no causal time-domain form, and this equals it at each mode's
+resonance. Pad and ballast loss factors are refused by [`check_track`][jaxcorr.timedomain.track.check_track]
+for that reason. Mass-normalisation is not used: the modal mass of a sine mode is m L / 2.
 """
 
 import functools
@@ -175,10 +174,10 @@ def _modal_track(track, length, n_modes, n_supports):
 
 
 def _sine_block(n_sup):
-    """The S x S block sin(r pi (j + 1/2) / S), r = 1..S, j = 0..S-1. With sleepers at the bay centres
-    of a rail of S bays, sin(n pi (j + 1/2) / S) repeats in n: n -> 2S - n keeps it, n -> n + 2S flips
-    its sign, n = 2S m gives zero; so the N x S coupling is this block after folding the N modes onto S
-    rows (`_fold_modes`); in sleeper-mode coordinates
+    """The S x S block sin(r pi (j + 1/2) / S), r = 1..S, j = 0..S-1. With sleepers at the bay centres of a
+    rail of S bays, sin(n pi (j + 1/2) / S) repeats in n: n -> 2S - n keeps it, n -> n + 2S flips its sign, n
+    = 2S m gives zero; so the N x S coupling is this block after folding the N modes onto S rows
+    (`_fold_modes`); in sleeper-mode coordinates
     ([`to_sleeper_modes`][jaxcorr.timedomain.track.to_sleeper_modes]) it drops out of the pad forces
     altogether."""
     j = np.arange(n_sup)
@@ -301,9 +300,9 @@ def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
 
 @jax.jit
 def dense_matrices(tm):
-    """Dense mass (diagonal, as a vector), stiffness and damping matrices of the track alone, ordered
-    [W, Psi (Timoshenko), Z (two layers)]. The same model as
-    [`track_forces`][jaxcorr.timedomain.track.track_forces] (tested)."""
+    """Dense mass (diagonal, as a vector), stiffness and damping matrices of the track alone, ordered [W, Psi
+    (Timoshenko), Z (two layers)]. The same model as [`track_forces`][jaxcorr.timedomain.track.track_forces]
+    (tested)."""
     n, p = tm.k.shape[0], n_points(tm)
     proj = jnp.eye(n) if tm.proj is None else tm.proj
     blocks_k = [[jnp.diag(tm.kww) + tm.kp * proj @ proj.T]]

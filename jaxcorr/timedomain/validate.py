@@ -1,15 +1,14 @@
 """Validation of the linear (frequency-domain) model by the time-domain simulator.
 
-With a small ripple Delta cos(k x) the settled time histories are harmonic in the wheel position; the
-complex harmonic X1 with X(x) ~ X0 + Re(X1 exp(i k x)) is extracted by least squares over a whole number
-of wavelengths of the settled record ([`harmonic`][jaxcorr.timedomain.validate.harmonic]), which is the
+With a small ripple Delta cos(k x) the settled time histories are harmonic in the wheel position; the complex
+harmonic X1 with X(x) ~ X0 + Re(X1 exp(i k x)) is extracted by least squares over a whole number of
+wavelengths of the settled record ([`harmonic`][jaxcorr.timedomain.validate.harmonic]), which is the
 convention of [`jaxcorr.coupling.response`][jaxcorr.coupling.response] (exp(+i omega t), x = V t, ripple Delta
 exp(i k x)). The linear reference is that response with the steady contact law (`model.transient = False`) and
-no dissipation
-lag (`model.lag = "none"`): what an instantaneous creep law linearises to.
+no dissipation lag (`model.lag = "none"`): what an instantaneous creep law linearises to.
 
-Two differences are physical, not numerical: the linear model uses the stationary point receptance of
-the infinite track, while the wheel moves (Doppler;
+Two differences are physical, not numerical: the linear model uses the stationary point receptance of the
+infinite track, while the wheel moves (Doppler;
 [`moving_receptance`][jaxcorr.timedomain.validate.moving_receptance] quantifies it); and on a discrete track
 the wheel sees the receptance change along each bay (sleeper-passing modulation).
 """
@@ -69,15 +68,14 @@ def harmonic(x, y, wavelength, start):
 
 
 class Validation(NamedTuple):
-    """Agreement table: frequency_hz, wavelength (m) (n,); sim and linear: {"p1", "q1", "omega1", "w1"}
-    -> complex (n,); magnitude_error = |sim|/|linear| - 1 and phase_error_deg = arg(sim/linear) (deg),
-    same keys; doppler: |H_moving/H| - 1 and its phase (deg) on a continuous track, else None;
-    plan: the Plan of the passes; moving: several wheels on a continuous track, sim / the moving-load
-    bogie reference ([`moving_bogie_response`][jaxcorr.timedomain.validate.moving_bogie_response]), same keys,
-    complex (n, n_wheels), else None;
-    reference: what `linear` is; patch: for the FASTSIM laws, sim / the law linearised on the plan's
-    own grid ([`patch_linear.response`][jaxcorr.timedomain.patch_linear.response]), same keys, complex (n,),
-    else None."""
+    """Agreement table: frequency_hz, wavelength (m) (n,); sim and linear: {"p1", "q1", "omega1", "w1"} ->
+    complex (n,); magnitude_error = |sim|/|linear| - 1 and phase_error_deg = arg(sim/linear) (deg), same keys;
+    doppler: |H_moving/H| - 1 and its phase (deg) on a continuous track, else None; plan: the Plan of the
+    passes; moving: several wheels on a continuous track, sim / the moving-load bogie reference
+    ([`moving_bogie_response`][jaxcorr.timedomain.validate.moving_bogie_response]), same keys, complex (n,
+    n_wheels), else None; reference: what `linear` is; patch: for the FASTSIM laws, sim / the law linearised
+    on the plan's own grid ([`patch_linear.response`][jaxcorr.timedomain.patch_linear.response]), same keys,
+    complex (n,), else None."""
 
     frequency_hz: Any
     wavelength: Any
@@ -114,17 +112,15 @@ def validation_table(
     wheel_offsets=(0.0,),
     **plan_options,
 ):
-    """Simulate one pass per frequency (batched with vmap) with a ripple of `amplitude` (m) at
-    wavelength V/f, and compare P1, Q1, Omega1, W1 with the steady linear model
-    ([`Validation`][jaxcorr.timedomain.validate.Validation]).
-    wheel_offsets: several wheels s_j behind the leading one (m): the reference is then
-    [`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response], and every table entry has shape (n_freq,
-    n_wheels), each wheel's harmonics in the leading wheel's time frame (x = V t), as the bogie model gives
-    them.
-    window_time: settled record used for the fit (s); margin (m) and settle_time (s): as in
-    [`make_plan`][jaxcorr.timedomain.integrate.make_plan], larger by default than for a plain pass, because
-    lightly damped tracks ring for long after the start and send waves back from the rail ends; plan_options:
-    passed to make_plan.
+    """Simulate one pass per frequency (batched with vmap) with a ripple of `amplitude` (m) at wavelength V/f,
+    and compare P1, Q1, Omega1, W1 with the steady linear model
+    ([`Validation`][jaxcorr.timedomain.validate.Validation]). wheel_offsets: several wheels s_j behind the
+    leading one (m): the reference is then [`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response], and
+    every table entry has shape (n_freq, n_wheels), each wheel's harmonics in the leading wheel's time frame
+    (x = V t), as the bogie model gives them. window_time: settled record used for the fit (s); margin (m) and
+    settle_time (s): as in [`make_plan`][jaxcorr.timedomain.integrate.make_plan], larger by default than for a
+    plain pass, because lightly damped tracks ring for long after the start and send waves back from the rail
+    ends; plan_options: passed to make_plan.
 
     FASTSIM laws (`creep_law="fastsim"` or `"transient_fastsim"`, one wheel): the reference is
     [`jaxcorr.coupling.response`][jaxcorr.coupling.response] with that `model.creep`; `patch` holds the ratios
@@ -132,11 +128,10 @@ def validation_table(
     ([`patch_linear.response`][jaxcorr.timedomain.patch_linear.response]). Both domains use one grid: n x n
     elements on the static patch with n = `model.creep_grid` (`patch_elements` defaults to (n, n)); where the
     transient step rule needs more elements along (2 a0 / (V dt), even), the pass and the reference both take
-    that number, n x n (the reference's `model.creep_grid` is then set to it).
-    `transient_fastsim`: W1 is the harmonic of the friction work that each rail point received in its
-    passage of the patch, V sum_j strip_work_j dy, at the rail point where it landed
-    (`plan.strip_offset` behind the contact), which is what that `model.creep` calls W1 (the wear
-    deposited at a fixed rail point, in watts)."""
+    that number, n x n (the reference's `model.creep_grid` is then set to it). `transient_fastsim`: W1 is the
+    harmonic of the friction work that each rail point received in its passage of the patch, V sum_j
+    strip_work_j dy, at the rail point where it landed (`plan.strip_offset` behind the contact), which is what
+    that `model.creep` calls W1 (the wear deposited at a fixed rail point, in watts)."""
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if np.any(f <= 0):
         raise ParameterError("frequencies must be > 0 (Hz)")
@@ -226,8 +221,8 @@ def validation_table(
 
 
 def _dynamic_stiffness(track, k, omega):
-    """D(k, Omega) and numerator N(k, Omega) of the rail on its smeared foundation: w^ = N / D per unit
-    force (the Fourier transforms behind
+    """D(k, Omega) and numerator N(k, Omega) of the rail on its smeared foundation: w^ = N / D per unit force
+    (the Fourier transforms behind
     [`jaxcorr.receptances.rail_continuous`][jaxcorr.receptances.rail_continuous]). Loss factors act with the
     sign of Omega (a real time signal)."""
     rail = track.rail

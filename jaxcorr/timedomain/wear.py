@@ -8,10 +8,10 @@ default, or [`ArchardWear`][jaxcorr.wear.ArchardWear]), as in
 is k_E W(x) / (rho 2b V), the energy dissipated per metre of rail, W/V, spread over the contact width 2b
 (Johansson & Nielsen 2007, eq 3 for Archard's law; the Cologne Egg paper's frictional-work law with K = 1e-9
 kg/(N m)). The record's start (`plan.settle`, the transient from the static initial state) is excluded, as
-Johansson & Nielsen exclude the first sleeper bays. The uniform part of the wear (its mean
-over the settled window) is removed before the profile update: it lowers the rail head uniformly and
-does not excite the wheel; a short cosine taper just before the window keeps the update continuous
-(nothing beyond the end of the record is simulated, so the end needs none).
+Johansson & Nielsen exclude the first sleeper bays. The uniform part of the wear (its mean over the settled
+window) is removed before the profile update: it lowers the rail head uniformly and does not excite the wheel;
+a short cosine taper just before the window keeps the update continuous (nothing beyond the end of the record
+is simulated, so the end needs none).
 
 Several wheels (`plan.wheel_offsets`): each wheel wears the rail at its own position x - s_j, and the
 depths are summed in rail coordinates ([`rail_depth`][jaxcorr.timedomain.wear.rail_depth]). Only the stretch
@@ -155,12 +155,12 @@ def common_end(plan):
 
 
 def profile_change(plan, depth, passages, offset=0.0):
-    """Change of the rail profile (m, at `plan.profile_positions()`) after `passages` passages that
-    each wear `depth` (at `plan.positions() + offset`, (n_steps, n_wheels) for several wheels):
-    minus the windowed, mean-free depth times passages (several wheels: of
-    [`rail_depth`][jaxcorr.timedomain.wear.rail_depth]). offset: where the depth lands relative to the contact
-    point (m; `plan.strip_offset` for [`line_depth`][jaxcorr.timedomain.wear.line_depth]); with one wheel the
-    rail beyond the last landing point is not worn."""
+    """Change of the rail profile (m, at `plan.profile_positions()`) after `passages` passages that each wear
+    `depth` (at `plan.positions() + offset`, (n_steps, n_wheels) for several wheels): minus the windowed,
+    mean-free depth times passages (several wheels: of [`rail_depth`][jaxcorr.timedomain.wear.rail_depth]).
+    offset: where the depth lands relative to the contact point (m; `plan.strip_offset` for
+    [`line_depth`][jaxcorr.timedomain.wear.line_depth]); with one wheel the rail beyond the last landing point
+    is not worn."""
     if plan.n_wheels > 1:
         xp = plan.profile_positions()
         end = common_end(plan)
@@ -237,10 +237,9 @@ def spectrum(plan, values, at_profile=False):
 
 
 def multisine(plan, wavelengths, amplitude, seed=0):
-    """A broadband test roughness: sum_j amplitude cos(2 pi x / lambda_j + phi_j) with random phases
-    (seeded) at `plan.profile_positions()` (m). Choose wavelengths that fit a whole number of times in
-    the settled window so that each component is separated exactly by
-    [`component`][jaxcorr.timedomain.wear.component]."""
+    """A broadband test roughness: sum_j amplitude cos(2 pi x / lambda_j + phi_j) with random phases (seeded)
+    at `plan.profile_positions()` (m). Choose wavelengths that fit a whole number of times in the settled
+    window so that each component is separated exactly by [`component`][jaxcorr.timedomain.wear.component]."""
     rng = np.random.default_rng(seed)
     x = plan.profile_positions()
     phases = rng.uniform(0, 2 * np.pi, len(wavelengths))

@@ -37,8 +37,8 @@ def vertical_accelerations(wheel, suspension, static_load, contact_force, zw, zw
 
 
 def angular_acceleration(system, tangential_force, speed=None):
-    """dOmega/dt = (Q - Q0) R / I_w (rad/s^2); zero for I_w = inf (constant creepage). speed: V (m/s)
-    for the mean force of a falling friction law
+    """dOmega/dt = (Q - Q0) R / I_w (rad/s^2); zero for I_w = inf (constant creepage). speed: V (m/s) for the
+    mean force of a falling friction law
     ([`mean_tangential_force`][jaxcorr.timedomain.wheels.mean_tangential_force])."""
     inertia = jnp.asarray(system.wheel.inertia)
     infinite = jnp.isinf(inertia)

@@ -1,7 +1,7 @@
 """The X2 field study: the linear forecast of the rail roughness under X2 power bogies at 200 km/h, compared
-point by point with A. Johansson and J. C. O. Nielsen (2007), "Rail corrugation growth - influence of
-powered wheelsets with wheel tread irregularities", Wear 262, 1296-1307, and the ablations that explain
-the difference. The set-up (every number and its source):
+point by point with A. Johansson and J. C. O. Nielsen (2007), "Rail corrugation growth - influence of powered
+wheelsets with wheel tread irregularities", Wear 262, 1296-1307, and the ablations that explain the
+difference. The set-up (every number and its source):
 [`jaxcorr.validation.x2_case`][jaxcorr.validation.x2_case]; the page: docs/validation_x2.md.
 
 The linear model ([`jaxcorr.evolution`][jaxcorr.evolution]): each Fourier component of the rail profile grows

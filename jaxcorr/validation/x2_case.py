@@ -70,8 +70,8 @@ WHEELSET_PASSES_PER_YEAR = 2 * 44_000 / 4
 
 def system(**updates: Any) -> System:
     """The study's system: the `x2_uic60` preset (Tables A.1-A.2, Sec 5.1) with the linearised transient
-    FASTSIM creep law (`model.creep = "transient_fastsim"`; the paper computes its wear with FASTSIM
-    and Archard's law, Sec 1 and 4, in the time domain), the lateral creepage and spin of
+    FASTSIM creep law (`model.creep = "transient_fastsim"`; the paper computes its wear with FASTSIM and
+    Archard's law, Sec 1 and 4, in the time domain), the lateral creepage and spin of
     [`LATERAL_CREEPAGE`][jaxcorr.validation.x2_case.LATERAL_CREEPAGE] and
     [`SPIN`][jaxcorr.validation.x2_case.SPIN], and the tractive force of
     [`TRACTIVE_FORCE_PER_WHEEL`][jaxcorr.validation.x2_case.TRACTIVE_FORCE_PER_WHEEL]. updates: {"path":
@@ -105,9 +105,8 @@ def vehicle_class(
     passes_per_year: float | None = None,
 ) -> VehicleClass:
     """The X2 power bogie as a forecast class: one speed ([`SPEED`][jaxcorr.validation.x2_case.SPEED]),
-    wheelsets at `spacings` (m;
-    None: independent wheelsets). sys: default [`system`][jaxcorr.validation.x2_case.system]; passes_per_year:
-    wheelset passages a year, default
+    wheelsets at `spacings` (m; None: independent wheelsets). sys: default
+    [`system`][jaxcorr.validation.x2_case.system]; passes_per_year: wheelset passages a year, default
     [`WHEELSET_PASSES_PER_YEAR`][jaxcorr.validation.x2_case.WHEELSET_PASSES_PER_YEAR]."""
     return VehicleClass(
         system=system() if sys is None else sys,

@@ -151,9 +151,9 @@ def scaling_statement(one: TimeDomainForecast, half: TimeDomainForecast) -> Stat
 
 
 def linear_agreement(levels: np.ndarray, seed_levels: np.ndarray, bin_levels: np.ndarray) -> dict:
-    """The time domain against its per-component linear counterpart after the last year, per band (dB).
-    levels (n_y + 1, n_b): the seed-averaged time-domain levels; seed_levels (n_s, n_y + 1, n_b): each
-    seed's; bin_levels (n_y + 1, n_b):
+    """The time domain against its per-component linear counterpart after the last year, per band (dB). levels
+    (n_y + 1, n_b): the seed-averaged time-domain levels; seed_levels (n_s, n_y + 1, n_b): each seed's;
+    bin_levels (n_y + 1, n_b):
     [`jaxcorr.timedomain.forecast.linear_levels`][jaxcorr.timedomain.forecast.linear_levels]. Returns the
     difference of the levels, the largest linear change, the standard error over the seeds of the per-seed
     difference of the changes (NaN with one seed) and the allowance `NUMERICS` times the largest change plus
@@ -173,8 +173,8 @@ def linear_agreement(levels: np.ndarray, seed_levels: np.ndarray, bin_levels: np
 
 
 def linear_statement(half: TimeDomainForecast, bin_levels: np.ndarray, grid: int) -> Statement:
-    """The time domain against the linear model of the same contact, grid, traffic and wear law, on the
-    same Fourier components
+    """The time domain against the linear model of the same contact, grid, traffic and wear law, on the same
+    Fourier components
     ([`jaxcorr.timedomain.forecast.linear_levels`][jaxcorr.timedomain.forecast.linear_levels])."""
     a = linear_agreement(half.levels, half.seed_levels, bin_levels)
     td = half.levels[-1] - half.levels[0]
