@@ -73,9 +73,13 @@ def write_npz(path, arrays):
     atomic_write(path, write)
 
 
-def save_figure(fig, path, dpi=130):
-    """Save a matplotlib Figure (format from the extension)."""
-    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=os.path.splitext(path)[1][1:]))
+def save_figure(fig, path):
+    """Save a matplotlib Figure in the house style, the format from the suffix (.png, .pdf or .svg):
+    [`jaxcorr.plots.save_figure`][jaxcorr.plots.save_figure], imported only here so that writing tables
+    does not load matplotlib."""
+    from .plots import save_figure as save
+
+    save(fig, path)
 
 
 def map_columns(m):

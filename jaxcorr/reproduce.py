@@ -9,11 +9,23 @@ otherwise the preset :data:`DISCRETE_PRESET` (the paper's BR concrete track) wit
 Every other value is the system's: nothing of a preset is repeated here."""
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from .growth import growth_map
 from .params import DiscreteTrack, replace
-from .plots import curves_figure, draw_map, system_label, tail_valid_hz
+from .plots import (
+    F_STAR_LABEL,
+    LAMBDA_STAR_LABEL,
+    MIN_RE_W1_LABEL,
+    SPEED_LABEL,
+    TAU_LABEL,
+    curves_figure,
+    draw_map,
+    new_figure,
+    quantity,
+    styled,
+    system_label,
+    tail_valid_hz,
+)
 
 SPEEDS = np.linspace(10.0, 60.0, 51)  # m/s, the paper's speed axis
 WAVELENGTHS = np.linspace(0.02, 0.2, 361)  # m, lambda >= 20 mm (short-pitch range and above)
@@ -43,16 +55,17 @@ def _check_discrete(system, name):
         )
 
 
+@styled
 def fig3(system):
     """Maps of -Re(W1) for d = 3, 6, 9, 12 a0 (tau = 0.1)."""
-    fig = Figure(figsize=(12, 9), layout="constrained")
+    fig = new_figure(10.0, 7.6)
     cols = {}
     for k, n in enumerate((3.0, 6.0, 9.0, 12.0)):
         s = replace(system, {"contact.d_over_a": n, "contact.tractive_ratio": 0.1})
         m = _map(s)
         ax = fig.add_subplot(2, 2, k + 1)
-        draw_map(ax, m, valid_hz=tail_valid_hz(s.track))
-        ax.set_title(f"({'abcd'[k]}) d = 2b = {n:g} a0", fontsize=9)
+        draw_map(ax, m, valid_hz=tail_valid_hz(s.track), legend=k == 0)
+        ax.set_title(f"({'abcd'[k]}) " + rf"$d = 2b = {n:g}\,a_0$", fontsize=9)
         cols[f"dominant_wavelength_m_d{n:g}"] = m.dominant_wavelength
         cols[f"min_re_w1_W_d{n:g}"] = m.min_re_w1
     fig.suptitle("Fig 3: " + system_label(s, skip=("d",)), fontsize=9)
@@ -64,16 +77,16 @@ def fig4(system):
     mins, freqs, cols = {}, {}, {}
     for n in (3.0, 6.0, 9.0, 12.0):
         m = _map(system, {"contact.d_over_a": n, "contact.tractive_ratio": 0.1})
-        mins[f"d = {n:g} a0"] = np.asarray(m.min_re_w1)
-        freqs[f"d = {n:g} a0"] = np.asarray(m.dominant_frequency)
+        mins[quantity("d", n)] = np.asarray(m.min_re_w1)
+        freqs[quantity("d", n)] = np.asarray(m.dominant_frequency)
         cols[f"min_re_w1_W_d{n:g}"] = m.min_re_w1
         cols[f"dominant_frequency_hz_d{n:g}"] = m.dominant_frequency
     fig = curves_figure(
         [
-            dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
-            dict(x=SPEEDS, curves=freqs, xlabel="speed V (m/s)", ylabel="f* (Hz)"),
+            dict(x=SPEEDS, curves=mins, xlabel=SPEED_LABEL, ylabel=MIN_RE_W1_LABEL),
+            dict(x=SPEEDS, curves=freqs, xlabel=SPEED_LABEL, ylabel=F_STAR_LABEL),
         ],
-        "Fig 4: tau = 0.1, " + system_label(system, skip=("tau", "d")),
+        f"Fig 4: {quantity('tau', 0.1)}, " + system_label(system, skip=("tau", "d")),
     )
     return fig, {"speed_m_s": SPEEDS, **cols}
 
@@ -93,18 +106,18 @@ def fig5(system):
         ]
     )
     mins = {
-        f"tau = {t:g}": np.asarray(_map(system, {"contact.tractive_ratio": t}).min_re_w1)
+        quantity("tau", t): np.asarray(_map(system, {"contact.tractive_ratio": t}).min_re_w1)
         for t in FIG5_CURVE_TAUS
     }
     fig = curves_figure(
         [
             dict(
                 x=FIG5_TAUS,
-                curves={f"V = {v:g} m/s": lam[:, k] * 1e3 for k, v in enumerate(FIG5_SPEEDS)},
-                xlabel="tractive ratio tau",
-                ylabel="lambda* (mm)",
+                curves={quantity("V", v): lam[:, k] * 1e3 for k, v in enumerate(FIG5_SPEEDS)},
+                xlabel=TAU_LABEL,
+                ylabel=LAMBDA_STAR_LABEL,
             ),
-            dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
+            dict(x=SPEEDS, curves=mins, xlabel=SPEED_LABEL, ylabel=MIN_RE_W1_LABEL),
         ],
         "Fig 5: " + system_label(system, skip=("tau",)),
     )
@@ -112,7 +125,10 @@ def fig5(system):
         "tractive_ratio": FIG5_TAUS,
         **{f"dominant_wavelength_m_V{v:g}": lam[:, k] for k, v in enumerate(FIG5_SPEEDS)},
     }
-    cols_b = {"speed_m_s": SPEEDS, **{f"min_re_w1_W_tau{t:g}": mins[f"tau = {t:g}"] for t in FIG5_CURVE_TAUS}}
+    cols_b = {
+        "speed_m_s": SPEEDS,
+        **{f"min_re_w1_W_tau{t:g}": mins[quantity("tau", t)] for t in FIG5_CURVE_TAUS},
+    }
     return fig, (cols_a, cols_b)
 
 
@@ -126,8 +142,8 @@ def _vs_speed(system, cases, title):
         cols[f"min_re_w1_W_{key}"] = m.min_re_w1
     fig = curves_figure(
         [
-            dict(x=SPEEDS, curves=lam, xlabel="speed V (m/s)", ylabel="lambda* (mm)"),
-            dict(x=SPEEDS, curves=mins, xlabel="speed V (m/s)", ylabel="min Re(W1) (W)"),
+            dict(x=SPEEDS, curves=lam, xlabel=SPEED_LABEL, ylabel=LAMBDA_STAR_LABEL),
+            dict(x=SPEEDS, curves=mins, xlabel=SPEED_LABEL, ylabel=MIN_RE_W1_LABEL),
         ],
         title,
     )
@@ -139,9 +155,9 @@ def fig6(system):
     s = replace(system, {"contact.tractive_ratio": 0.5})
     iw = float(system.wheel.inertia)
     cases = [
-        ("I_w -> inf", "Iinf", {"wheel.inertia": float("inf")}),
-        ("I_w -> 0", "I0", {"wheel.inertia": 0.0}),
-        (f"I_w = {iw:g} kg m2", "Itable", {}),
+        (r"$I_w \to \infty$", "Iinf", {"wheel.inertia": float("inf")}),
+        (r"$I_w \to 0$", "I0", {"wheel.inertia": 0.0}),
+        (quantity("I_w", iw), "Itable", {}),
     ]
     return _vs_speed(s, cases, "Fig 6: " + system_label(s, skip=("I_w",)))
 
@@ -152,7 +168,7 @@ FIG7_LOADS = (25e3, 50e3, 75e3, 100e3)
 def fig7(system):
     """Normal load P0 = 25, 50, 75, 100 kN (tau = 0.5)."""
     s = replace(system, {"contact.tractive_ratio": 0.5})
-    cases = [(f"P0 = {p / 1e3:g} kN", f"P{p / 1e3:g}kN", {"contact.normal_load": p}) for p in FIG7_LOADS]
+    cases = [(quantity("P0", p), f"P{p / 1e3:g}kN", {"contact.normal_load": p}) for p in FIG7_LOADS]
     return _vs_speed(s, cases, "Fig 7: " + system_label(s, skip=("P0",)))
 
 
@@ -173,7 +189,7 @@ def fig8(system):
         freq,
         curves,
         f"Fig 8: discrete track (pad {float(track.pad_stiffness) / 1e6:g} "
-        f"MN/m, sleeper {float(track.sleeper_mass):g} kg, {float(track.spacing):g} m)",
+        f"MN/m, sleeper {float(track.sleeper_mass):g} kg, spacing {float(track.spacing):g} m)",
     )
     cols = {"frequency_hz": freq}
     for label, key in (
@@ -185,14 +201,15 @@ def fig8(system):
     return fig, cols
 
 
+@styled
 def _discrete_maps(base, cases, title, shape):
     """Fig 3-style maps of the discrete system ``base`` for a list of (label, key, updates)."""
-    fig = Figure(figsize=(6 * shape[1], 4.6 * shape[0]), layout="constrained")
+    fig = new_figure(5.0 * shape[1], 3.9 * shape[0])
     cols = {"speed_m_s": SPEEDS}
     for k, (label, key, updates) in enumerate(cases):
         m = _map(base, updates)
         ax = fig.add_subplot(shape[0], shape[1], k + 1)
-        draw_map(ax, m, valid_hz=None)
+        draw_map(ax, m, valid_hz=None, legend=k == 0)
         ax.set_title(label, fontsize=9)
         cols[f"dominant_wavelength_m_{key}"] = m.dominant_wavelength
         cols[f"min_re_w1_W_{key}"] = m.min_re_w1
@@ -222,18 +239,18 @@ def fig10(system):
     _check_discrete(system, "fig10")
     steady = {"model.transient": False}
     half = float(system.track.spacing) / 2
-    iw = f"I_w = {float(system.wheel.inertia):g}"
+    iw = quantity("I_w", system.wheel.inertia)
     return _discrete_maps(
         system,
         [
             (
-                "(a) I_w -> 0, on sleepers",
+                r"(a) $I_w \to 0$, on sleepers",
                 "I0_sleeper",
                 {**steady, "wheel.inertia": 0.0, "track.position": 0.0},
             ),
             (f"(b) {iw}, on sleepers", "Itable_sleeper", {**steady, "track.position": 0.0}),
             (
-                "(c) I_w -> 0, between sleepers",
+                r"(c) $I_w \to 0$, between sleepers",
                 "I0_midspan",
                 {**steady, "wheel.inertia": 0.0, "track.position": half},
             ),

@@ -198,5 +198,5 @@ def test_map_hatches_the_invalid_tail_only_for_the_euler_tail_track(preset, hatc
         dominant_frequency=speeds / 0.11,
     )
     fig = map_figure(m, preset, valid_hz=tail_valid_hz(track))
-    assert ("f < 450 Hz (tail invalid)" in legend_texts(fig)) == hatched
+    assert ("$f < 450$ Hz (tail invalid)" in legend_texts(fig)) == hatched
     assert any(c.get_hatch() == "///" for c in fig.axes[0].collections) == hatched

@@ -80,7 +80,8 @@ def test_figs_9_and_10_map_the_bay_and_inertia_of_the_system(monkeypatch):
         jc.replace(s, {**steady, "track.position": 0.3}),
     ]
     titles = [ax.get_title() for ax in fig.axes if ax.get_title()]
-    assert "(b) I_w = 20, on sleepers" in titles and "(d) I_w = 20, between sleepers" in titles
+    inertia = r"$I_w = 20\ \mathrm{kg\,m^2}$"
+    assert f"(b) {inertia}, on sleepers" in titles and f"(d) {inertia}, between sleepers" in titles
     assert set(cols) == {"speed_m_s"} | {
         f"{q}_{k}"
         for q in ("dominant_wavelength_m", "min_re_w1_W")

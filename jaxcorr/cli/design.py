@@ -120,7 +120,7 @@ def cmd_sensitivity(args) -> None:
     print(sensitivity_table(res, args.top))
     for path, why in res.skipped.items():
         print(f"(not differentiated: {path}: {why})")
-    fig = tornado_figure(res, args.top, f"{args.preset}: worst growth over V = {args.speeds} m/s")
+    fig = tornado_figure(res, args.top, f"{args.preset}: worst growth over $V$ = {args.speeds} m/s")
     written = []
     if args.data:
         write_csv(args.data, sensitivity_columns(res))

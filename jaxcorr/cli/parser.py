@@ -8,6 +8,16 @@ DEFAULT_WAVELENGTHS = "20:200:91"
 FIGURE = "figure file (.png, .pdf or .svg)"
 
 
+def add_format_arg(p) -> None:
+    """--format of the figures a command writes into a folder (a figure file takes its suffix instead)."""
+    p.add_argument(
+        "--format",
+        choices=("png", "pdf", "svg"),
+        default="png",
+        help="figure format: png (200 dpi) or the vector pdf or svg (default png)",
+    )
+
+
 def add_condition_args(p, speeds: str = DEFAULT_SPEEDS) -> None:
     p.add_argument("--speeds", default=speeds, help=f"LO:HI:N in m/s (default {speeds})")
     p.add_argument(
@@ -106,6 +116,7 @@ def add_reproduce_parser(sub) -> None:
     )
     add_system_args(p)
     p.add_argument("--out", required=True, help="output folder (created if missing)")
+    add_format_arg(p)
 
 
 def add_simulate_parser(sub) -> None:
@@ -229,6 +240,7 @@ def add_validate_parser(sub) -> None:
     p.add_argument("study", choices=("x2", "cologne", "all"), help="the study to run (all: every one)")
     p.add_argument("--out", required=True, help="output folder (created if missing)")
     p.add_argument("--quick", action="store_true", help="a short version (fewer seeds and iterations)")
+    add_format_arg(p)
 
 
 def build_parser() -> ArgumentParser:

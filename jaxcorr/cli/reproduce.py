@@ -1,5 +1,6 @@
-"""``jaxcorr reproduce``: Figs 3–10 of Afferrante & Ciavarella (2009) recomputed (:mod:`jaxcorr.reproduce`)
-into a folder, each as a PNG and the CSV of the numbers behind it."""
+"""`jaxcorr reproduce`: Figs 3–10 of Afferrante & Ciavarella (2009) recomputed
+([`jaxcorr.reproduce`][jaxcorr.reproduce]) into a folder, each as a figure (PNG, or PDF or SVG with
+`--format`) and the CSV of the numbers behind it."""
 
 import os
 import time
@@ -38,9 +39,9 @@ def cmd_reproduce(args) -> None:
         results[name] = fun(systems[name])
     os.makedirs(args.out, exist_ok=True)
     for name, (fig, cols) in results.items():
-        save_figure(fig, os.path.join(args.out, name + ".png"))
+        save_figure(fig, os.path.join(args.out, f"{name}.{args.format}"))
         tables = cols if isinstance(cols, tuple) else (cols,)
         for j, table in enumerate(tables):
             suffix = "" if len(tables) == 1 else "ab"[j]
             write_csv(os.path.join(args.out, f"{name}{suffix}.csv"), table)
-    print(f"wrote Figs 3-10 (PNG + CSV) to {args.out} in {time.perf_counter() - t0:.1f} s")
+    print(f"wrote Figs 3-10 ({args.format.upper()} + CSV) to {args.out} in {time.perf_counter() - t0:.1f} s")

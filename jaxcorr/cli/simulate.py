@@ -9,7 +9,7 @@ import numpy as np
 
 from ..bogie import check_spacings
 from ..outputs import save_figure, write_csv, write_npz
-from ..plots import simulation_figure, system_label
+from ..plots import quantity, simulation_figure, system_label
 from ..roughness import read_profile_csv
 from ..timedomain import study
 from ..timedomain import validate as va
@@ -157,7 +157,7 @@ def simulate(args, system, ripple, roughness, offsets) -> None:
         if len(offsets) > 1
         else ""
     )
-    fig = simulation_figure(out, f"{args.preset}: V = {args.speed:g} m/s, {label}{wheels}")
+    fig = simulation_figure(out, f"{args.preset}: {quantity('V', args.speed)}, {label}{wheels}")
     written = []
     if args.data:
         write_npz(args.data, out)

@@ -10,7 +10,18 @@ from matplotlib.figure import Figure
 from ..growth import growth_map
 from ..outputs import save_figure, write_csv
 from ..params import replace
-from ..plots import system_label
+from ..plots import (
+    DIVERGING,
+    SPEED_LABEL,
+    TAU_LABEL,
+    WORST_GROWTH_LABEL,
+    colorbar,
+    diverging_norm,
+    new_figure,
+    styled,
+    system_label,
+    zero_contour,
+)
 from ..stability import stability_map
 from .args import FIGURE_EXTENSIONS, UsageError, check_out, load, parse_range, usage_errors
 
@@ -41,36 +52,39 @@ def stability_columns(speeds, taus, margin, frequency, min_re_w1, lam_star, f_st
     }
 
 
+@styled
 def stability_figure(speeds, taus, margin, frequency, min_re_w1, title) -> Figure:
-    """Two panels on speed x tractive ratio: the growth rate -margin of the least-stable root of the
-    rotational loop (1/s, the zero contour bold: self-excited above it), and the wear-driven growth
-    -min Re(W1) (W) of the most unstable wavelength."""
-    fig = Figure(figsize=(11, 4.5), layout="constrained")
+    """Two panels on speed x tractive ratio, each a signed quantity on a colour map centred on zero
+    (red grows, blue decays) with its zero contour: the growth rate -margin of the least-stable root of
+    the rotational loop (1/s; self-excited above the onset contour), and the wear-driven growth
+    -min Re(W1) (W) of the most unstable wavelength (corrugation grows where it is positive)."""
+    fig = new_figure(10.0, 4.2)
     axes = fig.subplots(1, 2)
     growth = -np.asarray(margin)
-    lim = max(float(np.max(np.abs(growth))), 1e-12)
-    c0 = axes[0].pcolormesh(speeds, taus, growth, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
-    fig.colorbar(c0, ax=axes[0], label="growth rate of the least-stable root (1/s)")
-    if np.any(growth > 0) and np.any(growth < 0):
-        cs = axes[0].contour(speeds, taus, growth, levels=[0.0], colors="k", linewidths=2)
-        axes[0].clabel(cs, fmt={0.0: "onset"})
+    wear = -np.asarray(min_re_w1)
+    panels = (
+        (axes[0], growth, "growth rate of the least-stable root (1/s)", "onset"),
+        (axes[1], wear, "wear-driven " + WORST_GROWTH_LABEL, "0"),
+    )
+    for ax, z, label, zero_label in panels:
+        pc = ax.pcolormesh(speeds, taus, z, cmap=DIVERGING, norm=diverging_norm(z), shading="auto")
+        colorbar(fig, pc, ax, label)
+        zero_contour(ax, speeds, taus, z, zero_label)
     unstable = growth > 0
     if np.any(unstable):
         f = np.where(unstable, np.asarray(frequency), np.nan)
         axes[0].set_title(
             f"self-excited oscillation: unstable at {int(unstable.sum())} of {unstable.size} points, "
-            f"{np.nanmin(f):.4g}-{np.nanmax(f):.4g} Hz",
+            f"{np.nanmin(f):.3g}–{np.nanmax(f):.3g} Hz",
             fontsize=9,
         )
     else:
         axes[0].set_title("self-excited oscillation: stable everywhere", fontsize=9)
-    c1 = axes[1].pcolormesh(speeds, taus, -np.asarray(min_re_w1), cmap="viridis", shading="auto")
-    fig.colorbar(c1, ax=axes[1], label="wear-driven growth -min Re(W1) (W)")
     axes[1].set_title("wear-driven growth (most unstable wavelength)", fontsize=9)
     for ax in axes:
-        ax.set_xlabel("speed V (m/s)")
-        ax.set_ylabel("tractive ratio τ")
-    fig.suptitle(title, fontsize=10)
+        ax.set_xlabel(SPEED_LABEL)
+        ax.set_ylabel(TAU_LABEL)
+    fig.suptitle(title, fontsize=9)
     return fig
 
 

@@ -1,8 +1,9 @@
-"""``jaxcorr validate x2|cologne|all --out DIR [--quick]``: runs the field validation studies
-(:mod:`jaxcorr.validation`) and writes, per study, ``DIR/<study>_bands.csv`` (one row per band, model and
-rail: levels by year in dB re 1 um and the growth per wheelset passage), ``<study>_comparison.csv`` (the
-paper's statements with our numbers), ``<study>_ablations.csv``, ``<study>_spectra.png`` (our spectra by
-year with the paper's wavelength ranges marked) and, where the study has more, ``<study>_extra.npz``."""
+"""`jaxcorr validate x2|cologne|all --out DIR [--quick] [--format png|pdf|svg]`: runs the field validation
+studies (`jaxcorr.validation`) and writes, per study, `DIR/<study>_bands.csv` (one row
+per band, model and rail: levels by year in dB re 1 µm and the growth per wheelset passage),
+`<study>_comparison.csv` (the paper's statements with our numbers), `<study>_ablations.csv`,
+`<study>_spectra.png` (our spectra by year with the paper's wavelength ranges marked; `.pdf` or `.svg`
+with `--format`) and, where the study has more, `<study>_extra.npz`."""
 
 import os
 import sys
@@ -14,6 +15,7 @@ from matplotlib import colormaps
 from matplotlib.figure import Figure
 
 from ..outputs import save_figure, write_csv, write_npz
+from ..plots import WAVELENGTH_LABEL, log_axis, new_figure, styled
 from ..validation import STUDIES, Study, run_study
 from .args import UsageError, check_out_folder, usage_errors
 
@@ -64,12 +66,13 @@ def ablation_columns(study: Study) -> dict:
     return cols
 
 
+@styled
 def spectra_figure(study: Study) -> Figure:
     """One column per rail: above, the band levels of every year (lighter to darker); below, each year's
     change from year 0 (dB), which shows growth too small to see on the levels. The linear model solid,
     the time domain dashed, the paper's wavelength ranges shaded."""
     rails = sorted({s.rail for s in study.spectra})
-    fig = Figure(figsize=(6.5 * len(rails), 7.0), layout="constrained")
+    fig = new_figure(5.5 * len(rails), 6.0)
     grid = fig.subplots(2, len(rails), squeeze=False, sharex="col")
     for col, rail in enumerate(rails):
         top, bottom = grid[0, col], grid[1, col]
@@ -100,19 +103,22 @@ def spectra_figure(study: Study) -> Figure:
                 if y > 0:
                     bottom.semilogx(lam, row - levels[0], **style)
         bottom.axhline(0.0, color="k", lw=0.6)
-        top.set_ylabel("rail roughness level (dB re 1 µm)")
+        top.set_ylabel(r"rail roughness level $L_r$ (dB re 1 µm)")
         bottom.set_ylabel("change since year 0 (dB)")
-        bottom.set_xlabel("wavelength (mm)")
+        bottom.set_xlabel(WAVELENGTH_LABEL)
+        log_axis(bottom.xaxis)
         top.set_title(f"{rail} rail" if rail else study.name, fontsize=9)
         for ax in (top, bottom):
-            ax.grid(True, which="both", alpha=0.3)
-        top.legend(fontsize=7)
+            ax.grid(True, which="major")
+            ax.grid(True, which="minor", alpha=0.12)
+        top.legend()
     fig.suptitle(textwrap.fill(study.title, 60 * len(rails)), fontsize=10)
     return fig
 
 
-def write_study(study: Study, out: str) -> list[str]:
-    """Write one study's files into the folder ``out``; returns their paths."""
+def write_study(study: Study, out: str, fmt: str = "png") -> list[str]:
+    """Write one study's files into the folder ``out``, its figure in the format ``fmt`` (png, pdf or
+    svg); returns their paths."""
     base = os.path.join(out, study.name)
     written = []
     for suffix, columns in (
@@ -125,8 +131,8 @@ def write_study(study: Study, out: str) -> list[str]:
     if study.extra:
         write_npz(f"{base}_extra.npz", study.extra)
         written.append(f"{base}_extra.npz")
-    save_figure(spectra_figure(study), f"{base}_spectra.png")
-    written.append(f"{base}_spectra.png")
+    save_figure(spectra_figure(study), f"{base}_spectra.{fmt}")
+    written.append(f"{base}_spectra.{fmt}")
     return written
 
 
@@ -153,6 +159,6 @@ def cmd_validate(args) -> None:
                 quick=args.quick,
                 progress=lambda msg, n=name: print(f"{n}: {msg}", file=sys.stderr, flush=True),
             )
-        written = write_study(study, args.out)
+        written = write_study(study, args.out, args.format)
         print(comparison_text(study))
         print(f"{name} in {time.perf_counter() - t0:.1f} s; wrote " + ", ".join(written))

@@ -81,13 +81,19 @@ def write_csv(result: dict, path) -> None:
 def plot(result: dict, path) -> None:
     """Magnitude and phase of the FASTSIM ratios against Carter/Barber; the mechanical lag
     (wear / dissipation) against the lag options."""
-    import matplotlib
+    from ..plots import house_style, save_figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    with house_style():
+        fig = _plot(result)
+    save_figure(fig, str(path))
+
+
+def _plot(result: dict):
+    from ..plots import new_figure
 
     z = result["zeta"]
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex=True)
+    fig = new_figure(12.0, 6.5)
+    axes = fig.subplots(2, 3, sharex=True)
     pairs = [
         ("load", "carter_q_p", "carter_w_p", r"$\hat Q_P$", r"$\hat W_P$"),
         ("creepage", "carter_q_omega", "carter_w_omega", r"$\hat Q_\Omega$", r"$\hat W_\Omega$"),
@@ -107,6 +113,8 @@ def plot(result: dict, path) -> None:
         ax_l.semilogx(z, np.unwrap(np.angle(mech)), "k-", lw=2, label="FASTSIM wear / dissipation")
         for lag, style in (("paper", "C3--"), ("none", "C7:"), ("trailing_edge", "C4-.")):
             ax_l.semilogx(z, np.unwrap(np.angle(result[f"lag_{lag}"])), style, label=f"lag = {lag}")
+        for ax in (ax_m, ax_p, ax_l):
+            ax.grid(True, which="both")
         ax_m.set_ylabel(f"drive = {drive}\n|ratio|")
         ax_p.set_ylabel("phase (rad)")
         ax_l.set_ylabel("lag phase (rad)")
@@ -117,11 +125,9 @@ def plot(result: dict, path) -> None:
     axes[0, 2].legend(fontsize=7)
     fig.suptitle(
         "Transient FASTSIM vs Carter/Barber transient functions and the dissipation-lag options"
-        f" (tau = {result['tractive_ratio']:g})"
+        f" ($\\tau = {result['tractive_ratio']:g}$)"
     )
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    return fig
 
 
 def main() -> None:
