@@ -58,10 +58,7 @@ def study(system):
 
 
 def figure(system, folder):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from jaxcorr import plots
 
     lam = np.geomspace(0.002, 0.5, 241)
     speeds = (20.0, 30.0, 50.0)
@@ -75,22 +72,25 @@ def figure(system, folder):
     )
     data = np.column_stack([lam, gain_m, gain_big, growth.T])
     np.savetxt(os.path.join(folder, "geometric_filter.csv"), data, delimiter=",", header=header, comments="")
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
-    ax1.semilogx(lam, gain_m, label="ψ0 = 0.083°, s = 10 mrad")
-    ax1.semilogx(lam, gain_big, "--", label="ψ0 = s = 0.1 rad (range limit)")
-    ax1.axvspan(0.02, 0.1, color="0.9")
-    ax1.set_ylabel("|G| (-), any speed")
-    ax1.legend(fontsize=8)
-    for v, r, ls in zip(speeds, growth, ("-", "--", ":"), strict=True):
-        ax2.semilogx(lam, r, ls, label=f"V = {v:g} m/s")
-    ax2.axhline(0, color="k", lw=0.5)
-    ax2.axvspan(0.02, 0.1, color="0.9")
-    ax2.set_xlabel("wavelength (m)")
-    ax2.set_ylabel("growth per passage, dynamics omitted (-)")
-    ax2.legend(fontsize=8)
-    fig.suptitle("grassie_br_concrete: Müller's filter (grey: 0.02-0.1 m)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(folder, "geometric_filter.png"), dpi=90)
+    with plots.house_style():
+        fig = plots.new_figure(6.0, 5.6)
+        ax1, ax2 = fig.subplots(2, 1, sharex=True)
+        mm = lam * 1e3
+        ax1.semilogx(mm, gain_m, label=r"$\psi_0 = 0.083°$, $s = 10$ mrad")
+        ax1.semilogx(mm, gain_big, "--", label=r"$\psi_0 = s = 0.1$ rad (range limit)")
+        ax1.set_ylabel(r"gain $|G|$ (any speed)")
+        for v, r, ls in zip(speeds, growth, ("-", "--", ":"), strict=True):
+            ax2.semilogx(mm, r, ls, label=plots.quantity("V", v))
+        ax2.axhline(0, color="k", lw=0.5)
+        ax2.set_xlabel(plots.WAVELENGTH_LABEL)
+        ax2.set_ylabel("growth per passage, dynamics omitted")
+        plots.log_axis(ax2.xaxis)
+        for ax in (ax1, ax2):
+            ax.axvspan(20.0, 100.0, color="0.9", zorder=0)
+            ax.grid(True, which="major")
+            ax.legend()
+        fig.suptitle("grassie_br_concrete: Müller's filter (grey: 20–100 mm)")
+    plots.save_figure(fig, os.path.join(folder, "geometric_filter.png"))
 
 
 def main(argv=None):
