@@ -175,12 +175,23 @@ def zero_contour(ax, x, y, z, label=None):
     return cs
 
 
-def log_axis(axis, reverse=False):
+def _sci(value, _pos=None):
+    """Mathtext of a positive number at 1, 2 or 5 times a power of ten, e.g. 2×10⁻⁹."""
+    exponent = int(np.floor(np.log10(value) + 1e-9))
+    mantissa = value / 10.0**exponent
+    power = f"10^{{{exponent}}}"
+    return f"${power}$" if np.isclose(mantissa, 1.0) else f"${mantissa:.0f}\\times{power}$"
+
+
+def log_axis(axis, reverse=False, plain=True):
     """A log axis (wavelengths in mm, frequencies in Hz) with labelled ticks at 1, 2 and 5 times each
-    power of ten, written as plain numbers (20, 50, 100, not 10²), and unlabelled minor ticks; `axis`: an
-    Axes' xaxis or yaxis. `reverse`: decreasing (long wavelengths first)."""
+    power of ten, written as plain numbers (20, 50, 100, not 10²; `plain` False: 2×10⁻⁹, for quantities
+    far from 1), and unlabelled minor ticks; `axis`: an Axes' xaxis or yaxis. `reverse`: decreasing (long
+    wavelengths first)."""
     axis.set_major_locator(ticker.LogLocator(base=10.0, subs=(1.0, 2.0, 5.0), numticks=30))
-    axis.set_major_formatter(ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_major_formatter(
+        ticker.FuncFormatter(lambda v, _: f"{v:g}") if plain else ticker.FuncFormatter(_sci)
+    )
     axis.set_minor_locator(ticker.LogLocator(base=10.0, subs=np.arange(1.0, 10.0), numticks=30))
     axis.set_minor_formatter(ticker.NullFormatter())
     if reverse and not axis.get_inverted():
@@ -328,6 +339,7 @@ def receptance_figure(freq_hz, curves, title):
     ax_p.yaxis.set_major_locator(ticker.MultipleLocator(45))
     ax_p.set_xlabel(r"frequency $f$ (Hz)")
     log_axis(ax_m.xaxis)
+    log_axis(ax_m.yaxis, plain=False)
     log_axis(ax_p.xaxis)
     for ax in (ax_m, ax_p):
         ax.grid(True, which="both")
