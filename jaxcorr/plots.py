@@ -34,6 +34,8 @@ SEQUENTIAL = "viridis"
 """The colour map of a magnitude (growth from zero up, the year of a spectrum)."""
 DIVERGING = "RdBu_r"
 """The colour map of a signed quantity: red positive (grows), blue negative (decays), white zero."""
+ROUND_STEPS = (1, 2, 2.5, 5, 10)
+"""The steps of contour levels and colour-bar ticks, times a power of ten."""
 STYLE = {
     "font.size": 9.0,
     "axes.titlesize": 9.0,
@@ -123,7 +125,7 @@ def save_figure(fig, path):
 def nice_levels(lo, hi, n=10):
     """About `n` contour levels covering [`lo`, `hi`] at round steps (1, 2, 2.5 or 5 times a power of
     ten), starting at `lo` when `lo` is 0."""
-    levels = ticker.MaxNLocator(n, steps=[1, 2, 2.5, 5, 10]).tick_values(lo, hi)
+    levels = ticker.MaxNLocator(n, steps=ROUND_STEPS).tick_values(lo, hi)
     return levels[levels >= lo] if lo == 0 else levels
 
 
@@ -139,12 +141,12 @@ def diverging_norm(values):
     return colors.TwoSlopeNorm(vcenter=0.0, vmin=-lim, vmax=lim)
 
 
-def _diverging_ticks(norm, nbins=4):
+def _diverging_ticks(norm, nbins=5):
     """Round ticks on each side of zero of a TwoSlopeNorm (its colour bar stretches the two sides)."""
     ticks = np.concatenate(
         [
-            ticker.MaxNLocator(nbins).tick_values(norm.vmin, 0.0),
-            ticker.MaxNLocator(nbins).tick_values(0.0, norm.vmax),
+            ticker.MaxNLocator(nbins, steps=ROUND_STEPS).tick_values(norm.vmin, 0.0),
+            ticker.MaxNLocator(nbins, steps=ROUND_STEPS).tick_values(0.0, norm.vmax),
         ]
     )
     eps = 1e-9 * (norm.vmax - norm.vmin)
@@ -159,7 +161,7 @@ def colorbar(fig, mappable, ax, label, nbins=6):
     if isinstance(mappable.norm, colors.TwoSlopeNorm):
         cb.set_ticks(_diverging_ticks(mappable.norm))
     else:
-        cb.set_ticks(ticker.MaxNLocator(nbins, steps=[1, 2, 2.5, 5, 10]))
+        cb.set_ticks(ticker.MaxNLocator(nbins, steps=ROUND_STEPS))
     return cb
 
 

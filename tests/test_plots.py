@@ -213,16 +213,26 @@ def test_system_label_and_quantities_are_mathtext():
         plots.quantity("x", 1.0)
 
 
+def is_round_step(step):
+    mantissa = step / 10 ** np.floor(np.log10(step))
+    return any(np.isclose(mantissa, m) for m in (1.0, 2.0, 2.5, 5.0, 10.0))
+
+
 def test_colorbar_ticks_are_round(every_figure):
-    """Each colour bar of every figure ticks at numbers of at most 3 significant digits (the map's
-    largest growth is 6.761 W, the stability map's ranges -413 ... 57 1/s)."""
+    """Each colour bar of every figure ticks at numbers of at most 3 significant digits, evenly spaced at
+    1, 2, 2.5 or 5 times a power of ten (on each side of zero for a diverging norm); the map's largest
+    growth is 6.761 W, the stability map's ranges -413 ... 57 1/s."""
     checked = 0
     for name, fig in every_figure.items():
         for cax in colorbar_axes(fig):
-            ticks = colorbar_ticks(cax)
+            ticks = np.asarray(colorbar_ticks(cax))
             assert len(ticks) >= 3, (name, ticks)
             for v in ticks:
                 assert float(f"{v:.3g}") == pytest.approx(v, abs=1e-12), (name, v)
+            for side in (ticks[ticks <= 0], ticks[ticks >= 0]):
+                if side.size > 1:
+                    step = np.diff(side)
+                    assert np.allclose(step, step[0]) and is_round_step(step[0]), (name, ticks)
             checked += 1
     assert checked >= 8
 
@@ -234,9 +244,7 @@ def test_growth_map_legend_says_white_is_decay():
     (cs,) = [c for c in fig.axes[0].collections if isinstance(c, ContourSet)]
     assert cs.levels[0] == 0.0 and cs.levels[-1] >= 6.761  # white below 0: Re(W1) >= 0
     step = np.diff(cs.levels)
-    assert np.allclose(step, step[0]) and 7 <= step.size <= 14
-    mantissa = step[0] / 10 ** np.floor(np.log10(step[0]))
-    assert any(np.isclose(mantissa, m) for m in (1.0, 2.0, 2.5, 5.0)), step[0]  # a round step
+    assert np.allclose(step, step[0]) and 7 <= step.size <= 14 and is_round_step(step[0])
 
 
 def test_stability_map_is_diverging_and_centred_on_zero():
