@@ -93,6 +93,7 @@ nav:
       - jaxcorr.presets: api/presets.md
       - jaxcorr.bessel: api/bessel.md
       - jaxcorr.contact: api/contact.md
+      - jaxcorr.creep: api/creep.md
       - jaxcorr.creep.kalker: api/creep/kalker.md
       - jaxcorr.creep.fastsim: api/creep/fastsim.md
       - jaxcorr.creep.transient: api/creep/transient.md
@@ -101,6 +102,7 @@ nav:
       - jaxcorr.creep.operating: api/creep/operating.md
       - jaxcorr.creep.law: api/creep/law.md
       - jaxcorr.creep.transient_law: api/creep/transient_law.md
+      - jaxcorr.creep.compare: api/creep/compare.md
       - jaxcorr.receptances: api/receptances.md
       - jaxcorr.coupling: api/coupling.md
       - jaxcorr.friction: api/friction.md
@@ -117,6 +119,8 @@ nav:
       - jaxcorr.roughness: api/roughness.md
       - jaxcorr.geometric_filter: api/geometric_filter.md
       - jaxcorr.evolution: api/evolution.md
+      - jaxcorr.traffic: api/traffic.md
+      - jaxcorr.validation: api/validation.md
       - jaxcorr.validation.common: api/validation/common.md
       - jaxcorr.validation.peaks: api/validation/peaks.md
       - jaxcorr.validation.x2_case: api/validation/x2_case.md

@@ -1,13 +1,15 @@
-"""MkDocs hooks of the jaxcorr site (referenced from mkdocs.yml ``hooks:``).
+"""MkDocs hooks of the jaxcorr site (referenced from mkdocs.yml `hooks:`).
 
-1. The notebooks live in ``notebooks/`` at the repository root, outside ``docs_dir``. Each one is copied
-   into a scratch folder and added to the site as ``notebooks/<name>.ipynb``, where mkdocs-jupyter
+1. The notebooks live in `notebooks/` at the repository root, outside `docs_dir`. Each one is copied
+   into a scratch folder and added to the site as `notebooks/<name>.ipynb`, where mkdocs-jupyter
    executes and renders it. The copy matters: the kernel runs in the notebook's folder, so whatever a
-   notebook writes (notebook 03 saves ``best.toml``) lands in the scratch folder, not in the clone.
-2. The API pages are generated: every nav entry ``api/<a>/<b>.md`` that has no file in ``docs/`` becomes a
-   page holding ``::: jaxcorr.<a>.<b>`` (mkdocstrings). The list of documented modules is therefore the
-   nav of mkdocs.yml, and nothing else: renaming a module is one edit there.
-3. The benchmark scripts in ``benchmarks/`` are copied into the site as plain files, so that the
+   notebook writes (notebook 03 saves `best.toml`) lands in the scratch folder, not in the clone.
+2. The API pages are generated: every nav entry `api/<a>/<b>.md` that has no file in `docs/` becomes a
+   page holding `::: jaxcorr.<a>.<b>` (mkdocstrings). The list of documented modules is therefore the
+   nav of mkdocs.yml, and nothing else: renaming a module is one edit there. A package page shows its
+   public submodules, except where they have pages of their own (`jaxcorr.creep`: each creep module is
+   a nav entry), so that no object is rendered twice.
+3. The benchmark scripts in `benchmarks/` are copied into the site as plain files, so that the
    performance page links to the code it reports on.
 """
 
@@ -47,9 +49,17 @@ def _copy_notebook(source, target):
         json.dump(nb, fh)
 
 
-def _api_page(src_uri):
-    module = "jaxcorr." + src_uri[len("api/") : -len(".md")].replace("/", ".")
-    return f"# `{module}`\n\n::: {module}\n"
+def _api_module(src_uri):
+    return "jaxcorr." + src_uri[len("api/") : -len(".md")].replace("/", ".")
+
+
+def _api_page(src_uri, documented=()):
+    """The page of one module; a package whose submodules have pages of their own leaves them out."""
+    module = _api_module(src_uri)
+    page = f"# `{module}`\n\n::: {module}\n"
+    if any(other.startswith(module + ".") for other in documented):
+        page += "    options:\n      show_submodules: false\n"
+    return page
 
 
 @event_priority(100)  # before mkdocs-jupyter's on_files, which must see the notebooks
@@ -81,9 +91,11 @@ def on_files(files, config):
                     use_directory_urls=config.use_directory_urls,
                 )
             )
-    for path in _nav_paths(config.nav or []):
-        if path.startswith("api/") and path.endswith(".md") and files.get_file_from_path(path) is None:
-            files.append(File.generated(config, path, content=_api_page(path)))
+    api = [p for p in _nav_paths(config.nav or []) if p.startswith("api/") and p.endswith(".md")]
+    documented = [_api_module(p) for p in api]
+    for path in api:
+        if files.get_file_from_path(path) is None:
+            files.append(File.generated(config, path, content=_api_page(path, documented)))
     return files
 
 

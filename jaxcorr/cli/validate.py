@@ -1,8 +1,8 @@
 """`jaxcorr validate x2|cologne|all --out DIR [--quick]`: runs the field validation studies
-(`jaxcorr.validation`) and writes, per study, `DIR/<study>_bands.csv` (one row per band, model and
-rail: levels by year in dB re 1 um and the growth per wheelset passage), `<study>_comparison.csv` (the
-paper's statements with our numbers), `<study>_ablations.csv`, `<study>_spectra.png` (our spectra by
-year with the paper's wavelength ranges marked) and, where the study has more, `<study>_extra.npz`."""
+([`jaxcorr.validation`][jaxcorr.validation]) and writes, per study, `DIR/<study>_bands.csv` (one row per band,
+model and rail: levels by year in dB re 1 um and the growth per wheelset passage), `<study>_comparison.csv`
+(the paper's statements with our numbers), `<study>_ablations.csv`, `<study>_spectra.png` (our spectra by year
+with the paper's wavelength ranges marked) and, where the study has more, `<study>_extra.npz`."""
 
 import os
 import sys

@@ -39,9 +39,9 @@ def compare(
 ) -> dict:
     """Arrays over zeta: FASTSIM ratios per drive, the Carter/Barber functions and the lag factors.
 
-    Keys: zeta; {load,creepage}_{force,dissipation,centroid,wear} (complex); carter_q_p, carter_q_omega,
-    carter_w_p, carter_w_omega (complex); lag_<option> (complex); creepage (the FASTSIM mean creepage)
-    and carter_creepage (eq 12's).
+    Keys: `zeta`; `{load,creepage}_{force,dissipation,centroid,wear}` (complex); `carter_q_p`,
+    `carter_q_omega`, `carter_w_p`, `carter_w_omega` (complex); `lag_<option>` (complex); `creepage` (the
+    FASTSIM mean creepage, -) and `carter_creepage` (eq 12's).
     """
     g = carter.geometry(system)
     zeta = np.asarray(zetas, dtype=float)
@@ -66,7 +66,8 @@ def compare(
 
 
 def write_csv(result: dict, path) -> None:
-    """One row per zeta: |.| and arg(.) (rad) of every complex array of `compare`."""
+    """One row per zeta: |.| and arg(.) (rad) of every complex array of
+    [`compare`][jaxcorr.creep.compare.compare]."""
     keys = [k for k, v in result.items() if isinstance(v, np.ndarray) and np.iscomplexobj(v)]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
