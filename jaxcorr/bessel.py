@@ -117,7 +117,17 @@ def _bessel_jvp(primals, tangents):
 def j0(x):
     """Bessel function of the first kind of order 0, elementwise. Even in x; `J0(0) = 1`.
 
-    x: real array (any shape); the result has its shape and floating dtype.
+    x: real array (any shape, dimensionless); the result (-) has its shape and floating dtype.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    x = np.linspace(0.0, 10.0, 5)
+    print(jc.j0(x))  # 1 at x = 0, first zero near x = 2.405
+    ```
     """
     return _bessel(_as_float(x))[0]
 
@@ -126,7 +136,16 @@ def j0(x):
 def j1(x):
     """Bessel function of the first kind of order 1, elementwise. Odd in x; `J1(0) = 0`, `J1'(0) = 1/2`.
 
-    x: real array (any shape); the result has its shape and floating dtype.
+    x: real array (any shape, dimensionless); the result (-) has its shape and floating dtype.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    print(jc.j1(np.array([0.0, 1.8412])))  # 0, then the maximum 0.5819 of J1
+    ```
     """
     return _bessel(_as_float(x))[1]
 

@@ -97,7 +97,20 @@ def contact_force_matrix(system, omega, spacings):
     """Contact forces per unit roughness, M[..., j, l] = P_j / r_l (N/m, complex), shape
     omega.shape + (n, n): the force at wheel j for a unit roughness amplitude under wheel l alone,
     M = [H_r + (H_w + 1/k_H) I]^{-1}. Its peaks are the resonances of the coupled wheels and rail,
-    among them the local rail bending modes between the wheelsets. omega (rad/s)."""
+    among them the local rail bending modes between the wheelsets. omega (rad/s).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    omega = 2 * np.pi * np.array([100.0, 500.0])  # rad/s
+    m = jc.contact_force_matrix(system, omega, (0.0, 2.5))
+    print(m.shape)  # (2, 2, 2): P_j / r_l in N/m
+    ```
+    """
     return _contact_force_matrix(system, omega, jnp.asarray(check_spacings(spacings), dtype=float))
 
 
@@ -113,7 +126,18 @@ def _contact_force_matrix(system, omega, s):
 
 def bogie_response(system, speed, wavelength, spacings):
     """Response of wheels s_j (m) behind the leading one, all identical to `system`'s wheel, at
-    (speed V in m/s, wavelength lambda in m) broadcast together. See the module docstring."""
+    (speed V in m/s, wavelength lambda in m) broadcast together. See the module docstring.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    b = jc.bogie_response(system, 30.0, 0.065, (0.0, 2.5))  # two wheelsets 2.5 m apart
+    print(b.w1.shape, b.w1_rail)  # (2,) per wheel (W); the pair's W1 in rail coordinates (W)
+    ```
+    """
     spacings = check_spacings(spacings)
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")

@@ -62,6 +62,15 @@ def enable_compilation_cache(
     min_compile_time: programs compiled faster than this (s) are not written. Call it before the first
     computation; calling it again with another directory moves the cache (JAX's in-memory handle on the
     old directory is reset). A directory that cannot be created raises OSError.
+
+    Example:
+
+    ```python
+    import tempfile
+    import jaxcorr as jc
+
+    print(jc.enable_compilation_cache(tempfile.mkdtemp()))  # the cache directory, or None
+    ```
     """
     if cache_disabled():
         return None

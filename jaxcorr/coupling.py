@@ -163,7 +163,18 @@ def response(system, speed, wavelength, table=None):
     """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together. table:
     optional log-frequency table of the track receptance
     ([`jaxcorr.receptances.grid_table`][jaxcorr.receptances.grid_table]) to interpolate instead of evaluating
-    the track model at every point of a map."""
+    the track model at every point of a map.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    r = jc.response(system, 30.0, 0.065)  # V = 30 m/s, lambda = 65 mm
+    print(abs(r.p1), abs(r.w1))  # |P1| (N) and |W1| (W) for the preset's ripple amplitude
+    ```
+    """
     t = transfer(system, speed, wavelength)
     h_track = None if table is None else hermite_interpolate(table, t.omega)
     p1 = normal_load_amplitude(system, t.omega, t.k_hertz, h_track)

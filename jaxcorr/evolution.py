@@ -137,7 +137,22 @@ def _years(rate, initial_level, threshold):
 def years_to_threshold(traffic, wavelengths, initial_levels, threshold=DEFAULT_THRESHOLD, law=DEFAULT_LAW):
     """Years until each band's equivalent peak amplitude sqrt(2) r_k reaches `threshold` (m); shape
     (n_wavelengths,). initial_levels: dB re 1 um per wavelength. Differentiable in the traffic (every
-    class's system), the initial levels, the threshold and the wear law."""
+    class's system), the initial levels, the threshold and the wear law.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+    from jaxcorr import evolution
+
+    system = jc.load_preset("x2_uic60")
+    traffic, law = jc.read_traffic(evolution.example_traffic_path(), system)
+    lam = np.array([0.04, 0.05])  # wavelengths (m)
+    years = jc.years_to_threshold(traffic, lam, np.zeros(2), 50e-6, law)  # from 0 dB re 1 um
+    print(years)  # years to a 50 um peak amplitude (inf where the band does not grow)
+    ```
+    """
     return _years(annual_exponent(traffic, wavelengths, law), jnp.asarray(initial_levels), threshold)
 
 
@@ -185,7 +200,22 @@ def _forecast_arrays(traffic, wavelengths, initial_levels, years, threshold, law
 def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD, law=DEFAULT_LAW):
     """Roughness level spectra after each of `years` years (int >= 1) of `traffic` for one-third-
     octave `bands` (indices k, eq 2) starting from `initial_levels` (dB re 1 um, one per band).
-    Jitted after the checks; returns a [`Forecast`][jaxcorr.evolution.Forecast]."""
+    Jitted after the checks; returns a [`Forecast`][jaxcorr.evolution.Forecast].
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+    from jaxcorr import evolution
+
+    system = jc.load_preset("x2_uic60")
+    traffic, law = jc.read_traffic(evolution.example_traffic_path(), system)
+    bands = np.arange(3, 9)  # one-third-octave bands k: 20 mm to 63 mm
+    f = jc.forecast(traffic, bands, np.zeros(6), 2, law=law)  # 2 years from 0 dB re 1 um
+    print(f.levels[-1])  # dB re 1 um per band after two years
+    ```
+    """
     bands = np.atleast_1d(np.asarray(bands, dtype=int))
     lam = band_wavelengths(bands)
     initial_levels = np.asarray(initial_levels, dtype=float)
@@ -260,7 +290,19 @@ def read_traffic(path, base):
     and model come from it; default: those of `base`) and optional wheelset_spacings (m, a bogie).
     The track of every class is `base`'s (one line); a class with its own preset takes nothing else
     from `base` (so command-line `--set` changes reach it only through the track).
-    Returns (tuple of VehicleClass, wear law)."""
+    Returns (tuple of VehicleClass, wear law).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+    from jaxcorr import evolution
+
+    system = jc.load_preset("x2_uic60")  # the line's track
+    traffic, law = jc.read_traffic(evolution.example_traffic_path(), system)
+    print([c.name for c in traffic], type(law).__name__)  # three classes, ArchardWear
+    ```
+    """
     try:
         with open(path, "rb") as fh:
             data = tomllib.load(fh)

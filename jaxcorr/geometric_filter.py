@@ -187,7 +187,19 @@ def dynamics_omitted_growth(system, speed, wavelength, law=None):
     (Müller 1999, Fig 6): P1 = k_H Delta, Omega1 = 0, W1 = W_P k_H Delta times the lag factor of
     `model.lag` (and the geometric gain with `model.geometric_filter = "muller"`); law: a wear law of
     [`jaxcorr.wear`][jaxcorr.wear] (its default when None). Broadcast over speed V (m/s) and wavelength lambda
-    (m); independent of V."""
+    (m); independent of V.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    lam = np.array([0.03, 0.06, 0.12])  # m
+    print(jc.dynamics_omitted_growth(system, 30.0, lam))  # growth exponent per passage (-)
+    ```
+    """
     from . import coupling
     from .wear import DEFAULT_LAW, wear_factor
 

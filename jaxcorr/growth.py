@@ -25,6 +25,19 @@ def w1(system, speed, wavelength):
 
     speed: V (m/s, > 0); wavelength: lambda (m, > 0); arrays broadcast together (NumPy rules), e.g.
     `w1(s, v[:, None], lam[None, :])` for a grid. Re(W1) < 0 means growth.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    v = np.array([20.0, 40.0])  # speeds (m/s)
+    lam = np.linspace(0.03, 0.1, 8)  # wavelengths (m)
+    w = jc.w1(system, v[:, None], lam[None, :])  # (2, 8) complex, W
+    print(w.real.min())  # < 0: some wavelength grows
+    ```
     """
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
@@ -35,7 +48,17 @@ def w1(system, speed, wavelength):
 
 
 def re_w1(system, speed, wavelength):
-    """Re(W1) (W), the growth indicator (negative = growth); broadcasts like [`w1`][jaxcorr.growth.w1]."""
+    """Re(W1) (W), the growth indicator (negative = growth); broadcasts like [`w1`][jaxcorr.growth.w1].
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    print(jc.re_w1(system, 30.0, 0.065))  # W; negative: this ripple grows
+    ```
+    """
     return jnp.real(w1(system, speed, wavelength))
 
 
@@ -73,6 +96,17 @@ def growth_map(system, speeds, wavelengths):
     speeds (n_s,) m/s; wavelengths (n_l,) m, strictly increasing, n_l >= 3. Compiles once per (shapes,
     dtypes, model options) and is differentiable: the minimum by the envelope theorem, `λ*` by the
     implicit-function theorem (`jaxcorr._worst`). Returns a [`GrowthMap`][jaxcorr.growth.GrowthMap].
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    m = jc.growth_map(system, np.linspace(10.0, 60.0, 6), np.linspace(0.02, 0.2, 91))
+    print(m.dominant_frequency)  # f* (Hz) per speed: 442 Hz at 10 m/s ... 474 Hz at 60 m/s
+    ```
     """
     check_grid(speeds, wavelengths)
     if _concrete(speeds, wavelengths):
@@ -100,6 +134,20 @@ def worst_re_w1(system, speeds, wavelengths):
 
     The derivative is the partial derivative at the refined minimiser (envelope theorem): it costs one
     map plus one point, not a differentiated map.
+
+    Example:
+
+    ```python
+    import jax
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    speeds, lam = np.array([20.0, 40.0]), np.linspace(0.02, 0.2, 46)
+    print(jc.worst_re_w1(system, speeds, lam))  # W, most negative Re(W1) of the map
+    g = jax.grad(jc.worst_re_w1)(system, speeds, lam)  # a System of derivatives
+    print(g.contact.tractive_ratio)  # W per unit of tau
+    ```
     """
     check_grid(speeds, wavelengths)
     if _concrete(speeds, wavelengths):

@@ -152,7 +152,19 @@ def locate(system, conditions):
 def worst_growth(system, conditions):
     """Exact worst growth g (W) over `conditions` (see the module docstring), differentiable in
     `system` (forward and reverse mode) with the envelope-theorem derivative. Over several positions,
-    the worst one (and its gradient)."""
+    the worst one (and its gradient).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    conditions = jc.Conditions(np.array([20.0, 30.0, 40.0]), np.linspace(0.02, 0.2, 46))
+    print(jc.worst_growth(system, conditions))  # g (W), < 0: growth
+    ```
+    """
     speeds, wavelengths, coeffs = _arrays(conditions)
     systems = _systems(system, conditions)
     if len(systems) == 1:
@@ -218,7 +230,19 @@ def worst_growth_and_grad(system, conditions):
 
 def worst_wavelength(system, conditions):
     """`λ*` (m) of the worst growth, differentiable: `dλ*/dθ` = -f_lambda,theta /
-    f_lambda,lambda at an interior minimiser (0 on a band edge). At the worst position if several."""
+    f_lambda,lambda at an interior minimiser (0 on a band edge). At the worst position if several.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    conditions = jc.Conditions(np.array([20.0, 30.0, 40.0]), np.linspace(0.02, 0.2, 46))
+    print(jc.worst_wavelength(system, conditions))  # lambda* (m)
+    ```
+    """
     arrays = _arrays(conditions)
     systems = _systems(system, conditions)
     j = _worst_position(systems, arrays)[0] if len(systems) > 1 else 0
@@ -238,7 +262,19 @@ def soft_worst_growth(system, conditions, temperature):
     g_T = -T log( mean_i exp(-f_i / T) ), f_i = Re(W1) at every (speed, wavelength, position) grid point
     (the weighted row f(lambda) for a traffic-weighted objective). temperature: T (W, > 0).
     min f <= g_T <= min f + T log N (N grid points), g_T -> min f as T -> 0; every point contributes to
-    the gradient, so it is smooth where the exact minimum switches between speeds or positions."""
+    the gradient, so it is smooth where the exact minimum switches between speeds or positions.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    conditions = jc.Conditions(np.array([20.0, 30.0, 40.0]), np.linspace(0.02, 0.2, 46))
+    print(jc.soft_worst_growth(system, conditions, 0.01))  # g_T (W), within T log N of g
+    ```
+    """
     if not isinstance(temperature, jax.core.Tracer):
         t = float(temperature)
         if not (np.isfinite(t) and t > 0):

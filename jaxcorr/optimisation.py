@@ -163,7 +163,8 @@ def optimise(
     others=(),
     progress=True,
 ):
-    """Raise the worst growth of `system` over `conditions` by varying `vary` = {path: (lo, hi)}.
+    """Raise the worst growth g (W) of `system` over `conditions` by varying `vary` = {path: (lo, hi)}
+    (bounds in the parameter's SI unit).
 
     constraints: callables c(system) -> scalar, feasible when >= 0
     ([`minimum_value`][jaxcorr.optimisation.minimum_value],
@@ -175,6 +176,19 @@ def optimise(
     presets: another track or vehicle) that receive the same varied values; g is then the worst over all of
     them, and constraints apply to each. Every other parameter stays fixed. Returns a
     [`Result`][jaxcorr.optimisation.Result] (its `system` is `system` with the best values).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    conditions = jc.Conditions(np.array([30.0]), np.linspace(0.03, 0.12, 31))
+    vary = {"wheel.suspension_stiffness": (1e5, 1e7)}  # N/m, the bounds
+    r = jc.optimise(system, conditions, vary, max_iter=10, progress=False)
+    print(r.system.wheel.suspension_stiffness)  # N/m, the best value found
+    ```
     """
     family = [system, *others]
     bounds = make_bounds(system, vary)

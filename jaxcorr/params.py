@@ -596,13 +596,33 @@ RANGES: dict[str, tuple[float, float, bool, bool, str]] = {
 
 
 def parameter_paths(system: Any, include_static: bool = True) -> list[str]:
-    """Dotted paths of every parameter of `system` (public spelling, e.g. `rail.youngs_modulus`);
-    without `include_static`, only the dynamic ones (no model options, no track.beam/track.layers)."""
+    """Dotted paths of every parameter of `system` (public spelling, e.g. `rail.youngs_modulus`, in Pa);
+    without `include_static`, only the dynamic ones (no model options, no track.beam/track.layers).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    print(jc.parameter_paths(system, include_static=False)[:3])  # rail.youngs_modulus, ...
+    ```
+    """
     return [p for p, info, _ in iter_fields(system) if include_static or not info.is_static]
 
 
 def get(system: Any, path: str) -> Any:
-    """Value at a dotted path."""
+    """Value at a dotted path, in the parameter's SI unit (a string for a model option).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    print(jc.get(system, "contact.normal_load"))  # N
+    ```
+    """
     obj = system
     for name in resolve_path(system, path):
         obj = getattr(obj, name)
@@ -645,11 +665,21 @@ def _owner_info(system, names):
 
 
 def replace(system: System, updates: dict[str, Any]) -> System:
-    """Functional update: a copy of `system` with `{dotted_path: value}` applied.
+    """Functional update: a copy of `system` with `{dotted_path: value}` applied (values in SI units).
 
     Concrete values are validated (`ParameterError`, a `ValueError`, naming path, value and valid
     range); traced values (inside `jit`/`grad`) are passed through unchecked. An option takes the
     allowed value it equals (`track.layers = 1.0` from the command line is stored as `1`).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    heavier = jc.replace(system, {"contact.normal_load": 120e3, "model.lag": "none"})  # N; an option
+    print(jc.get(heavier, "contact.normal_load"))
+    ```
     """
     for path, value in updates.items():
         names = resolve_path(system, path)
@@ -740,7 +770,17 @@ def check_value(path: str, value: Any) -> None:
 
 
 def validate(system: System) -> System:
-    """Check every concrete parameter of `system`; returns it unchanged or raises ParameterError."""
+    """Check every concrete parameter of `system` (SI values) against its valid range; returns it unchanged
+    or raises ParameterError.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.validate(jc.load_preset("afferrante2009"))  # unchanged, or ParameterError
+    ```
+    """
     for path, info, owner in iter_fields(system):
         _check(path, info, getattr(owner, path.rsplit(".", 1)[-1]))
     return validate_relations(system)

@@ -105,7 +105,16 @@ def rms_from_level(level):
 
 def iso3095_limit(bands=ISO3095_BANDS):
     """ISO 3095:2013 limit levels (dB re 1 um) for band indices `bands` (-5 ... 16, i.e. 3.15 mm to
-    400 mm); ValueError outside the table."""
+    400 mm); ValueError outside the table.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    print(jc.iso3095_limit([10, 0, -5]))  # dB re 1 um at 100 mm, 10 mm and 3.15 mm
+    ```
+    """
     table = dict(zip(ISO3095_BANDS, ISO3095_LEVELS_DB, strict=False))
     bands = [int(k) for k in np.atleast_1d(bands)]
     missing = [k for k in bands if k not in table]
@@ -164,6 +173,17 @@ def band_levels(z, spacing, bands, detrend="linear"):
     (remove the least-squares line), "mean" or "none". r_k^2 is the sum of the one-sided FFT energies
     of the bins in band k, so that sum_k r_k^2 over all bands = variance of the detrended profile.
     ValueError for a band the profile does not resolve (no FFT bin in it).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    bands = np.arange(0, 10)  # k: 10 mm ... 80 mm
+    x, z = jc.synthetic_profile(np.full(10, 5.0), bands, 20.0, 0.001)  # 5 dB re 1 um in each band
+    print(jc.band_levels(z, 0.001, bands))  # 5 dB back, to round-off
+    ```
     """
     z = jnp.asarray(z)
     n = z.shape[0]
@@ -202,6 +222,16 @@ def synthetic_profile(levels, bands, length, spacing, seed=0):
     phase (NumPy generator seeded with `seed`); other wavelengths are absent. length, spacing: of the
     profile (m). Returns (x, z) in m; [`band_levels`][jaxcorr.roughness.band_levels] of it gives `levels` back
     to round-off.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    x, z = jc.synthetic_profile(np.array([10.0, 5.0]), np.array([5, 6]), 10.0, 0.001)  # 10 m at 1 mm
+    print(x.shape, z.std())  # heights z (m) at positions x (m)
+    ```
     """
     n = int(round(length / spacing))
     bins, weights = _bin_bands(n, spacing)

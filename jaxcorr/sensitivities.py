@@ -94,10 +94,23 @@ def finite_difference(fun, system, path, value):
 
 
 def sensitivity(system, conditions, finite_differences=True, progress=None):
-    """Gradient, finite difference and elasticity of the worst growth g and of `λ*` for every numeric
-    parameter of `system` over `conditions`
+    """Gradient, finite difference and elasticity of the worst growth g (W) and of `λ*` (m) for every
+    numeric parameter of `system` (SI units) over `conditions`
     ([`jaxcorr.objectives.Conditions`][jaxcorr.objectives.Conditions]). progress: optional callable(i, n) for
-    the finite-difference loop. Returns a [`Sensitivity`][jaxcorr.sensitivities.Sensitivity]."""
+    the finite-difference loop. Returns a [`Sensitivity`][jaxcorr.sensitivities.Sensitivity].
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    conditions = jc.Conditions(np.array([30.0]), np.linspace(0.03, 0.12, 31))
+    s = jc.sensitivity(system, conditions, finite_differences=False)
+    print(s.paths[:3], s.elasticity[:3])  # the three most influential parameters, (p/g) dg/dp (-)
+    ```
+    """
     paths, skipped = numeric_paths(system)
 
     def g_fun(s):

@@ -320,8 +320,20 @@ def _with_tau(system, tau):
 
 
 def stability_map(system, speeds, tractive_ratios) -> StabilityMap:
-    """[`StabilityMap`][jaxcorr.stability.StabilityMap] of `system` on the grid speeds x tractive_ratios
-    (vmapped, jitted)."""
+    """[`StabilityMap`][jaxcorr.stability.StabilityMap] of `system` on the grid speeds (n_s,) m/s x
+    tractive_ratios (n_t,) (-) (vmapped, jitted): margin (1/s, > 0 stable) and frequency (Hz).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    m = jc.stability_map(system, np.array([20.0, 40.0]), np.array([0.1, 0.5, 0.9]))
+    print(m.margin.shape, (m.margin > 0).all())  # (3, 2) in 1/s; > 0 stable
+    ```
+    """
     _check_inertia(system)
     speeds = jnp.asarray(speeds, dtype=float)
     taus = jnp.asarray(tractive_ratios, dtype=float)

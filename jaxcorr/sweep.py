@@ -68,9 +68,22 @@ def _pad(a, size):
 def map_chunked(
     system, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, keep_map=True, progress=False
 ):
-    """[`jaxcorr.growth_map`][jaxcorr.growth.growth_map] evaluated in chunks of speeds, each sharded over
-    `n_devices` devices (all by default). Same result to round-off. keep_map=False returns `re_w1 = None` and
-    keeps only the per-speed summary (bounded memory for any number of speeds)."""
+    """[`jaxcorr.growth_map`][jaxcorr.growth.growth_map] (speeds (n_s,) m/s, wavelengths (n_l,) m, Re(W1)
+    in W) evaluated in chunks of speeds, each sharded over `n_devices` devices (all by default). Same result
+    to round-off. keep_map=False returns `re_w1 = None` and keeps only the per-speed summary (bounded memory
+    for any number of speeds).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    m = jc.map_chunked(system, np.linspace(10.0, 60.0, 51), np.linspace(0.02, 0.2, 91), chunk_points=1000)
+    print(m.dominant_frequency.shape)  # (51,) Hz, as jc.growth_map gives
+    ```
+    """
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
     check_frequencies(system.track, grid_frequencies(v, lam))
@@ -173,6 +186,18 @@ def parameter_sweep(
     value is checked against the parameter's valid range first. The n systems are evaluated with `vmap` in
     chunks of `chunk_points` grid points, sharded over `n_devices` devices. Returns a
     [`Sweep`][jaxcorr.sweep.Sweep].
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    values = {"contact.tractive_ratio": np.array([0.1, 0.3, 0.5])}  # tau (-)
+    sweep = jc.parameter_sweep(system, values, np.array([30.0]), np.linspace(0.03, 0.12, 31))
+    print(sweep.worst, sweep.wavelength)  # W and m, one per tractive ratio
+    ```
     """
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
@@ -218,7 +243,21 @@ def parameter_sweep(
 
 def product_sweep(system, axes, speeds, wavelengths, **kwargs):
     """[`parameter_sweep`][jaxcorr.sweep.parameter_sweep] over every combination of `axes` = {path: 1-D
-    values}; the result's arrays are flat, `shape` gives the grid (one axis per path, in order)."""
+    values in the parameters' SI units}; speeds (n_s,) m/s, wavelengths (n_l,) m. The result's arrays are
+    flat (worst in W, wavelength in m, speed in m/s), `shape` gives the grid (one axis per path, in order).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    axes = {"contact.tractive_ratio": np.array([0.1, 0.5]), "contact.normal_load": np.array([6e4, 1e5])}
+    sweep = jc.product_sweep(system, axes, np.array([30.0]), np.linspace(0.03, 0.12, 31))
+    print(sweep.shape, sweep.worst.reshape(sweep.shape))  # (2, 2) grid of worst growth (W)
+    ```
+    """
     flat, shape = product(axes)
     res = parameter_sweep(system, flat, speeds, wavelengths, **kwargs)
     return dataclasses.replace(res, shape=shape)

@@ -75,14 +75,36 @@ def growth_exponent(system, speed, wavelength, law=DEFAULT_LAW):
     """Growth exponent per wheel passage, r = -kappa Re(W1 / Delta), kappa = k_E / (rho 2b V) (-; > 0
     grows), broadcast over speed V (m/s) and wavelength lambda (m); law: a wear law
     ([`EnergyWear`][jaxcorr.wear.EnergyWear] by default, k_E = 1e-9 kg/J, rho = 7800 kg/m^3, or
-    [`ArchardWear`][jaxcorr.wear.ArchardWear]). After n passages Delta_n = Delta_0 exp(n r)."""
+    [`ArchardWear`][jaxcorr.wear.ArchardWear]). After n passages Delta_n = Delta_0 exp(n r).
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    r = jc.growth_exponent(system, 30.0, np.array([0.05, 0.065, 0.08]))  # per passage (-)
+    print(r)  # > 0 grows: Delta_n = Delta_0 exp(n r)
+    ```
+    """
     re = jnp.real(w1(system, speed, wavelength))
     return -wear_factor(system, speed, law) * re / system.ripple.amplitude
 
 
 def passes_to_grow(system, speed, wavelength, from_amplitude, to_amplitude, law=DEFAULT_LAW):
     """Number of wheel passages for the ripple to grow from `from_amplitude` to `to_amplitude` (m)
-    under the wear law `law`; `inf` where it does not grow."""
+    under the wear law `law`; `inf` where it does not grow.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    print(jc.passes_to_grow(system, 30.0, 0.065, 1e-6, 10e-6))  # passages from 1 um to 10 um
+    ```
+    """
     r = growth_exponent(system, speed, wavelength, law)
     log_ratio = jnp.log(jnp.asarray(to_amplitude) / from_amplitude)
     grows = r > 0
@@ -91,7 +113,18 @@ def passes_to_grow(system, speed, wavelength, from_amplitude, to_amplitude, law=
 
 def wear_rate(system, speed, wavelength, law=DEFAULT_LAW):
     """Müller's complex wear rate per passage, lambda = -kappa W1 / Delta (-): Re = growth exponent,
-    Im = phase drift of the ripple per passage (rad)."""
+    Im = phase drift of the ripple per passage (rad).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    rate = jc.wear_rate(system, 30.0, 0.065)  # complex, per passage
+    print(rate.real, rate.imag)  # growth exponent (-) and phase drift (rad)
+    ```
+    """
     return -wear_factor(system, speed, law) * w1(system, speed, wavelength) / system.ripple.amplitude
 
 
@@ -113,7 +146,17 @@ def mean_wear_depth(system, speed, law=DEFAULT_LAW):
 def bogie_growth_exponent(system, speed, wavelength, spacings, law=DEFAULT_LAW):
     """Growth exponent per passage of the whole group of wheels s_j apart ([`jaxcorr.bogie`][jaxcorr.bogie]),
     -kappa Re(W1_rail / Delta) (-); for wheels that do not interact, standing alike in their bays, it
-    is n times one wheel's."""
+    is n times one wheel's.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    print(jc.bogie_growth_exponent(system, 30.0, 0.065, (0.0, 2.5)))  # per bogie passage (-)
+    ```
+    """
     w1_rail = bogie_response(system, speed, wavelength, spacings).w1_rail
     return -wear_factor(system, speed, law) * jnp.real(w1_rail) / system.ripple.amplitude
 

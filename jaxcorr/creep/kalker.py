@@ -372,6 +372,14 @@ def kalker_coefficients(a_over_b: ArrayLike, poisson_ratio: ArrayLike):
 
     Raises:
         ValueError: for concrete inputs outside the ranges above (inside jit the values pass unchecked).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    print(jc.kalker_coefficients(1.0, 0.25))  # C11, C22, C23, C33 (-) of a circular contact, nu = 0.25
+    ```
     """
     if _is_concrete(a_over_b):
         _check_range("a_over_b", a_over_b, 0.0, math.inf, True, "semi-axis ratio a/b, a along rolling")

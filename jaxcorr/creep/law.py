@@ -145,6 +145,16 @@ def wear_distribution(
       transient FASTSIM ([`jaxcorr.creep.transient_law`][jaxcorr.creep.transient_law]), w1 = (mu H V / k_w) dy
       depth1.
     - `"carter"` has no lateral resolution: ValueError.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009", {"model.creep": "fastsim", "model.creep_grid": 16})
+    d = jc.wear_distribution(system, 30.0, 0.065)  # V (m/s), lambda (m)
+    print(d.y.shape, abs(d.depth1).max())  # strip centres y (m); first-order wear depth per passage (m)
+    ```
     """
     creep = check_creep(system)
     if creep == "carter":

@@ -168,6 +168,16 @@ def rolling_transfer(
     the elliptic pressure the slip zone at small tractive ratio is a few per cent of the patch (it grows like
     tau^2), so nx must be large to resolve it; the parabolic pressure's grows like tau.
     Returns [`RollingTransfer`][jaxcorr.creep.transfer.RollingTransfer]. Cost grows like nx^2 ny / zeta_min.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    t = jc.rolling_transfer(system, 0.065, nx=20, ny=10)  # lambda = 65 mm, a coarse grid
+    print(abs(t.force), abs(t.dissipation))  # transient over quasi-steady force and dissipation (-)
+    ```
     """
     if drive not in DRIVE_OPTIONS:
         raise ValueError(f"drive = {drive!r} is not one of {', '.join(DRIVE_OPTIONS)}")

@@ -41,7 +41,16 @@ _GROUPS = {"rail": Rail, "wheel": Wheel, "contact": Contact, "ripple": Ripple, "
 
 
 def list_presets():
-    """Names of the presets shipped with jaxcorr, sorted."""
+    """Names of the presets shipped with jaxcorr, sorted (each a System in SI units).
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    print(jc.list_presets())  # ['afferrante2009', ...]
+    ```
+    """
     return sorted(p.name[:-5] for p in resources.files(__package__).iterdir() if p.name.endswith(".toml"))
 
 
@@ -116,8 +125,18 @@ def load_preset(name_or_path, overrides=None):
     """Load a shipped preset by name, or a preset TOML file by path, and apply `overrides`.
 
     name_or_path: a name from [`list_presets`][jaxcorr.presets.list_presets] or a path ending in `.toml`.
-    overrides: optional `{dotted_path: value}` applied with [`jaxcorr.replace`][jaxcorr.params.replace].
+    overrides: optional `{dotted_path: value}` (SI units) applied with
+    [`jaxcorr.replace`][jaxcorr.params.replace].
     Raises `ParameterError` (a `ValueError`) for unknown names, bad files and invalid values.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009", {"contact.tractive_ratio": 0.2})  # tau (-)
+    print(system.contact.tractive_ratio)
+    ```
     """
     text = _read(str(name_or_path))
     try:
@@ -161,8 +180,18 @@ def _toml_value(value):
 
 
 def preset_toml(system, name="custom", description=""):
-    """TOML text of `system` that [`load_preset`][jaxcorr.presets.load_preset] reads back to an equal
-    System."""
+    """TOML text of `system` (every value in SI units) that [`load_preset`][jaxcorr.presets.load_preset]
+    reads back to an equal System.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    text = jc.preset_toml(jc.load_preset("afferrante2009"), name="mine")
+    print(text.splitlines()[0])  # write it to mine.toml and jc.load_preset("mine.toml") reads it back
+    ```
+    """
     track_kind = {cls: k for k, cls in TRACK_MODELS.items()}[type(system.track)]
     lines = [f"name = {_toml_value(name)}", f"description = {_toml_value(description)}", ""]
     groups = {"track": {"model": track_kind}}

@@ -21,8 +21,20 @@ _TRACK_RECEPTANCES = {
 
 
 def receptance(track, omega, x=0.0):
-    """Rail receptance of `track` at angular frequency `omega` (rad/s), at distance `x` (m) from the
-    force (x = 0: point receptance). Broadcasts over `omega`."""
+    """Rail receptance (m/N, complex, positive downward) of `track` at angular frequency `omega` (rad/s),
+    at distance `x` (m) from the force (x = 0: point receptance). Broadcasts over `omega`.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    omega = 2 * np.pi * np.array([100.0, 500.0, 1000.0])  # rad/s
+    print(abs(jc.receptance(system.track, omega)))  # |point receptance| (m/N)
+    ```
+    """
     try:
         fun = _TRACK_RECEPTANCES[type(track)]
     except KeyError:

@@ -33,7 +33,19 @@ def modal_receptance(wheel, omega):
 
 @jax.jit
 def wheel_receptance(wheel, omega):
-    """Vertical receptance of the wheel: rigid mass on its primary suspension, plus its flexible modes.
-    Without suspension and modes it is exactly the rigid mass of eq 30."""
+    """Vertical receptance of the wheel (m/N, complex) at angular frequency `omega` (rad/s): rigid mass on
+    its primary suspension, plus its flexible modes. Without suspension and modes it is exactly the rigid
+    mass of eq 30.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    print(jc.wheel_receptance(system.wheel, 2 * np.pi * 500.0))  # m/N, about -1 / (M w^2)
+    ```
+    """
     rigid = 1 / (-wheel.mass * omega**2 + suspension_stiffness(wheel, omega))
     return rigid + modal_receptance(wheel, omega)

@@ -276,6 +276,16 @@ def make_plan(
     centre of the static patch, as on the frequency-domain grid of `model.creep_grid`.
     `transient_fastsim` moves the material one element per step, dx = V dt: the step is shortened
     where needed so that 2 a0 / (V dt) is an even whole number, at least nx.
+
+    Example:
+
+    ```python
+    import jaxcorr as jc
+
+    system = jc.load_preset("x2_uic60")  # a discrete track: the time domain takes discrete or continuous
+    plan = jc.make_plan(system, 30.0, 0.5)  # 0.5 m of travel at 30 m/s
+    print(plan.n_steps, plan.dt)  # time steps, step (s)
+    ```
     """
     check_system(system)
     try:
@@ -669,6 +679,21 @@ def simulate(system, plan, profile):
     [`Plan`][jaxcorr.timedomain.integrate.Plan] from [`make_plan`][jaxcorr.timedomain.integrate.make_plan]
     (static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
     force), sampled at `plan.profile_positions()` (2 n_steps + 1 values). Compiles once per plan.
+
+    Example:
+
+    ```python
+    import jax
+    import numpy as np
+    import jaxcorr as jc
+
+    jax.config.update("jax_enable_x64", True)
+    system = jc.load_preset("x2_uic60")
+    plan = jc.make_plan(system, 30.0, 0.5)  # 0.5 m at 30 m/s
+    x = plan.profile_positions()  # m
+    record = jc.simulate(system, plan, 1e-6 * np.cos(2 * np.pi * x / 0.065))  # 1 um ripple, 65 mm
+    print(record.normal_force.min(), record.normal_force.max())  # contact force P (N)
+    ```
     """
     return _pass(system, plan, profile)[1]
 

@@ -10,7 +10,7 @@ F(S_{k-1}, u_k) with u = (P, xi) linearised, dS_k = A dS_{k-1} + B du_k; with du
 periodic response is S = (I - exp(-i omega dt) A)^-1 B U, and Fx_k = Fx(S_{k-1}, u_k) gives complex
 coefficients of omega; W is there the friction work that a rail point has received when it leaves the grid
 (times V per unit length: V sum_j strip_work_j dy), referred to the ripple's phase at that point, exp(i k X)
-with X = x + grid.x[-1], as ``model.creep = "transient_fastsim"`` defines it. Both enter the wheel-inertia
+with X = x + grid.x[-1], as `model.creep = "transient_fastsim"` defines it. Both enter the wheel-inertia
 coupling of Afferrante & Ciavarella (2009), eqs 25–28, as
 [`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer] does.
 """

@@ -131,7 +131,24 @@ def validation_table(
     that number, n x n (the reference's `model.creep_grid` is then set to it). `transient_fastsim`: W1 is the
     harmonic of the friction work that each rail point received in its passage of the patch, V sum_j
     strip_work_j dy, at the rail point where it landed (`plan.strip_offset` behind the contact), which is what
-    that `model.creep` calls W1 (the wear deposited at a fixed rail point, in watts)."""
+    that `model.creep` calls W1 (the wear deposited at a fixed rail point, in watts).
+
+    Example:
+
+    ```python
+    import dataclasses
+
+    import jax
+    import jaxcorr as jc
+
+    jax.config.update("jax_enable_x64", True)  # the time-domain pass resolves a 0.1 um ripple in float64
+    s = jc.load_preset("x2_uic60")
+    system = dataclasses.replace(s, track=jc.timedomain.smeared(s.track))  # sleepers smeared
+    v = jc.validation_table(system, 30.0, [300.0, 800.0], margin=5.0, settle_time=0.03)  # V (m/s), f (Hz)
+    # |P1| over the linear model's, less 1 (-), and the phase error (deg): a few per cent and degrees here
+    print(v.magnitude_error["p1"], v.phase_error_deg["p1"])
+    ```
+    """
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     if np.any(f <= 0):
         raise ParameterError("frequencies must be > 0 (Hz)")
