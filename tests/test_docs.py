@@ -9,6 +9,11 @@ kernels inherit the session's cache directory (tests/conftest.py), so they share
 other and with the tests, and tests/conftest.py hands this module out first so that the build is not the
 tail of a parallel run.
 
+The pages read as written: no raw reST role (`:func:`...) on any page, every cross-reference resolved, no
+italics made by stray asterisks on the API pages, no private module rendered, and a page entry for every
+public module and every public name of the package (tests/test_docstrings.py checks the docstrings
+themselves without the build).
+
 Besides the build: the Python example of the README runs and gives the paper's regime, it is the same as the
 one on the home page, the README stays a landing page, and no page cites internal design notes or source
 files of the project's working material.
@@ -93,6 +98,89 @@ def test_api_pages_document_the_functions(site, module, names):
     html = read(out, f"api/{module}")
     for name in names:
         assert f'id="jaxcorr.{module}.{name}"' in html, name
+
+
+def site_pages(site_dir):
+    """(page path, html) of every page of the built site."""
+    for path in sorted(glob.glob(os.path.join(site_dir, "**", "*.html"), recursive=True)):
+        with open(path, encoding="utf-8") as fh:
+            yield os.path.relpath(path, site_dir), fh.read()
+
+
+RAW_ROLE = re.compile(r":(?:py:)?(?:func|class|mod|data|meth|attr|obj|exc|const|ref):")
+
+
+def test_pages_show_no_raw_rest_roles(site):
+    """Docstrings are Markdown: a reST role (`:func:` followed by a code span) would show as written."""
+    _, out = site
+    pages = list(site_pages(out))
+    assert len(pages) > 50
+    found = [f"{page}: {m.group(0)}" for page, html in pages for m in RAW_ROLE.finditer(html)]
+    assert found == []
+
+
+def test_cross_references_resolve(site):
+    """Every autorefs link was resolved into an anchor: an unresolved one is a strict-mode warning (the
+    clean build above fails on it) and would be left in the page as its Markdown text or an autoref tag."""
+    _, out = site
+    found = []
+    for page, html in site_pages(out):
+        found += [f"{page}: {m}" for m in re.findall(r"\]\[jaxcorr[\w.]*\]|<autoref[^>]*>", html)]
+    assert found == []
+    growth = read(out, "api/growth")
+    assert 'href="../wear/#jaxcorr.wear"' in growth  # a docstring's link to another module's page
+
+
+def test_api_pages_have_no_accidental_emphasis(site):
+    """Two asterisks in one paragraph (`lambda*` ... `f*`) pair up into italics; a deliberate emphasis
+    starts and ends on a word."""
+    _, out = site
+    found = []
+    for page, html in site_pages(out):
+        if page.startswith("api" + os.sep):
+            found += [
+                f"{page}: {m!r}"
+                for m in re.findall(r"<em>(.*?)</em>", html, re.DOTALL)
+                if not re.fullmatch(r"\w(.*\w)?", m)
+            ]
+    assert found == []
+
+
+def test_no_private_module_is_rendered(site):
+    """Private modules (`jaxcorr._worst`, ...) and private names have no page and no anchor."""
+    _, out = site
+    found = []
+    for page, html in site_pages(out):
+        found += [f"{page}: {m}" for m in re.findall(r'id="(jaxcorr\.(?:[\w]+\.)*_[\w.]*)"', html)]
+    assert found == []
+    assert not [p for p in os.listdir(os.path.join(out, "api")) if p.startswith("_")]
+
+
+def public_modules():
+    """Dotted names of every public module of the package (no path part starting with an underscore)."""
+    for path in glob.glob(os.path.join(ROOT, "jaxcorr", "**", "*.py"), recursive=True):
+        parts = os.path.relpath(path, ROOT)[: -len(".py")].split(os.sep)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        if not any(p.startswith("_") for p in parts[1:]):
+            yield ".".join(parts)
+
+
+def test_every_public_module_and_name_has_a_page_entry(site):
+    """Each public module is rendered on a page (its own, or its package's), and so is every public name of
+    the top-level package, at the module that defines it."""
+    import jaxcorr
+
+    _, out = site
+    anchors = set()
+    for _, html in site_pages(out):
+        anchors.update(re.findall(r'id="(jaxcorr[\w.]*)"', html))
+    modules = sorted(public_modules())
+    assert "jaxcorr.creep.fastsim" in modules and "jaxcorr._worst" not in modules
+    assert [m for m in modules if m not in anchors and m != "jaxcorr"] == []
+    names = [f"jaxcorr.{m}.{n}" for n, m in jaxcorr._LAZY.items() if m != n]  # noqa: SLF001
+    assert len(names) > 50
+    assert [n for n in names if n not in anchors] == []
 
 
 def readme():
