@@ -360,18 +360,14 @@ def _float_dtype(*values):
 def kalker_coefficients(a_over_b: ArrayLike, poisson_ratio: ArrayLike):
     """Kalker's linear creep coefficients (C11, C22, C23, C33) for an elliptical contact.
 
-    Args:
-        a_over_b: ratio of the semi-axis a along the rolling direction to the lateral semi-axis b [-],
-            any value in (0, inf); broadcasts with `poisson_ratio`.
-        poisson_ratio: combined Poisson ratio ν of the two bodies [-], in [0, 0.5].
+    - `a_over_b`: ratio of the semi-axis a along the rolling direction to the lateral semi-axis b (-),
+      any value in (0, inf); broadcasts with `poisson_ratio`.
+    - `poisson_ratio`: combined Poisson ratio ν of the two bodies (-), in [0, 0.5].
 
-    Returns:
-        (c11, c22, c23, c33), dimensionless, each of the broadcast shape of the inputs and their float
-        dtype (float32 stays float32). Exact at Kalker's (1990) Table E.3 nodes, smooth (C2 in ln(a/b),
-        rational in ν) between and beyond them; see the module docstring.
-
-    Raises:
-        ValueError: for concrete inputs outside the ranges above (inside jit the values pass unchecked).
+    Returns (c11, c22, c23, c33), dimensionless, each of the broadcast shape of the inputs and their float
+    dtype (float32 stays float32). Exact at Kalker's (1990) Table E.3 nodes, smooth (C2 in ln(a/b),
+    rational in ν) between and beyond them; see the module docstring. Raises ValueError for concrete
+    inputs outside the ranges above (inside jit the values pass unchecked).
 
     Example:
 
