@@ -1,5 +1,5 @@
 """`jaxcorr validate x2|cologne|all --out DIR [--quick] [--format png|pdf|svg]`: runs the field validation
-studies (`jaxcorr.validation`) and writes, per study, `DIR/<study>_bands.csv` (one row
+studies ([`jaxcorr.validation`][jaxcorr.validation]) and writes, per study, `DIR/<study>_bands.csv` (one row
 per band, model and rail: levels by year in dB re 1 µm and the growth per wheelset passage),
 `<study>_comparison.csv` (the paper's statements with our numbers), `<study>_ablations.csv`,
 `<study>_spectra.png` (our spectra by year with the paper's wavelength ranges marked; `.pdf` or `.svg`
