@@ -113,6 +113,7 @@ nav:
       - jaxcorr.sensitivities: api/sensitivities.md
       - jaxcorr.optimisation: api/optimisation.md
       - jaxcorr.sweep: api/sweep.md
+      - jaxcorr.processes: api/processes.md
       - jaxcorr.wear: api/wear.md
       - jaxcorr.roughness: api/roughness.md
       - jaxcorr.geometric_filter: api/geometric_filter.md

@@ -1,17 +1,25 @@
-"""Large evaluations in bounded memory, spread over every device: speed–wavelength maps evaluated in
-chunks of speeds, and parameter sweeps (a batch of Systems under ``vmap``) in chunks of systems, each
-chunk sharded along its batch axis over ``jax.devices()`` with ``jax.sharding``.
+"""Large evaluations in bounded memory, spread over devices and processes: speed–wavelength maps
+evaluated in chunks of speeds, and parameter sweeps (a batch of Systems under `vmap`) in chunks of
+systems, each chunk sharded along its batch axis over the process's devices (`jax.local_devices()`) with
+`jax.sharding`.
 
-Memory: one chunk holds ``chunk_points`` grid points (default 2^20, about 8 MB per float64 field; the
+Memory: one chunk holds `chunk_points` grid points (default 2^20, about 8 MB per float64 field; the
 evaluation keeps a few tens of fields alive), whatever the total, so 10^8 points run in the memory of
-10^6. A map keeps its full (n_s, n_l) grid on the host only if ``keep_map`` (10^8 points = 800 MB).
+10^6. A map keeps its full (n_s, n_l) grid on the host only if `keep_map` (10^8 points = 800 MB).
 
-Several hosts: start every process with ``jax.distributed.initialize()`` (coordinator address, number of
-processes, process id; automatic on Cloud TPU and SLURM) before any computation; ``jax.devices()`` then
-lists the devices of all hosts and the same call shards over them, each process feeding its own devices.
+Several processes or hosts (parameter sweeps): start every process with
+[`jaxcorr.processes.initialize`][jaxcorr.processes.initialize] (JAX's `jax.distributed`: coordinator
+address, number of processes, process id; found by JAX under SLURM `srun`, Open MPI, Cloud TPU and
+Kubernetes) before any computation, then make the same [`parameter_sweep`][jaxcorr.sweep.parameter_sweep]
+call in every process. Chunk `c` is computed by process `c % n` on its own devices, and one all-gather at
+the end gives every process the whole result, equal to the one-process result (`jaxcorr sweep
+--coordinator HOST:PORT --num-processes N --process-id I` does this and writes the file on process 0
+only). [`map_chunked`][jaxcorr.sweep.map_chunked] is not split over processes: each process evaluates
+the whole map on its own devices.
 """
 
 import dataclasses
+import time
 from typing import Any
 
 import jax
@@ -24,6 +32,7 @@ from ._worst import grid, grid_receptance_table, locate, summarise
 from .coupling import check_wavelengths
 from .growth import GrowthMap
 from .params import get, replace, resolve_path, set_names
+from .processes import check_same, gather_chunks, share
 from .progress import Progress
 from .receptances import check_frequencies
 
@@ -31,8 +40,9 @@ CHUNK_POINTS = 2**20
 
 
 def devices(n=None):
-    """The first ``n`` of ``jax.devices()`` (all if None); a clear error if fewer exist."""
-    available = jax.devices()
+    """The first `n` devices of this process, `jax.local_devices()` (all if None: with one process,
+    every device); a ValueError if fewer exist."""
+    available = jax.local_devices()
     if n is None:
         return available
     n = int(n)
@@ -43,7 +53,9 @@ def devices(n=None):
             if available[0].platform == "cpu"
             else ""
         )
-        raise ValueError(f"devices = {n}: need 1 <= devices <= {len(available)} available{hint}")
+        raise ValueError(
+            f"devices = {n}: need 1 <= devices <= {len(available)} available to this process{hint}"
+        )
     return available[:n]
 
 
@@ -60,7 +72,7 @@ def _chunk_size(per_item, n_items, n_dev, chunk_points):
 
 
 def _pad(a, size):
-    """Pad the leading axis of ``a`` to ``size`` by repeating its last entry (results are trimmed)."""
+    """Pad the leading axis of `a` to `size` by repeating its last entry (results are trimmed)."""
     extra = size - a.shape[0]
     return a if extra == 0 else np.concatenate([a, np.repeat(a[-1:], extra, axis=0)])
 
@@ -68,8 +80,9 @@ def _pad(a, size):
 def map_chunked(
     system, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, keep_map=True, progress=False
 ):
-    """:func:`jaxcorr.growth_map` evaluated in chunks of speeds, each sharded over ``n_devices``
-    devices (all by default). Same result to round-off. keep_map=False returns ``re_w1 = None`` and keeps
+    """[`jaxcorr.growth_map`][jaxcorr.growth_map] evaluated in chunks of speeds, each sharded over
+    `n_devices` devices of this process (all by default). Same result to round-off. keep_map=False
+    returns `re_w1 = None` and keeps
     only the per-speed summary (bounded memory for any number of speeds)."""
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
@@ -111,7 +124,7 @@ def map_chunked(
 class Sweep:
     """Worst growth of each system of a parameter sweep. values: {path: (n,)} the swept values;
     worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, lambda* there;
-    speed (n,) m/s, the worst speed; shape: the grid shape for :func:`product` sweeps, else (n,).
+    speed (n,) m/s, the worst speed; shape: the grid shape for [`product`][jaxcorr.sweep.product] sweeps, else (n,).
     A registered pytree (shape is static)."""
 
     values: dict
@@ -139,7 +152,7 @@ def _worst_of(system, speeds, wavelengths):
 
 
 def _batched(system, paths, arrays):
-    """System whose leaves at ``paths`` are the batch arrays, and the matching vmap in_axes pytree."""
+    """System whose leaves at `paths` are the batch arrays, and the matching vmap in_axes pytree."""
     batch = system
     for p, a in zip(paths, arrays, strict=False):
         batch = _set_leaf(batch, p, a)
@@ -165,13 +178,29 @@ def _sweep_fn(axes):
 
 
 def parameter_sweep(
-    system, values, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, progress=False
+    system,
+    values,
+    speeds,
+    wavelengths,
+    chunk_points=CHUNK_POINTS,
+    n_devices=None,
+    progress=False,
+    timings=None,
 ):
-    """Worst growth (min over the speeds x wavelengths grid, lambda* refined) for each system of a sweep.
+    """Worst growth (min over the speeds x wavelengths grid, λ* refined) for each system of a sweep.
 
-    values: {path: (n,)} zipped values (use :func:`product` for every combination); each value is
-    checked against the parameter's valid range first. The n systems are evaluated with ``vmap`` in
-    chunks of ``chunk_points`` grid points, sharded over ``n_devices`` devices. Returns a :class:`Sweep`.
+    values: {path: (n,)} zipped values (use [`product`][jaxcorr.sweep.product] for every combination);
+    each value is checked against the parameter's valid range first. speeds (n_s,) m/s, wavelengths
+    (n_l,) m. The n systems are evaluated with `vmap` in chunks of `chunk_points` grid points, each
+    sharded over `n_devices` devices of this process (all by default). Returns a
+    [`Sweep`][jaxcorr.sweep.Sweep].
+
+    Several processes (after [`jaxcorr.processes.initialize`][jaxcorr.processes.initialize]): every
+    process makes the same call (checked, a ValueError otherwise); chunk `c` runs on process `c % n`,
+    and every process returns the whole, gathered result; `progress` is shown by process 0 only, for
+    its own chunks. timings: a dict that receives `chunks` (this process's), `compute_s`, `check_s`
+    (the start-up comparison of the calls), `wait_s` (waiting for the slowest process) and `gather_s`,
+    in seconds.
     """
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
@@ -190,22 +219,32 @@ def parameter_sweep(
     devs = devices(n_devices)
     sharding = _sharding(devs)
     size = _chunk_size(v.size * lam.size, n, len(devs), chunk_points)
-    fn = None
-    out = ([], [], [])
     n_chunks = -(-n // size)
-    bar = Progress(n_chunks, "sweep", enabled=progress)
+    timings = {} if timings is None else timings
+    t0 = time.perf_counter()
+    leaves = jax.tree_util.tree_leaves(system)
+    check_same(v, lam, np.array([size]), *arrays, *map(np.asarray, leaves), label=f"sweep {paths}")
+    t1 = time.perf_counter()
+    mine = share(n_chunks)
+    # one row per chunk of this process (worst, lambda*, speed), as many rows on every process
+    local = np.full(
+        (-(-n_chunks // jax.process_count()), size, 3), np.nan, jax.dtypes.canonicalize_dtype(float)
+    )
+    label = "sweep" if jax.process_count() == 1 else f"sweep, process 0 of {jax.process_count()}"
+    bar = Progress(len(mine), label, enabled=progress and jax.process_index() == 0)
+    fn = None
     v_j, lam_j = jnp.asarray(v), jnp.asarray(lam)
-    for c in range(n_chunks):
+    for k, c in enumerate(mine):
         parts = [a[c * size : (c + 1) * size] for a in arrays]
         chunk = [jax.device_put(jnp.asarray(_pad(p, size)), sharding) for p in parts]
         batch, axes = _batched(system, paths, chunk)
         fn = fn or _sweep_fn(axes)
-        res = fn(batch, v_j, lam_j)
-        for acc, r in zip(out, res, strict=False):
-            acc.append(np.asarray(r)[: parts[0].size])
-        bar.update(c + 1)
+        local[k] = np.stack([np.asarray(r) for r in fn(batch, v_j, lam_j)], axis=-1)
+        bar.update(k + 1)
     bar.close()
-    worst, lam_star, v_star = (np.concatenate(a) for a in out)
+    timings.update(chunks=len(mine), check_s=t1 - t0, compute_s=time.perf_counter() - t1)
+    rows = gather_chunks(local, n_chunks, timings).reshape(-1, 3)[:n]
+    worst, lam_star, v_star = (np.ascontiguousarray(rows[:, j]) for j in range(3))
     return Sweep(
         values=dict(zip(paths, arrays, strict=False)),
         worst=worst,
@@ -216,8 +255,8 @@ def parameter_sweep(
 
 
 def product_sweep(system, axes, speeds, wavelengths, **kwargs):
-    """:func:`parameter_sweep` over every combination of ``axes`` = {path: 1-D values}; the result's
-    arrays are flat, ``shape`` gives the grid (one axis per path, in order)."""
+    """[`parameter_sweep`][jaxcorr.sweep.parameter_sweep] over every combination of `axes` =
+    {path: 1-D values}; the result's arrays are flat, `shape` gives the grid (one axis per path, in order)."""
     flat, shape = product(axes)
     res = parameter_sweep(system, flat, speeds, wavelengths, **kwargs)
     return dataclasses.replace(res, shape=shape)

@@ -171,6 +171,38 @@ def add_device_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_process_args(p: argparse.ArgumentParser) -> None:
+    g = p.add_argument_group(
+        "several processes or hosts (jax.distributed; found from the environment under SLURM srun)"
+    )
+    g.add_argument("--coordinator", metavar="HOST:PORT", help="process 0's host and a free port on it")
+    g.add_argument("--num-processes", type=int, metavar="N", help="number of processes (default 1)")
+    g.add_argument("--process-id", type=int, metavar="I", help="this process, 0 to N-1 (0 writes)")
+
+
+def start_processes(args: argparse.Namespace) -> None:
+    """--coordinator / --num-processes / --process-id: start `jax.distributed` (checked, before any
+    JAX computation). None of them: one process, unless this is one task of several of a SLURM
+    `srun` step, whose environment JAX reads. Outside SLURM, several processes need all three."""
+    from ..processes import check_arguments, initialize, slurm_tasks
+
+    given = (args.coordinator, args.num_processes, args.process_id)
+    flags = ("--coordinator", "--num-processes", "--process-id")
+    with usage_errors():
+        check_arguments(*given, names=flags)
+    if given == (None, None, None):
+        if slurm_tasks() > 1:
+            initialize()
+        return
+    if args.num_processes == 1:
+        return
+    if not slurm_tasks():
+        missing = [f for f, v in zip(flags, given, strict=True) if v is None]
+        if missing:
+            raise UsageError(f"several processes need {', '.join(missing)} too (outside a SLURM srun step)")
+    initialize(*given)
+
+
 def check_chunk_points(n: int) -> None:
     if n < 1:
         raise UsageError(f"--chunk-points must be >= 1, got {n}")

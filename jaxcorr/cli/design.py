@@ -15,7 +15,7 @@ from ..optimisation import (
     optimise,
     rail_deflection,
 )
-from ..outputs import save_figure, write_csv, write_text
+from ..outputs import save_figure, write_csv, write_npz, write_text
 from ..params import ParameterError, get
 from ..plots import history_figure, sweep_figure, tornado_figure
 from ..presets import preset_toml
@@ -32,6 +32,7 @@ from .args import (
     load_system,
     parse_floats,
     parse_range,
+    start_processes,
     usage_errors,
 )
 from .report import sensitivity_columns, sensitivity_table
@@ -206,7 +207,7 @@ def cmd_optimise(args) -> None:
 def cmd_sweep(args) -> None:
     if args.out:
         check_out(args.out, FIGURE_EXTENSIONS, "--out")
-    check_out(args.data, (".csv",), "--data")
+    check_out(args.data, (".csv", ".npz"), "--data")
     axes = parse_vary(args.vary, with_n=True)
     if args.out and len(axes) > 2:
         raise UsageError("--out draws one or two swept parameters; drop --out or a --vary")
@@ -218,6 +219,9 @@ def cmd_sweep(args) -> None:
         if n < 2 or n != int(n):
             raise UsageError(f"--vary {path}: N must be an integer >= 2")
         values[path] = np.linspace(lo, hi, int(n))
+    start_processes(args)  # before the first JAX computation
+    import jax
+
     system = load(args)
     t0 = time.perf_counter()
     with usage_errors():
@@ -231,9 +235,13 @@ def cmd_sweep(args) -> None:
             progress=True,
         )
     elapsed = time.perf_counter() - t0
+    if jax.process_index() != 0:  # every process holds the gathered result; process 0 reports it
+        jax.distributed.shutdown()
+        return
     n = res.worst.size
+    where = f" on {jax.process_count()} processes" if jax.process_count() > 1 else ""
     print(
-        f"{n} systems x {speeds.size * wavelengths.size} points in {elapsed:.2f} s "
+        f"{n} systems x {speeds.size * wavelengths.size} points in {elapsed:.2f} s{where} "
         f"({n * speeds.size * wavelengths.size / elapsed:.3g} points/s incl. compilation)"
     )
     i = int(np.argmax(res.worst))
@@ -245,9 +253,10 @@ def cmd_sweep(args) -> None:
     cols = dict(res.values)
     cols.update({"worst_re_w1_w": res.worst, "wavelength_m": res.wavelength, "speed_m_per_s": res.speed})
     fig = sweep_figure(res, f"{args.preset}: worst growth") if args.out else None
-    write_csv(args.data, cols)
+    (write_npz if args.data.endswith(".npz") else write_csv)(args.data, cols)
     written = [args.data]
     if fig is not None:
         save_figure(fig, args.out)
         written.append(args.out)
     print("wrote " + ", ".join(written))
+    jax.distributed.shutdown()  # after the files: the other processes wait here for process 0

@@ -1,7 +1,7 @@
 """The argument parser of ``jaxcorr``: every sub-command and its options, and nothing else (the work is
 in one module per command group, imported only when its command runs)."""
 
-from .args import ArgumentParser, add_device_args, add_system_args
+from .args import ArgumentParser, add_device_args, add_process_args, add_system_args
 
 DEFAULT_SPEEDS = "10:60:11"
 DEFAULT_WAVELENGTHS = "20:200:91"
@@ -217,8 +217,13 @@ def add_design_parsers(sub) -> None:
     p.add_argument("--speeds", default=DEFAULT_SPEEDS, help=f"LO:HI:N in m/s (default {DEFAULT_SPEEDS})")
     p.add_argument("--wavelengths-mm", default=DEFAULT_WAVELENGTHS, help="LO:HI:N in mm")
     add_device_args(p)
+    add_process_args(p)
     p.add_argument("--out", help="figure (.png, .pdf or .svg), for one or two swept parameters")
-    p.add_argument("--data", required=True, help="every combination and its worst growth (.csv)")
+    p.add_argument(
+        "--data",
+        required=True,
+        help="every combination and its worst growth (.csv, or .npz in full precision)",
+    )
 
 
 def add_validate_parser(sub) -> None:
