@@ -43,9 +43,10 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def run_processes(argv_of, n, timeout=300):
-    """Start `python -m jaxcorr` n times (argv_of(i) for process i) on CPU, outside any SLURM job; wait
-    for all, killing every one that is left on a failure or a timeout. Returns [(code, stdout, stderr)]."""
+def run_processes(argv_of, n, env_of=lambda i: {}, timeout=300):
+    """Start `python -m jaxcorr` n times (argv_of(i) for process i) on CPU, outside any SLURM job unless
+    env_of(i) says otherwise; wait for all, killing every one that is left on a failure or a timeout.
+    Returns [(code, stdout, stderr)]."""
     env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
     env.update(JAX_PLATFORMS="cpu", PYTHONPATH=ROOT)
     procs = [
@@ -54,7 +55,7 @@ def run_processes(argv_of, n, timeout=300):
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
             text=True,
-            env=env,
+            env=dict(env, **env_of(i)),
             cwd=ROOT,
         )
         for i in range(n)
@@ -69,22 +70,21 @@ def run_processes(argv_of, n, timeout=300):
                 p.communicate()
 
 
-def two_process_sweep(tmp_path, devices):
+def two_process_sweep(tmp_path, devices, slurm=False):
+    """Two processes of `jaxcorr sweep` given the flags, or (slurm) none of them in the environment of a
+    2-task `srun` step on this host."""
     data = tmp_path / "sweep.npz"
     port = free_port()
     argv = [*SWEEP_ARGS, "--devices", str(devices), "--data", str(data)]
-    runs = run_processes(
-        lambda i: [
-            *argv,
-            "--coordinator",
-            f"127.0.0.1:{port}",
-            "--num-processes",
-            "2",
-            "--process-id",
-            str(i),
-        ],
-        2,
-    )
+    if slurm:
+        step = {"SLURM_JOB_ID": "4242", "SLURM_STEP_NODELIST": "localhost", "SLURM_NTASKS": "2"}
+        step.update(SLURM_STEP_NUM_NODES="1", JAX_COORDINATOR_PORT=str(port))
+        runs = run_processes(
+            lambda i: argv, 2, lambda i: dict(step, SLURM_PROCID=str(i), SLURM_LOCALID=str(i))
+        )
+    else:
+        flags = ["--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id"]
+        runs = run_processes(lambda i: [*argv, *flags, str(i)], 2)
     for i, (code, _, err) in enumerate(runs):
         assert code == 0, (i, err[-3000:])
     (_, out0, _), (_, out1, _) = runs
@@ -112,6 +112,11 @@ def test_two_processes_gather_the_one_process_result(tmp_path):
 def test_two_processes_of_two_devices_each(tmp_path):
     # the chunks are split over each process's 2 devices too (chunk sizes even): equal to round-off
     two_process_sweep(tmp_path, devices=2)
+
+
+@pytest.mark.slow
+def test_two_tasks_of_a_slurm_step_find_each_other_without_flags(tmp_path):
+    two_process_sweep(tmp_path, devices=1, slurm=True)
 
 
 def test_gathered_chunks_come_back_in_chunk_order():
