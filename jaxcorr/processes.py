@@ -118,8 +118,8 @@ def check_same(*arrays, label="sweep") -> None:
         multihost_utils.sync_global_devices(f"jaxcorr {label} {crc:08x}")
     except AssertionError:
         raise ValueError(
-            f"the {jax.process_count()} processes were given different {label} arguments (system, "
-            "values, speeds, wavelengths or chunk size): every process must make the same call"
+            f"the {jax.process_count()} processes were given different {label}s (swept paths or values, "
+            "system, speeds, wavelengths or chunk size): every process must make the same call"
         ) from None
 
 

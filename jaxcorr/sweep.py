@@ -223,7 +223,7 @@ def parameter_sweep(
     timings = {} if timings is None else timings
     t0 = time.perf_counter()
     leaves = jax.tree_util.tree_leaves(system)
-    check_same(v, lam, np.array([size]), *arrays, *map(np.asarray, leaves), label=f"sweep {paths}")
+    check_same(np.array(paths), v, lam, np.array([size]), *arrays, *map(np.asarray, leaves))
     t1 = time.perf_counter()
     mine = share(n_chunks)
     # one row per chunk of this process (worst, lambda*, speed), as many rows on every process

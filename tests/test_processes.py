@@ -119,6 +119,18 @@ def test_two_tasks_of_a_slurm_step_find_each_other_without_flags(tmp_path):
     two_process_sweep(tmp_path, devices=1, slurm=True)
 
 
+@pytest.mark.slow
+def test_processes_given_different_sweeps_stop_with_an_error(tmp_path):
+    port = free_port()
+    flags = ["--coordinator", f"127.0.0.1:{port}", "--num-processes", "2", "--process-id"]
+    speeds = ["10:60:5", "10:60:6"]
+    argv = [*SWEEP_ARGS, "--data", str(tmp_path / "s.csv")]
+    runs = run_processes(lambda i: [*argv, "--speeds", speeds[i], *flags, str(i)], 2)
+    for code, _, err in runs:
+        assert code == 2 and "the 2 processes were given different sweeps" in err, err[-2000:]
+    assert os.listdir(tmp_path) == []
+
+
 def test_gathered_chunks_come_back_in_chunk_order():
     # 3 processes, 7 chunks: process p holds chunks p, p + 3, p + 6 (NaN where it has none)
     stacked = np.full((3, 3, 2), np.nan)
