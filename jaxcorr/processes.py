@@ -61,7 +61,7 @@ def cpu_collectives() -> None:
     """Select Gloo for the cross-process collectives on CPU unless an implementation is configured."""
     try:
         current = jax.config.jax_cpu_collectives_implementation
-    except AttributeError:  # JAX before 0.4.27: a boolean switch
+    except AttributeError:  # an older JAX: a boolean switch instead
         jax.config.update("jax_cpu_enable_gloo_collectives", True)
         return
     if current in (None, "none"):

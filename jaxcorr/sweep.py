@@ -80,10 +80,10 @@ def _pad(a, size):
 def map_chunked(
     system, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, keep_map=True, progress=False
 ):
-    """[`jaxcorr.growth_map`][jaxcorr.growth_map] evaluated in chunks of speeds, each sharded over
-    `n_devices` devices of this process (all by default). Same result to round-off. keep_map=False
-    returns `re_w1 = None` and keeps
-    only the per-speed summary (bounded memory for any number of speeds)."""
+    """[`jaxcorr.growth_map`][jaxcorr.growth.growth_map] evaluated in chunks of speeds, each sharded
+    over `n_devices` devices of this process (all by default); not split over processes. Same result to
+    round-off. keep_map=False returns `re_w1 = None` and keeps only the per-speed summary (bounded memory
+    for any number of speeds)."""
     check_grid(speeds, wavelengths)
     v, lam = np.asarray(speeds, dtype=float), np.asarray(wavelengths, dtype=float)
     check_frequencies(system.track, grid_frequencies(v, lam))
@@ -123,9 +123,9 @@ def map_chunked(
 @dataclasses.dataclass(frozen=True)
 class Sweep:
     """Worst growth of each system of a parameter sweep. values: {path: (n,)} the swept values;
-    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, lambda* there;
-    speed (n,) m/s, the worst speed; shape: the grid shape for [`product`][jaxcorr.sweep.product] sweeps, else (n,).
-    A registered pytree (shape is static)."""
+    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, λ* there; speed (n,)
+    m/s, the worst speed; shape: the grid shape for [`product`][jaxcorr.sweep.product] sweeps, else
+    (n,). A registered pytree (shape is static)."""
 
     values: dict
     worst: Any
