@@ -9,8 +9,10 @@ import numpy as np
 
 def atomic_write(path, write):
     """Call `write(tmp)` on a temporary file beside `path`, then rename it onto `path`; on any error
-    the temporary file is removed and `path` is left as it was."""
+    the temporary file is removed and `path` is left as it was. A missing folder of `path` is created,
+    parents included (the command line's one rule for output folders)."""
     folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=".jaxcorr-", suffix=os.path.splitext(path)[1])
     os.close(fd)
     try:

@@ -101,13 +101,14 @@ def test_preset_file_round_trip(tmp_path, capsys):
         (["map", "--out", "OUT/x.png", "--set", "wheel.mass"], "PATH=VALUE"),
         (["map", "--out", "OUT/x.txt"], ".png"),
         (["map", "--out", "OUT/x.png", "--data", "OUT/x.json"], ".csv"),
-        (["map", "--out", "OUT/nowhere/x.png"], "does not exist"),
+        # a missing output folder is made when the first file is written: nothing made before then
+        (["map", "--out", "OUT/nowhere/x.png", "--chunk-points", "0"], "--chunk-points"),
         (["map", "--out", "OUT/x.png", "--speeds", "60:10:5"], "LO < HI"),
         (["map", "--out", "OUT/x.png", "--wavelengths-mm", "a:b:c"], "LO:HI:N"),
         (["map", "--out", "OUT/x.png", "--preset", "nosuch"], "unknown preset"),
         (["map"], "--out"),
         (["frobnicate"], "invalid choice"),
-        (["reproduce", "--out", "OUT/a/b"], "does not exist"),
+        (["reproduce", "--out", "OUT/a/b", "--preset", "nosuch"], "unknown preset"),
     ],
 )
 def test_usage_errors_exit_2_one_line_nothing_written(tmp_path, capsys, argv, needle):

@@ -8,20 +8,32 @@ stays fast."""
 import argparse
 import contextlib
 import os
+import re
 from collections.abc import Iterable, Iterator, Sequence
 from typing import Any
 
 USAGE_ERROR = 2
 FIGURE_EXTENSIONS = (".png", ".pdf", ".svg")
+MAX_RANGE_N = 10**8  # values of one LO:HI:N range (800 MB as float64)
 
 
 class UsageError(Exception):
     """A bad command line: reported in one line, exit code 2, before anything is written."""
 
 
+# a value that starts with a minus and a digit (or '.digit'): '-10:60:11', '-5:16', '-0.1,0.2', '-1e-3'
+NEGATIVE_VALUE = re.compile(r"^-\.?\d[\d.eE+\-:,]*$")
+
+
 class ArgumentParser(argparse.ArgumentParser):
     """An argparse parser whose errors raise [`UsageError`][jaxcorr.cli.args.UsageError] instead of
-    exiting."""
+    exiting, and which takes a value starting with a minus and a digit (a range `-10:60:11`, a list
+    `-0.1,0.2`) as a value, not an option: `--bands -5:16` parses like `--bands=-5:16` (argparse itself
+    only knows plain negative numbers such as `-5`; no option of `jaxcorr` looks like a number)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_VALUE
 
     def error(self, message: str):
         raise UsageError(message)
@@ -38,7 +50,8 @@ def usage_errors(prefix: str = "") -> Iterator[None]:
 
 
 def parse_range(text: str, name: str, scale: float = 1.0):
-    """'LO:HI:N' -> N values from LO to HI (times `scale`), linearly spaced, 0 < LO < HI, N >= 3."""
+    """'LO:HI:N' -> N values from LO to HI (times `scale`), linearly spaced, 0 < LO < HI,
+    3 <= N <= `MAX_RANGE_N` (a range is made before the resource guard can look at what it feeds)."""
     import numpy as np
 
     parts = text.split(":")
@@ -48,8 +61,11 @@ def parse_range(text: str, name: str, scale: float = 1.0):
         lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
     except ValueError:
         raise UsageError(f"{name} must be LO:HI:N (e.g. 10:60:51), got '{text}'") from None
-    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi and n >= 3):
-        raise UsageError(f"{name} = '{text}': need 0 < LO < HI and N >= 3")
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi and 3 <= n <= MAX_RANGE_N):
+        raise UsageError(
+            f"{name} = '{text}': need 0 < LO < HI and 3 <= N <= {MAX_RANGE_N:.0e}, "
+            f"got LO = {lo:g}, HI = {hi:g}, N = {n}"
+        )
     return np.linspace(lo, hi, n) * scale
 
 
@@ -83,24 +99,34 @@ def parse_sets(items: Iterable[str] | None) -> dict[str, Any]:
     return updates
 
 
+def check_folder(folder: str, path: str, flag: str) -> None:
+    """``folder`` can hold the outputs: it exists, or the nearest folder above it that exists is a
+    writable folder (the missing ones are created when the first file is written, as
+    [`jaxcorr.outputs.atomic_write`][jaxcorr.outputs.atomic_write] does; nothing is created here)."""
+    top = os.path.abspath(folder)
+    while not os.path.exists(top):
+        top = os.path.dirname(top)
+    if not os.path.isdir(top):
+        raise UsageError(f"{flag} '{path}': cannot create folder '{folder}', '{top}' is a file")
+    if not os.access(top, os.W_OK | os.X_OK):
+        raise UsageError(f"{flag} '{path}': folder '{top}' is not writable")
+
+
 def check_out(path: str, extensions: Sequence[str], flag: str) -> None:
-    """An output file: one of `extensions`, in a folder that exists, and not a folder itself."""
+    """An output file: one of ``extensions``, not a folder itself, in a folder that exists or can be
+    created (every command creates missing folders of its outputs, parents included)."""
     if not any(path.lower().endswith(e) for e in extensions):
         raise UsageError(f"{flag} '{path}' must end in {' or '.join(extensions)}")
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise UsageError(f"{flag} '{path}': folder '{folder}' does not exist")
     if os.path.isdir(path):
         raise UsageError(f"{flag} '{path}' is a folder")
+    check_folder(os.path.dirname(os.path.abspath(path)), path, flag)
 
 
 def check_out_folder(path: str, flag: str) -> None:
-    """An output folder: an existing folder, or a new one inside an existing folder."""
+    """An output folder: an existing folder, or a new one (parents included) that can be created."""
     if os.path.exists(path) and not os.path.isdir(path):
         raise UsageError(f"{flag} '{path}' exists and is not a folder")
-    parent = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(parent):
-        raise UsageError(f"{flag} '{path}': folder '{parent}' does not exist")
+    check_folder(path, path, flag)
 
 
 def check_in(path: str | None, flag: str) -> None:
@@ -170,6 +196,14 @@ def add_device_args(p: argparse.ArgumentParser) -> None:
         type=int,
         default=2**20,
         help="grid points per chunk (bounds memory; default 1048576)",
+    )
+
+
+def add_force_arg(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="run even if the estimated peak memory exceeds the memory available (see docs/cli.md)",
     )
 
 

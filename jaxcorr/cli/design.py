@@ -25,6 +25,7 @@ from ..stability import margin as stability_margin
 from ..sweep import product_sweep
 from .args import (
     FIGURE_EXTENSIONS,
+    MAX_RANGE_N,
     UsageError,
     check_chunk_points,
     check_out,
@@ -215,8 +216,8 @@ def cmd_sweep(args) -> None:
     check_chunk_points(args.chunk_points)
     values = {}
     for path, (lo, hi, n) in axes.items():
-        if n < 2 or n != int(n):
-            raise UsageError(f"--vary {path}: N must be an integer >= 2")
+        if not (2 <= n <= MAX_RANGE_N and n == int(n)):
+            raise UsageError(f"--vary {path}: N must be an integer from 2 to {MAX_RANGE_N:g}, got {n:g}")
         values[path] = np.linspace(lo, hi, int(n))
     system = load(args)
     t0 = time.perf_counter()
