@@ -164,3 +164,37 @@ def pytest_collection_modifyitems(session, config, items):
         return (rank.get(os.path.basename(name), len(FIRST)), -count[name])
 
     items.sort(key=key)
+
+
+# ---- the slow tests left out, named in the summary -------------------------------------------------
+# pytest_deselected runs where the tests are collected: in this process without pytest-xdist, in each
+# worker with it (every worker collects the whole suite); a worker hands its list to the controller in
+# workeroutput, read back when the worker finishes (pytest_testnodedown, a pytest-xdist hook).
+_SLOW_DESELECTED: set[str] = set()
+
+
+def pytest_deselected(items):
+    """Deselected items marked slow, when the -m expression is about them (-m 'not slow', the default)."""
+    if items and "slow" in (items[0].config.option.markexpr or ""):
+        _SLOW_DESELECTED.update(item.nodeid for item in items if item.get_closest_marker("slow"))
+
+
+def pytest_sessionfinish(session):
+    if hasattr(session.config, "workeroutput"):
+        session.config.workeroutput["slow_deselected"] = sorted(_SLOW_DESELECTED)
+
+
+import pytest  # noqa: E402
+
+
+@pytest.hookimpl(optionalhook=True)
+def pytest_testnodedown(node, error):
+    _SLOW_DESELECTED.update(getattr(node, "workeroutput", {}).get("slow_deselected", ()))
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    """After the run: how many tests marked slow were deselected, and which."""
+    if _SLOW_DESELECTED:
+        ids = sorted(_SLOW_DESELECTED)
+        terminalreporter.write_sep("-", f"{len(ids)} slow tests deselected (run `pytest -m slow`)")
+        terminalreporter.write_line(", ".join(ids))
