@@ -15,6 +15,7 @@ import sys
 from collections.abc import Sequence
 
 from .args import USAGE_ERROR, UsageError, compilation_cache, request_devices
+from .guard import preflight
 from .parser import build_parser
 
 # command -> (module of this package, function taking the parsed arguments)
@@ -36,6 +37,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run `jaxcorr` with `argv` (default: the process's arguments); returns the exit code."""
     try:
         args = build_parser().parse_args(argv)
+        preflight(args)  # the resource guard, before JAX is imported
         request_devices(getattr(args, "devices", None))
         import jax
 

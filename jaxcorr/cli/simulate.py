@@ -15,6 +15,7 @@ from ..timedomain import study
 from ..timedomain import validate as va
 from .args import FIGURE_EXTENSIONS, UsageError, check_out, load, parse_range, usage_errors
 from .report import nonlinearity_rows, validation_columns, validation_rows, wheel_tables
+from .resources import check_memory, simulate_estimate
 
 NONLINEARITY_HZ = 1000.0  # frequency of the departure-from-linearity table
 NONLINEARITY_MULTIPLES = (0.01, 0.5, 1.0, 1.5, 2.0, 4.0)  # ripples, in units of the contact-loss amplitude
@@ -66,6 +67,11 @@ def cmd_simulate(args) -> None:
     with usage_errors():
         roughness = read_profile_csv(args.roughness) if args.roughness else None
     system = load(args)
+    if not args.validate:
+        travel = args.travel_m or default_travel(system)
+        with usage_errors():
+            estimate = simulate_estimate(system.track, args.speed, travel, args.f_max_hz, offsets)
+        check_memory("simulate", *estimate, args.force, "simulate a shorter --travel-m or a lower --f-max-hz")
     with usage_errors():
         if args.validate:
             validate(args, system, freq, offsets)
@@ -117,8 +123,13 @@ def validate(args, system, freq, offsets) -> None:
         print(f"wrote {args.data}")
 
 
+def default_travel(system) -> float:
+    """The distance a pass travels without --travel-m: 30 bays (m)."""
+    return 30 * float(getattr(system.track, "spacing", 0.7))
+
+
 def simulate(args, system, ripple, roughness, offsets) -> None:
-    travel = args.travel_m or 30 * float(getattr(system.track, "spacing", 0.7))
+    travel = args.travel_m or default_travel(system)
     t0 = time.perf_counter()
     print(
         f"simulating {travel:.4g} m at {args.speed:g} m/s"

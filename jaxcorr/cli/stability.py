@@ -103,16 +103,14 @@ def cmd_stability(args) -> None:
     system = load(args)
 
     t0 = time.perf_counter()
+    rows = []  # per tractive ratio, only the per-speed summary of its growth map (not the whole map)
     with usage_errors():
         sm = stability_map(system, speeds, taus)
-        maps = [
-            growth_map(replace(system, {"contact.tractive_ratio": float(t)}), speeds, wavelengths)
-            for t in taus
-        ]
+        for t in taus:
+            m = growth_map(replace(system, {"contact.tractive_ratio": float(t)}), speeds, wavelengths)
+            rows.append([np.asarray(a) for a in (m.min_re_w1, m.dominant_wavelength, m.dominant_frequency)])
     margin, freq = np.asarray(sm.margin), np.asarray(sm.frequency_hz)
-    min_re = np.stack([np.asarray(m.min_re_w1) for m in maps])
-    lam = np.stack([np.asarray(m.dominant_wavelength) for m in maps])
-    f_star = np.stack([np.asarray(m.dominant_frequency) for m in maps])
+    min_re, lam, f_star = (np.stack(a) for a in zip(*rows, strict=True))
     elapsed = time.perf_counter() - t0
 
     title = f"{args.preset}: {system_label(system, skip=('tau',))}, friction {system.model.friction_law}"
