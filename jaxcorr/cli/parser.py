@@ -1,11 +1,14 @@
 """The argument parser of `jaxcorr`: every sub-command and its options, and nothing else (the work is
 in one module per command group, imported only when its command runs)."""
 
-from .args import ArgumentParser, add_device_args, add_system_args
+from .args import ArgumentParser, add_device_args, add_force_arg, add_system_args
 
 DEFAULT_SPEEDS = "10:60:11"
 DEFAULT_WAVELENGTHS = "20:200:91"
 FIGURE = "figure file (.png, .pdf or .svg)"
+FORECAST_PRESET = "x2_uic60"
+FORECAST_YEARS = 10
+FORECAST_BANDS = "4:16"
 
 
 def add_format_arg(p) -> None:
@@ -45,6 +48,7 @@ def add_map_parsers(sub) -> None:
     p.add_argument("--out", required=True, help=FIGURE)
     p.add_argument("--data", help="numbers behind the figure: .csv (grid + _dominant.csv) or .npz")
     add_device_args(p)
+    add_force_arg(p)
 
     p = sub.add_parser(
         "receptance", help="rail receptance of a preset's track (above a sleeper and at mid-span)"
@@ -53,6 +57,7 @@ def add_map_parsers(sub) -> None:
     p.add_argument("--freq-hz", default="20:3000:600", help="LO:HI:N in Hz, log-spaced (default 20:3000:600)")
     p.add_argument("--out", required=True, help=FIGURE)
     p.add_argument("--data", help="numbers behind the figure (.csv)")
+    add_force_arg(p)
 
 
 def add_stability_parser(sub) -> None:
@@ -73,6 +78,7 @@ def add_stability_parser(sub) -> None:
     )
     p.add_argument("--out", required=True, help=FIGURE)
     p.add_argument("--data", help="one row per operating point (.csv)")
+    add_force_arg(p)
 
 
 def add_forecast_parser(sub) -> None:
@@ -81,18 +87,25 @@ def add_forecast_parser(sub) -> None:
         help="roughness spectra by year under a traffic mix; years to the "
         "grinding threshold per one-third-octave band",
     )
-    add_system_args(p)
+    # the X2 line's track, which the shipped traffic example describes (valid at every band's frequency)
+    add_system_args(p, default=FORECAST_PRESET)
     p.add_argument("--traffic", help="traffic TOML (default: the shipped 3-class example)")
     p.add_argument(
         "--roughness",
         help="initial rail profile CSV (position_m,height_m); default: the ISO 3095 limit spectrum",
     )
-    p.add_argument("--years", type=int, required=True, help="years to forecast (>= 1)")
+    p.add_argument(
+        "--years",
+        type=int,
+        default=FORECAST_YEARS,
+        help=f"years to forecast (>= 1; default {FORECAST_YEARS})",
+    )
     p.add_argument(
         "--bands",
-        default="-5:16",
-        help="K0:K1, band indices k of lambda_k = 0.01*10^(k/10) m "
-        "(default -5:16, the ISO 3095 range 3.15-400 mm; write --bands=-5:16)",
+        default=FORECAST_BANDS,
+        help="K0:K1, band indices k of lambda_k = 0.01*10^(k/10) m (default 4:16, 25-400 mm: the "
+        "wavelengths >= 20 mm where the paper's lag correction holds; -5:16: the ISO 3095 range, "
+        "3.15-400 mm)",
     )
     p.add_argument(
         "--threshold-um",
@@ -102,6 +115,7 @@ def add_forecast_parser(sub) -> None:
     )
     p.add_argument("--out", required=True, help=FIGURE)
     p.add_argument("--data", help="numbers behind the figure (.csv)")
+    add_force_arg(p)
 
 
 def add_reproduce_parser(sub) -> None:
@@ -158,6 +172,7 @@ def add_simulate_parser(sub) -> None:
     p.add_argument("--freq-hz", default="300:1500:13", help="--validate frequencies LO:HI:N in Hz")
     p.add_argument("--out", help="figure file (.png, .pdf or .svg); required unless --validate")
     p.add_argument("--data", help="numbers behind the figure (.npz), or the --validate table (.csv)")
+    add_force_arg(p)
 
 
 def add_design_parsers(sub) -> None:
@@ -171,6 +186,7 @@ def add_design_parsers(sub) -> None:
     )
     p.add_argument("--out", required=True, help="tornado plot (.png, .pdf or .svg)")
     p.add_argument("--data", help="the full table (.csv)")
+    add_force_arg(p)
 
     p = sub.add_parser("optimise", help="optimise parameters within bounds to slow the worst growth (optax)")
     add_system_args(p)
@@ -215,6 +231,7 @@ def add_design_parsers(sub) -> None:
     p.add_argument("--out", required=True, help="the best design as a preset (.toml)")
     p.add_argument("--data", help="convergence history (.csv)")
     p.add_argument("--plot", help="convergence plot (.png, .pdf or .svg)")
+    add_force_arg(p)
 
     p = sub.add_parser("sweep", help="worst growth over a grid of parameter values (chunked, sharded)")
     add_system_args(p)
@@ -228,6 +245,7 @@ def add_design_parsers(sub) -> None:
     p.add_argument("--speeds", default=DEFAULT_SPEEDS, help=f"LO:HI:N in m/s (default {DEFAULT_SPEEDS})")
     p.add_argument("--wavelengths-mm", default=DEFAULT_WAVELENGTHS, help="LO:HI:N in mm")
     add_device_args(p)
+    add_force_arg(p)
     p.add_argument("--out", help="figure (.png, .pdf or .svg), for one or two swept parameters")
     p.add_argument("--data", required=True, help="every combination and its worst growth (.csv)")
 

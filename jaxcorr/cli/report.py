@@ -45,6 +45,7 @@ def forecast_report(f, traffic, notes: list[str]) -> list[str]:
         lines.append(
             f"first to the threshold: band {f.bands[i]} ({f.wavelengths[i] * 1e3:.3g} mm) "
             f"after {years[i]:.4g} years ({float(f.passes_to_threshold[i]):.4g} wheelset passes)"
+            + (f"; outside the model's validity there ({notes[i]}, see the note column)" if notes[i] else "")
         )
     return lines
 
