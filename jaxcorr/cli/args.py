@@ -26,7 +26,7 @@ NEGATIVE_VALUE = re.compile(r"^-\.?\d[\d.eE+\-:,]*$")
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """An argparse parser whose errors raise `UsageError` instead of
+    """An argparse parser whose errors raise [`UsageError`][jaxcorr.cli.args.UsageError] instead of
     exiting, and which takes a value starting with a minus and a digit (a range `-10:60:11`, a list
     `-0.1,0.2`) as a value, not an option: `--bands -5:16` parses like `--bands=-5:16` (argparse itself
     only knows plain negative numbers such as `-5`; no option of `jaxcorr` looks like a number)."""
@@ -100,7 +100,7 @@ def parse_sets(items: Iterable[str] | None) -> dict[str, Any]:
 
 
 def check_folder(folder: str, path: str, flag: str) -> None:
-    """``folder`` can hold the outputs: it exists, or the nearest folder above it that exists is a
+    """`folder` can hold the outputs: it exists, or the nearest folder above it that exists is a
     writable folder (the missing ones are created when the first file is written, as
     `jaxcorr.outputs.atomic_write` does; nothing is created here)."""
     top = os.path.abspath(folder)
@@ -113,7 +113,7 @@ def check_folder(folder: str, path: str, flag: str) -> None:
 
 
 def check_out(path: str, extensions: Sequence[str], flag: str) -> None:
-    """An output file: one of ``extensions``, not a folder itself, in a folder that exists or can be
+    """An output file: one of `extensions`, not a folder itself, in a folder that exists or can be
     created (every command creates missing folders of its outputs, parents included)."""
     if not any(path.lower().endswith(e) for e in extensions):
         raise UsageError(f"{flag} '{path}' must end in {' or '.join(extensions)}")
