@@ -1,4 +1,5 @@
-"""Numerical helpers shared by every module: a gradient-safe division and a fast complex reciprocal.
+"""Numerical helpers shared by every module: a gradient-safe division, a quotient whose derivative
+does not square its denominator, and a fast complex reciprocal.
 
 A plain ``jnp.where(c, f(x), g(x))`` evaluates both branches, and the gradient of the branch that is not
 selected still flows back multiplied by zero: ``0 * nan = nan``. The remedy (optax ``safe_norm``, jax-md
@@ -7,6 +8,7 @@ evaluated at a harmless point; :func:`safe_div` does that for division, and the 
 :mod:`jaxcorr.bessel` and :mod:`jaxcorr.coupling` do it by hand.
 """
 
+import jax
 import jax.numpy as jnp
 
 
@@ -15,6 +17,31 @@ def safe_div(num, den, fill=0.0):
     nonzero = den != 0
     den_safe = jnp.where(nonzero, den, jnp.ones_like(den))
     return jnp.where(nonzero, num / den_safe, fill)
+
+
+def _divide(num, den):
+    """num / den, a complex den scaled first by the larger modulus of its parts: compiled XLA may divide
+    complex numbers as num conj(den) / |den|^2, which overflows to 0 or inf for |den| > 1e154."""
+    if not jnp.iscomplexobj(den):
+        return num / den
+    scale = 1 / jnp.maximum(jnp.abs(jnp.real(den)), jnp.abs(jnp.imag(den)))
+    return (num * scale) / (den * scale)
+
+
+@jax.custom_jvp
+def ratio(num, den):
+    """``num / den`` for quantities of any size whose quotient is representable (down to exp(+-700)):
+    the division is scaled (see `_divide`), and the derivative is ``(d num - ratio d den) / den``, not
+    ``d num / den - num d den / den^2``, whose ``den^2`` overflows or underflows there (inf * 0 = NaN)."""
+    return _divide(num, den)
+
+
+@ratio.defjvp
+def _ratio_jvp(primals, tangents):
+    num, den = primals
+    d_num, d_den = tangents
+    r = _divide(num, den)
+    return r, _divide(d_num - r * d_den, den)
 
 
 def reciprocal(z):

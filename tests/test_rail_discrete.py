@@ -1,3 +1,4 @@
+import dataclasses
 import functools
 
 import discrete_reference as ref
@@ -137,3 +138,33 @@ def test_position_must_lie_in_a_bay():
     s = jc.load_preset("x2_uic60")
     with pytest.raises(ValueError, match="track.position"):
         jc.replace(s, {"track.position": 0.65})
+
+
+def test_short_waves_on_wide_bays_stay_finite_in_value_and_gradient():
+    """The evanescent wave of an Euler rail decays by exp(-|Im k| L) over a bay: 6 m bays at 50-800 kHz
+    reach |Im k| L = 190-740, past where exp(2 |Im k| L) overflows (the quadratic's p^2, a gradient's
+    den^2: NaN from |Im k| L = 177 before) and past the DECAY_LIMIT hold (600). Values and gradients
+    are finite, and the gradient is the central difference of the values in that range."""
+    from jaxcorr.receptances.rail_continuous import beam_waves
+    from jaxcorr.receptances.rail_discrete import DECAY_LIMIT, point_receptance
+
+    omega = 2 * np.pi * np.geomspace(5e4, 8e5, 12)
+    for position in (0.0, 0.05, 3.0):
+        track = _track("euler", spacing=6.0, loss_factor=0.01, position=position)
+        (_, k2), _ = beam_waves(track.rail, "euler", omega, 0.0)
+        decay = np.abs(np.imag(np.asarray(k2))) * 6.0
+        assert decay.min() < 200 and decay.max() > DECAY_LIMIT + 100
+
+        def h(spacing, track=track, position=position):
+            t = dataclasses.replace(track, spacing=spacing)
+            return point_receptance(t, omega, position)
+
+        value = np.asarray(jax.jit(h)(6.0))
+        jac = np.asarray(jax.jit(jax.jacfwd(h))(6.0))
+        grad = np.asarray(jax.jit(jax.grad(lambda s: jnp.sum(jnp.real(h(s)))))(6.0))
+        assert np.all(np.isfinite(value)) and np.all(np.isfinite(jac)) and np.isfinite(grad)
+        assert grad == pytest.approx(np.sum(np.real(jac)), rel=1e-10)
+        step = 1e-6
+        fd = (np.asarray(h(6.0 + step)) - np.asarray(h(6.0 - step))) / (2 * step)
+        inside = decay < DECAY_LIMIT  # the hold makes the value flat in L beyond it
+        np.testing.assert_allclose(jac[inside], fd[inside], rtol=1e-5, atol=1e-7 * np.abs(value).max())

@@ -29,22 +29,33 @@ mapped by the mirror symmetry of the track about a support, H(x, d) = H(-x, -d).
 
 import jax.numpy as jnp
 
+from .._numerics import ratio
 from .rail_continuous import beam_waves
 from .support import support_stiffness
 
+DECAY_LIMIT = 600.0
+"""The largest decay -Im(k_j) L of a free-rail wave over one bay that is resolved (see :func:`floquet`)."""
+
 
 def _stable_quadratic_roots(p, q):
-    """Roots of u^2 + p u + q = 0 without cancellation."""
-    disc = jnp.sqrt(p * p - 4 * q)
-    big = -0.5 * (p + jnp.where(jnp.real(jnp.conj(p) * disc) >= 0, disc, -disc))
-    return big, q / big
+    """Roots of u^2 + p u + q = 0 without cancellation. Solved for p / s and q / s^2, s = max(|p|,
+    sqrt|q|), so that no p^2 is formed: p and q grow like exp(|Im k| L), and p^2 overflowed for short
+    waves on widely spaced supports where p itself is finite."""
+    scale = jnp.maximum(jnp.abs(p), jnp.sqrt(jnp.abs(q)))
+    pn, qn = ratio(p, scale), ratio(ratio(q, scale), scale)
+    disc = jnp.sqrt(pn * pn - 4 * qn)
+    big = -0.5 * scale * (pn + jnp.where(jnp.real(jnp.conj(pn) * disc) >= 0, disc, -disc))
+    return big, ratio(q, big)
 
 
 def _inside_root(u):
-    """The root |z| <= 1 of z^2 - u z + 1 = 0 (the other is its reciprocal)."""
-    disc = jnp.sqrt(u * u - 4)
-    big = 0.5 * (u + jnp.where(jnp.real(jnp.conj(u) * disc) >= 0, disc, -disc))
-    return 1 / big
+    """The root |z| <= 1 of z^2 - u z + 1 = 0 (the other is its reciprocal), solved for u / s and
+    1 / s^2, s = max(|u|, 1) (no u^2 to overflow)."""
+    scale = jnp.maximum(jnp.abs(u), 1.0)
+    un, cn = ratio(u, scale), ratio(ratio(1.0 + 0 * scale, scale), scale)
+    disc = jnp.sqrt(un * un - 4 * cn)
+    big = 0.5 * scale * (un + jnp.where(jnp.real(jnp.conj(un) * disc) >= 0, disc, -disc))
+    return ratio(1.0 + 0 * big, big)
 
 
 def floquet(track, omega):
@@ -52,18 +63,31 @@ def floquet(track, omega):
 
     Returns (waves, rho, e, t, mu): waves = ((k1, k2), (a1, a2)); rho_j = exp(-i k_j L);
     e_j, t_j as in the module docstring; mu = (mu_1, mu_2) with |mu_r| < 1.
+
+    rho_j, e_j and t_j are of size exp(+-|Im k_j| L): short evanescent waves on widely spaced supports
+    (tens of kHz on a 5 m bay) reach exp(+-700). Every quotient of them is taken by
+    :func:`jaxcorr._numerics.ratio` (its derivative never squares a denominator), and the roots are
+    solved scaled, so values and gradients stay finite; a wave that decays by more than
+    exp(-``DECAY_LIMIT``) over one bay (it couples no two supports in float64, where
+    exp(-600) = 3e-261) has its decay rate held at ``DECAY_LIMIT`` / L, so that 1 / rho_j cannot
+    overflow. That changes the receptance only where the wheel stands within a few L / 600 of a
+    support, by the difference of two waves that both decay within millimetres.
     """
     waves = beam_waves(track.rail, track.beam, omega, 0.0)
-    (k1, k2), (a1, a2) = waves
+    (k1, k2), amps = waves
+    spacing = track.spacing
+    ks = tuple(jnp.real(k) + 1j * jnp.maximum(jnp.imag(k), -DECAY_LIMIT / spacing) for k in (k1, k2))
+    a1, a2 = amps
     big_k = support_stiffness(track, omega)
-    rho = (jnp.exp(-1j * k1 * track.spacing), jnp.exp(-1j * k2 * track.spacing))
-    t = tuple(r + 1 / r for r in rho)
-    e = (a1 * (rho[0] - 1 / rho[0]), a2 * (rho[1] - 1 / rho[1]))
+    rho = tuple(jnp.exp(-1j * k * spacing) for k in ks)
+    inv = tuple(ratio(1.0 + 0 * r, r) for r in rho)
+    t = (rho[0] + inv[0], rho[1] + inv[1])
+    e = (a1 * (rho[0] - inv[0]), a2 * (rho[1] - inv[1]))
     # (u - t1)(u - t2) + K e1 (u - t2) + K e2 (u - t1) = 0
     p = -(t[0] + t[1]) + big_k * (e[0] + e[1])
     q = t[0] * t[1] - big_k * (e[0] * t[1] + e[1] * t[0])
     u1, u2 = _stable_quadratic_roots(p, q)
-    return waves, rho, e, t, (_inside_root(u1), _inside_root(u2))
+    return (ks, amps), rho, e, t, (_inside_root(u1), _inside_root(u2))
 
 
 def _sum_over_floquet(track, omega, m, xp, d0):
@@ -84,15 +108,19 @@ def _sum_over_floquet(track, omega, m, xp, d0):
     ax_rest = ad_rest if same else [jnp.exp(-1j * k * (spacing - xp)) for k in ks]
     total = 0
     for mu in mus:
+        one = 1.0 + 0 * mu
         b = c = dg_sum = 0
+        inv_mu = ratio(one, mu)
         for j in range(2):
-            inv_minus = 1 / (mu - rho[j])
-            inv_one = 1 / (1 - rho[j] * mu)
+            inv_minus = ratio(one, mu - rho[j])
+            inv_one = ratio(one, 1 - rho[j] * mu)
             b = b + amps[j] * (ad_rest[j] * inv_minus + ad[j] * inv_one)
             c = c + amps[j] * (ax[j] * inv_minus + ax_rest[j] * inv_one)
-            dg_sum = dg_sum + e[j] / (mu + 1 / mu - t[j]) ** 2
-        # c carries a factor mu, and mu g'(mu) = -(mu - 1/mu) dg_sum: the mu cancels
-        term = c * b / (-(1 - 1 / mu**2) * dg_sum)
+            gap = mu + inv_mu - t[j]  # of the size of e_j: divided in turn, not squared
+            dg_sum = dg_sum + ratio(ratio(e[j], gap), gap)
+        # c carries a factor mu, and mu g'(mu) = -(mu - 1/mu) dg_sum: the mu cancels. As
+        # (mu - 1/mu) (dg_sum / mu), not (1 - 1/mu^2) dg_sum: 1/mu^2 overflows where 1/mu does not
+        term = ratio(c * b, -(mu - inv_mu) * ratio(dg_sum, mu))
         total = total + (term if m is None else mu**m * term)
     return -total
 
