@@ -93,11 +93,15 @@ def rotation_factor(system, omega, q_omega) -> Any:
     one rail: the wheel on its shaft to a speed-controlled drive, or to the drive's share J = I_d / 2
     (the wheelset's symmetric motion, as in the time domain):
     1/(R Y) = s [I_w J s^2 + (I_w + J)(c_t s + k_t)] / (R (J s^2 + c_t s + k_t)), s = i omega, which is
-    (I_w s^2 + c_t s + k_t) / (R s) for J = inf. Safe for traced values (an infinite I_d is selected with
-    masked inputs); omega > 0 (rad/s), q_omega (N s/rad) broadcast together."""
+    (I_w s^2 + c_t s + k_t) / (R s) for J = inf; g = 0 for I_w = inf. Safe for traced values (an
+    infinite I_d or I_w is selected with masked inputs); omega > 0 (rad/s), q_omega (N s/rad) broadcast together."""
     w = system.wheel
     s = 1j * jnp.asarray(omega)
-    i_w, r = w.inertia, w.radius
+    i_w, r = jnp.asarray(w.inertia), w.radius
+    # I_w = inf: the wheel keeps its speed whatever the shaft does, g = 0 (as in the rigid model); the
+    # input masked too, so that the gradient is 0, not inf * 0
+    infinite_wheel = jnp.isinf(i_w)
+    i_w = jnp.where(infinite_wheel, jnp.ones_like(i_w), i_w)
     k, c = w.axle_torsional_stiffness, w.axle_torsional_damping
     share = 0.5 * jnp.asarray(w.drive_inertia)
     fixed = jnp.isinf(share)
@@ -107,7 +111,8 @@ def rotation_factor(system, omega, q_omega) -> Any:
     z_free = s * (i_w * j * s**2 + (i_w + j) * shaft) / (r * (j * s**2 + shaft))
     z = jnp.where(fixed, z_fixed, z_free)
     scale = k / (r * jnp.abs(s))  # the shaft's impedance: an O(1) denominator for the reciprocal
-    return reciprocal((z - q_omega) / scale) / scale
+    g = reciprocal((z - q_omega) / scale) / scale
+    return jnp.where(infinite_wheel, jnp.zeros_like(g), g)
 
 
 def contact_damping(system, speed, omega=0.0) -> Any:

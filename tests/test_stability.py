@@ -289,3 +289,18 @@ def test_torsion_without_a_finite_stiffness_is_refused():
         stability.roots(s, 20.0)
     with pytest.raises(ValueError, match="axle_torsional_stiffness"):
         jc.w1(s, 20.0, 0.05)
+
+
+def test_torsion_with_an_infinite_wheel_inertia_is_the_constant_creepage_limit():
+    """I_w = inf on an elastic axle: the wheel keeps its speed, g = 0, W1 is that of the rigid wheel of
+    infinite inertia (NaN before: inf / inf in the shaft impedance), and the gradient is finite."""
+    s = jc.replace(_system(0.3, False), {"wheel.inertia": float("inf")})
+    rigid = jc.replace(s, {"model.wheel_rotation": "rigid"})
+    lam = np.array([0.03, 0.1, 0.6])
+    np.testing.assert_array_equal(np.asarray(stability.rotation_factor(s, 2 * np.pi * 30 / lam, -5.0)), 0.0)
+    np.testing.assert_allclose(
+        np.asarray(jc.w1(s, 30.0, lam)), np.asarray(jc.w1(rigid, 30.0, lam)), rtol=1e-14
+    )
+    g = jax.grad(lambda s: jax.numpy.sum(jax.numpy.real(jc.w1(s, 30.0, lam))))(s)
+    assert all(np.all(np.isfinite(x)) for x in jax.tree_util.tree_leaves(g))
+    assert float(g.wheel.inertia) == 0.0
