@@ -31,17 +31,19 @@ START_BYTES = 450e6
 # run); grassie_br_concrete (tabulated receptance) 200 -> 800 x 361 grew by less than that noise
 MAP_POINT = 30.0
 GRAD_POINT = 84.0  # reverse-mode gradient of the worst growth (sensitivity, optimise): grad 400 -> 1600 x 361
-FIGURE_POINT = 48.0  # the map figure (filled contours) saved as PNG: figure 400 -> 1600 x 361
+FIGURE_POINT = 48.0  # the map figure saved as PNG: figure 400 -> 1600 x 361 (47 B in the 200 dpi house style)
 CSV_POINT = 330.0  # the map CSV, 4 columns, every number formatted before the file is written: csv, 326 B
 NPZ_POINT = 31.0  # the map NPZ (compressed): npz 400 -> 1600 x 361
 CSV_CELL = CSV_POINT / 4  # one number of a CSV
 HOST_POINT = 16.0  # a chunked map's Re(W1) on the host: the chunks (8 B) and their concatenation (8 B)
 SWEEP_POINT = 30.0  # a grid point of a swept system (vmap over a chunk): sweep 300 -> 1000 x 11 x 91, 29 B
 STABILITY_POINT = 125.0  # an operating point of the stability map: stability 500 x 200 -> 2000 x 500, 122 B
-FORECAST_YEAR = (
-    53e3  # one year of a 22-band forecast (a line of its figure, a CSV column): forecast 100 -> 400
-)
-RECEPTANCE_POINT = 190.0  # one frequency (two curves, their figure): receptance 2e4 -> 8e4
+# one year of a 22-band forecast (a line of its figure, a CSV column): forecast 100 -> 400, 53 kB; in the
+# house style (a change-since-year-0 panel) 50 -> 250 gave 16 kB, the peaks moving by +-30 MB between runs
+FORECAST_YEAR = 53e3
+# a frequency of the receptance command (two curves, the figure): receptance 2e4 -> 8e4, 188 B (155 B in
+# the 200 dpi house style)
+RECEPTANCE_POINT = 190.0
 # one time step of one wheel of a pass at 30 m/s on grassie_br_concrete (the record, the checkpoints of
 # the scan, the spectra, the figure): simulate 20 -> 80 -> 200 m (33,488, 133,590, 333,506 steps), 707 and
 # 687 B
