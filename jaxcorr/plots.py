@@ -431,12 +431,16 @@ def sweep_figure(sweep, title):
 
 
 def _year_colours(years):
-    """A discrete sequential colour per year and the mappable of its colour bar."""
+    """A sequential colour per year and the mappable of its colour bar: one discrete bin per year while
+    the colour map has enough colours for them, else a continuous scale."""
     years = np.asarray(years, dtype=float)
     step = float(np.min(np.diff(years))) if years.size > 1 else 1.0
     edges = np.concatenate([years - step / 2, [years[-1] + step / 2]])
     cmap = matplotlib.colormaps[SEQUENTIAL]
-    norm = colors.BoundaryNorm(edges, cmap.N)
+    if years.size < cmap.N:
+        norm = colors.BoundaryNorm(edges, cmap.N)
+    else:
+        norm = colors.Normalize(edges[0], edges[-1])
     return [cmap(norm(y)) for y in years], ScalarMappable(norm=norm, cmap=cmap)
 
 

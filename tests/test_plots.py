@@ -417,3 +417,14 @@ def test_folder_commands_take_a_figure_format(tmp_path, monkeypatch, capsys):
     written = write_study(s, str(tmp_path), "pdf")
     assert str(tmp_path / "demo_spectra.pdf") in written
     assert (tmp_path / "demo_spectra.pdf").read_bytes()[:5] == b"%PDF-"
+
+
+def test_forecast_with_more_years_than_the_colour_map_has_colours():
+    lam, _, _, iso_lam, iso_levels, threshold, title = forecast_args()
+    years = np.arange(401.0)
+    levels = 17.0 - 0.8 * np.arange(lam.size)[None, :] + 0.01 * years[:, None]
+    fig = drawn(plots.forecast_figure(lam, years, levels, iso_lam, iso_levels, threshold, title))
+    year_lines = [ln for ln in fig.axes[0].get_lines() if ln.get_marker() == "o"]
+    assert len(year_lines) == 401
+    first, last = year_lines[0].get_color(), year_lines[-1].get_color()
+    assert first != last  # the scale still spans the years
