@@ -152,11 +152,14 @@ def load(args: argparse.Namespace):
 
 
 def request_devices(n: int | None) -> None:
-    """--devices N on CPU: create N host devices (XLA reads the flag when JAX first starts a backend)."""
+    """--devices N on CPU: create N host devices (XLA reads the flag when JAX first starts a backend).
+    N is at most the machine's CPU cores: more host devices than cores only share them, and checking here
+    gives the same answer whether or not a backend has already started."""
     if n is None:
         return
-    if n < 1:
-        raise UsageError(f"--devices must be >= 1, got {n}")
+    cores = os.cpu_count() or 1
+    if not 1 <= n <= cores:
+        raise UsageError(f"--devices = {n}: need 1 <= devices <= {cores} (the CPU cores of this machine)")
     flag = f"--xla_force_host_platform_device_count={n}"
     if "xla_force_host_platform_device_count" not in os.environ.get("XLA_FLAGS", ""):
         os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + flag).strip()
