@@ -8,7 +8,10 @@ starts, so XLA's thread pool has one thread) with one CPU device: one process on
 processes on cores 0 and 1 against a coordinator on localhost, then one process on core 0 again (the
 machine's load drifts; the two one-process runs bracket the two-process one). One core per process makes
 the comparison fair on a 2-core machine: the one-process run is one core's work, the two-process run
-two cores' worth, as on two hosts.
+two cores' worth, as on two hosts. Each process starts a session of its own: with the kernel's automatic
+grouping of tasks by session (`/proc/sys/kernel/sched_autogroup_enabled`), processes of one session share
+one group's CPU share on a machine loaded by other sessions, so two processes of one session would get
+the CPU time of one.
 
 Each process first runs a small sweep with the same chunk shape (compiles the sweep program, and in the
 two-process run the collectives), then the timed sweep. The cost of distributing is measured inside the
@@ -80,6 +83,7 @@ def run(n_proc, grid, timeout=1200):
             stderr=subprocess.PIPE,
             text=True,
             env=env,
+            start_new_session=True,  # its own scheduling group (autogroup), as on a host of its own
         )
         for i in range(n_proc)
     ]
@@ -107,7 +111,7 @@ def main():
     parser.add_argument("--quick", action="store_true", help="a small grid (a smoke run, seconds)")
     args = parser.parse_args()
     # tractive ratios x wheel inertias (systems) x speeds x wavelengths, chunk points
-    grid = (8, 8, 21, 201, 2**16) if args.quick else (32, 32, 101, 1001, 2**22)
+    grid = (8, 8, 21, 201, 2**16) if args.quick else (64, 30, 101, 1001, 2**21)
     n_sys, n_pts = grid[0] * grid[1], grid[2] * grid[3]
     size = max(grid[4] // n_pts, 1)
     print(
@@ -115,6 +119,7 @@ def main():
         f"{n_sys} systems x {grid[2]} speeds x {grid[3]} wavelengths = {n_sys * n_pts / 1e6:.1f} M points, "
         f"chunks of {size} systems ({-(-n_sys // size)} chunks)"
     )
+    print(f"load average at the start: {os.getloadavg()[0]:.1f}")
     one_a = run(1, grid)[0]
     two = run(2, grid)
     one_b = run(1, grid)[0]
@@ -131,6 +136,7 @@ def main():
             f"ms + gather {t['gather_s'] * 1e3:.1f} ms; initialize {r['init_s'] * 1e3:.0f} ms; warm-up check "
             f"{w['check_s'] * 1e3:.0f} ms + gather {w['gather_s'] * 1e3:.0f} ms"
         )
+    print(f"load average at the end: {os.getloadavg()[0]:.1f}")
     worst = max(two, key=cost)
     wall2 = max(r["sweep_s"] for r in two)
     print(
