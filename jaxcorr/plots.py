@@ -252,7 +252,7 @@ def system_label(system, skip=()):
 def draw_map(ax, m, valid_hz=None, lines_hz=REFERENCE_LINES_HZ, levels=14, legend=True):
     """Afferrante & Ciavarella (2009) Fig 3 style: filled contours of -Re(W1) from 0 to its maximum at
     about `levels` round levels (white where Re(W1) ≥ 0: the roughness decays, said in the legend),
-    λ* markers per speed, dashed constant-frequency lines, and, where `valid_hz` is given (Hz, e.g.
+    `λ*` markers per speed, dashed constant-frequency lines, and, where `valid_hz` is given (Hz, e.g.
     [`tail_valid_hz`][jaxcorr.plots.tail_valid_hz] of the map's track), the f < valid_hz region hatched as
     outside the track model's validity. `legend`: False leaves the legend out (the other panels of a
     figure whose first panel has it)."""
@@ -353,7 +353,7 @@ def receptance_figure(freq_hz, curves, title):
 @styled
 def tornado_figure(sens, top, title):
     """Tornado plot of a [`Sensitivity`][jaxcorr.sensitivities.Sensitivity]: elasticities of the worst
-    growth g and of λ* for the `top` parameters ranked by |elasticity of g|."""
+    growth g and of `λ*` for the `top` parameters ranked by |elasticity of g|."""
     n = min(top, len(sens.paths))
     fig = new_figure(8.0, 0.3 * n + 1.5)
     ax_g, ax_l = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2, sharey=None)

@@ -80,8 +80,9 @@ def _pad(a, size):
 def map_chunked(
     system, speeds, wavelengths, chunk_points=CHUNK_POINTS, n_devices=None, keep_map=True, progress=False
 ):
-    """[`jaxcorr.growth_map`][jaxcorr.growth.growth_map] evaluated in chunks of speeds, each sharded
-    over `n_devices` devices of this process (all by default); not split over processes. Same result to
+    """[`jaxcorr.growth_map`][jaxcorr.growth.growth_map] (speeds (n_s,) m/s, wavelengths (n_l,) m, Re(W1)
+    in W) evaluated in chunks of speeds, each sharded over `n_devices` devices of this process (all by
+    default); not split over processes. Same result to
     round-off. keep_map=False returns `re_w1 = None` and keeps only the per-speed summary (bounded memory
     for any number of speeds).
 
@@ -135,7 +136,7 @@ def map_chunked(
 @dataclasses.dataclass(frozen=True)
 class Sweep:
     """Worst growth of each system of a parameter sweep. values: {path: (n,)} the swept values;
-    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, λ* there; speed (n,)
+    worst (n,) W, min over speeds and wavelengths of Re(W1); wavelength (n,) m, `λ*` there; speed (n,)
     m/s, the worst speed; shape: the grid shape for [`product`][jaxcorr.sweep.product] sweeps, else
     (n,). A registered pytree (shape is static)."""
 
@@ -199,7 +200,7 @@ def parameter_sweep(
     progress=False,
     timings=None,
 ):
-    """Worst growth (min over the speeds x wavelengths grid, λ* refined) for each system of a sweep.
+    """Worst growth (min over the speeds x wavelengths grid, `λ*` refined) for each system of a sweep.
 
     values: {path: (n,)} zipped values (use [`product`][jaxcorr.sweep.product] for every combination);
     each value is checked against the parameter's valid range first. speeds (n_s,) m/s, wavelengths
