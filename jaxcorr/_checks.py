@@ -5,14 +5,58 @@ import jax
 import numpy as np
 
 
+def _concrete_floats(name, value, unit, valid):
+    """``value`` as a float array, or None for a traced value; ValueError for what is not numbers."""
+    if isinstance(value, jax.core.Tracer):
+        return None
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} ({unit}) is not a number: it must be {valid}") from None
+
+
+def _check(name, value, unit, valid, bad):
+    """Refuse the concrete values of ``value`` where ``bad(array)``; the message shows up to three."""
+    arr = _concrete_floats(name, value, unit, valid)
+    if arr is None:
+        return
+    wrong = bad(arr)
+    if np.any(wrong):
+        shown = ", ".join(f"{x:g}" for x in arr[wrong].ravel()[:3])
+        raise ValueError(f"{name} = {shown} ({unit}) must be {valid}")
+
+
 def check_positive(name, value, unit):
     """Refuse a concrete ``value`` (any shape) that is not finite and > 0; tracers pass."""
-    if isinstance(value, jax.core.Tracer):
-        return
-    arr = np.asarray(value, dtype=float)
-    bad = ~np.isfinite(arr) | (arr <= 0)
-    if np.any(bad):
-        raise ValueError(f"{name} = {arr[bad].ravel()[:3]} ({unit}) must be finite and > 0")
+    _check(name, value, unit, "finite and > 0", lambda a: ~np.isfinite(a) | (a <= 0))
+
+
+def check_nonnegative(name, value, unit):
+    """Refuse a concrete ``value`` (any shape) that is not finite and >= 0; tracers pass."""
+    _check(name, value, unit, "finite and >= 0", lambda a: ~np.isfinite(a) | (a < 0))
+
+
+def check_finite(name, value, unit):
+    """Refuse a concrete ``value`` (any shape) that is not finite (NaN, inf); tracers pass."""
+    _check(name, value, unit, "finite", lambda a: ~np.isfinite(a))
+
+
+def check_count(name, value, minimum=1):
+    """Refuse a ``value`` that is not an integer >= ``minimum`` (a bool is not a count)."""
+    ok = isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= minimum
+    if not ok:
+        raise ValueError(f"{name} = {value!r} must be an integer >= {minimum}")
+
+
+def check_bands(name, bands):
+    """One-third-octave band indices: a non-empty list of integers; returned as an int array."""
+    arr = _concrete_floats(name, bands, "band index", "integer band indices")
+    arr = np.atleast_1d(arr)
+    if arr.ndim != 1 or arr.size == 0 or not np.all(np.isfinite(arr)) or np.any(arr != np.round(arr)):
+        raise ValueError(
+            f"{name} = {np.asarray(bands).tolist()} must be a non-empty list of integer band indices"
+        )
+    return arr.astype(int)
 
 
 def check_grid(speeds, wavelengths):
@@ -38,4 +82,12 @@ def grid_frequencies(speeds, wavelengths):
     return 2 * np.pi * np.array([v.min() / lam.max(), v.max() / lam.min()])
 
 
-__all__ = ["check_grid", "check_positive", "grid_frequencies"]
+__all__ = [
+    "check_bands",
+    "check_count",
+    "check_finite",
+    "check_grid",
+    "check_nonnegative",
+    "check_positive",
+    "grid_frequencies",
+]

@@ -37,13 +37,17 @@ from .receptances import receptance, wheel_receptance
 from .receptances.rail_discrete import cross_receptance
 
 
-def check_spacings(spacings):
-    """Validate wheel spacings s_j (m, concrete): a non-empty 1-D tuple, s_0 = 0, strictly increasing."""
-    s = np.asarray(spacings, dtype=float)
+def check_spacings(spacings, name="spacings"):
+    """Validate wheel spacings s_j (m, concrete): a non-empty 1-D tuple, s_0 = 0, strictly increasing
+    (``name``: the argument, for the message)."""
+    try:
+        s = np.asarray(spacings, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {spacings!r} (m) is not a list of numbers") from None
     if s.ndim != 1 or s.size < 1 or s[0] != 0 or np.any(~np.isfinite(s)) or np.any(np.diff(s) <= 0):
         raise ValueError(
-            f"wheel spacings = {list(np.atleast_1d(s))} (m) must start at 0 and increase "
-            "strictly (distance of each wheel behind the leading one)"
+            f"{name} = {[float(x) for x in np.atleast_1d(s)]} (m) must be finite, start at 0 and increase "
+            "strictly (wheel spacings: the distance of each wheel behind the leading one)"
         )
     return tuple(float(v) for v in s)
 
@@ -98,6 +102,7 @@ def contact_force_matrix(system, omega, spacings):
     omega.shape + (n, n): the force at wheel j for a unit roughness amplitude under wheel l alone,
     M = [H_r + (H_w + 1/k_H) I]^{-1}. Its peaks are the resonances of the coupled wheels and rail,
     among them the local rail bending modes between the wheelsets. omega (rad/s)."""
+    check_positive("omega", omega, "rad/s")
     return _contact_force_matrix(system, omega, jnp.asarray(check_spacings(spacings), dtype=float))
 
 

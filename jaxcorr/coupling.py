@@ -11,6 +11,7 @@ from typing import Any, NamedTuple
 import jax.numpy as jnp
 
 from . import contact, friction, stability
+from ._checks import check_positive
 from ._numerics import reciprocal
 from .params import CREEP_OPTIONS, LAG_OPTIONS
 from .receptances import receptance, wheel_receptance
@@ -160,6 +161,8 @@ def response(system, speed, wavelength, table=None):
     """The full first-order response at (speed V in m/s, wavelength lambda in m), broadcast together.
     table: optional log-frequency table of the track receptance (:func:`jaxcorr.receptances.grid_table`)
     to interpolate instead of evaluating the track model at every point of a map."""
+    check_positive("speed", speed, "m/s")
+    check_positive("wavelength", wavelength, "m")
     t = transfer(system, speed, wavelength)
     h_track = None if table is None else hermite_interpolate(table, t.omega)
     p1 = normal_load_amplitude(system, t.omega, t.k_hertz, h_track)

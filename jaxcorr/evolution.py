@@ -28,7 +28,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ._checks import check_positive
+from ._checks import check_finite, check_positive
 from .bogie import check_spacings
 from .coupling import check_wavelengths
 from .params import ParameterError, pytree, replace
@@ -75,17 +75,27 @@ def check_traffic(traffic, wavelengths):
     for c in traffic:
         if any(isinstance(v, jax.core.Tracer) for v in (c.speeds, c.weights, c.passes_per_year)):
             continue
-        v, w = np.asarray(c.speeds, dtype=float), np.asarray(c.weights, dtype=float)
-        check_positive(f"{c.name}: speeds", v, "m/s")
-        if v.shape != w.shape or v.ndim != 1 or np.any(~np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
-            raise ParameterError(
-                f"{c.name}: weights = {w.tolist()} must be >= 0, not all 0, one per speed ({v.size} speeds)"
-            )
-        n = float(np.asarray(c.passes_per_year))
-        if not np.isfinite(n) or n < 0:
-            raise ParameterError(f"{c.name}: passes_per_year = {n} must be finite and >= 0")
+        v = check_class(c)
         check_frequencies(c.system.track, 2 * np.pi * v[:, None] / lam[None, :])
         check_wavelengths(c.system, lam)
+
+
+def check_class(c, where=""):
+    """The speeds (m/s, > 0), weights (>= 0, not all 0, one per speed) and passes per year (>= 0) of a
+    vehicle class with concrete values; returns its speeds as a float array."""
+    v, w = np.asarray(c.speeds, dtype=float), np.asarray(c.weights, dtype=float)
+    try:
+        check_positive(f"{c.name}: speeds", v, "m/s")
+    except ValueError as err:
+        raise ParameterError(f"{where}{err}") from None
+    if v.shape != w.shape or v.ndim != 1 or np.any(~np.isfinite(w)) or np.any(w < 0) or w.sum() <= 0:
+        raise ParameterError(
+            f"{where}{c.name}: weights = {w.tolist()} must be >= 0, not all 0, one per speed ({v.size} speeds)"
+        )
+    n = float(np.asarray(c.passes_per_year))
+    if not np.isfinite(n) or n < 0:
+        raise ParameterError(f"{where}{c.name}: passes_per_year = {n} must be finite and >= 0")
+    return v
 
 
 def class_exponents(traffic, wavelengths, law=DEFAULT_LAW):
@@ -123,6 +133,15 @@ def annual_exponent(traffic, wavelengths, law=DEFAULT_LAW):
     return _passes(traffic) @ class_exponents(traffic, wavelengths, law)
 
 
+def _check_levels(initial_levels, n, per):
+    """Concrete initial levels: n finite values (dB), one per band or wavelength."""
+    check_finite("initial_levels", initial_levels, "dB")
+    if not isinstance(initial_levels, jax.core.Tracer) and np.size(initial_levels) != n:
+        raise ValueError(
+            f"initial_levels = {np.asarray(initial_levels)} must be {n} values (dB), one per {per}"
+        )
+
+
 @jax.jit
 def _years(rate, initial_level, threshold):
     """Years for a band of level ``initial_level`` (dB) growing at ``rate`` (1/year) to reach the
@@ -137,6 +156,9 @@ def years_to_threshold(traffic, wavelengths, initial_levels, threshold=DEFAULT_T
     """Years until each band's equivalent peak amplitude sqrt(2) r_k reaches ``threshold`` (m); shape
     (n_wavelengths,). initial_levels: dB re 1 um per wavelength. Differentiable in the traffic (every
     class's system), the initial levels, the threshold and the wear law."""
+    check_traffic(traffic, np.atleast_1d(np.asarray(wavelengths, dtype=float)))
+    _check_levels(initial_levels, np.size(wavelengths), "wavelength")
+    check_positive("threshold", threshold, "m")
     return _years(annual_exponent(traffic, wavelengths, law), jnp.asarray(initial_levels), threshold)
 
 
@@ -188,12 +210,10 @@ def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD,
     bands = np.atleast_1d(np.asarray(bands, dtype=int))
     lam = band_wavelengths(bands)
     initial_levels = np.asarray(initial_levels, dtype=float)
-    if initial_levels.shape != bands.shape or not np.all(np.isfinite(initial_levels)):
-        raise ValueError(f"initial_levels must be {bands.size} finite values (dB), one per band")
-    if int(years) != years or years < 1:
+    _check_levels(initial_levels, bands.size, "band")
+    if not (np.isfinite(years) and int(years) == years and years >= 1):
         raise ValueError(f"years = {years} must be an integer >= 1")
-    if not threshold > 0:
-        raise ValueError(f"threshold = {threshold} (m) must be > 0")
+    check_positive("threshold", threshold, "m")
     check_traffic(traffic, lam)
     t = jnp.arange(int(years) + 1, dtype=float)
     exponents, annual, levels, to_go, passes, total = _forecast_arrays(
@@ -300,8 +320,8 @@ def read_traffic(path, base):
                 spacings = check_spacings(spacings)
             except ValueError as err:
                 raise ParameterError(f"{where}: class '{name}': {err}") from None
-        classes.append(
-            VehicleClass(
+        try:
+            vehicle_class = VehicleClass(
                 system=system,
                 speeds=tuple(float(v) for v in table["speeds"]),
                 weights=tuple(float(v) for v in table["weights"]),
@@ -309,7 +329,12 @@ def read_traffic(path, base):
                 name=name,
                 spacings=spacings,
             )
-        )
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"{where}: class '{name}': speeds, weights and passes_per_year must be numbers"
+            ) from None
+        check_class(vehicle_class, f"{where}: class ")
+        classes.append(vehicle_class)
     return tuple(classes), _wear_law(data.get("wear", {}), where)
 
 

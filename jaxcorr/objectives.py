@@ -119,9 +119,18 @@ def _check(system, conditions):
     check_wavelengths(system, conditions.wavelengths)
 
 
+def check_conditions(conditions):
+    """ValueError unless ``conditions`` is a :class:`Conditions` (checked at its construction)."""
+    if not isinstance(conditions, Conditions):
+        raise ValueError(
+            f"conditions = {conditions!r} must be a jaxcorr.Conditions(speeds, wavelengths, weights, positions)"
+        )
+
+
 def _arrays(conditions):
     """(speeds, wavelengths, coeffs or None) of the conditions: host float64 arrays, passed as they are to
     the compiled programs (``jnp.asarray`` would compile and run a copy program for each of them)."""
+    check_conditions(conditions)
     return conditions.speeds, conditions.wavelengths, conditions.speed_coefficients()
 
 

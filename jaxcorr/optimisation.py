@@ -21,8 +21,9 @@ import numpy as np
 import optax
 
 from . import stability
+from ._checks import check_count, check_nonnegative, check_positive
 from ._worst import locate, weighted_re_w1
-from .objectives import soft_worst_growth, systems_at_positions, worst_growth
+from .objectives import check_conditions, soft_worst_growth, systems_at_positions, worst_growth
 from .params import ParameterError, check_value, get, replace
 from .progress import Progress
 from .receptances import receptance
@@ -172,6 +173,15 @@ def optimise(
     of them, and constraints apply to each. Every other parameter stays fixed. Returns a :class:`Result`
     (its ``system`` is ``system`` with the best values).
     """
+    check_conditions(conditions)
+    check_count("starts", starts)
+    check_count("max_iter", max_iter)
+    check_count("patience", patience)
+    check_positive("learning_rate", learning_rate, "-")
+    check_nonnegative("tol", tol, "-")
+    check_nonnegative("penalty", penalty, "-")
+    if temperature is not None:
+        check_positive("temperature", temperature, "W")
     family = [system, *others]
     bounds = make_bounds(system, vary)
     for other in others:

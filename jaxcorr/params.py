@@ -46,6 +46,11 @@ class ParameterError(ValueError):
     """Invalid parameter value or unknown parameter path."""
 
 
+class ParameterTypeError(ParameterError, TypeError):
+    """An argument of the wrong kind (e.g. a string for a track model): a ValueError like every refused
+    input, and a TypeError."""
+
+
 @dataclasses.dataclass(frozen=True)
 class Range:
     """An interval of valid values. Infinity is valid only at an infinite, inclusive end ("[0, inf]");
@@ -713,7 +718,9 @@ def _check(path, info, value):
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise ParameterError(f"{path} = {value!r} is not a number") from None
+        raise ParameterError(
+            f"{path} = {value!r} is not a number: the valid range is {info.range} ({info.unit})"
+        ) from None
     ok = info.range.contains(arr)
     if not np.all(ok):
         shown = value if arr.ndim == 0 else arr[~ok].ravel()[:3]

@@ -18,6 +18,7 @@ spacing: say so when you report levels of bands close to it).
 import jax.numpy as jnp
 import numpy as np
 
+from ._checks import check_bands, check_finite, check_positive
 from ._csvread import read_rows
 
 REFERENCE_RMS = 1e-6  # m, the reference of the level in dB (eq 1)
@@ -107,7 +108,7 @@ def iso3095_limit(bands=ISO3095_BANDS):
     """ISO 3095:2013 limit levels (dB re 1 um) for band indices ``bands`` (-5 ... 16, i.e. 3.15 mm to
     400 mm); ValueError outside the table."""
     table = dict(zip(ISO3095_BANDS, ISO3095_LEVELS_DB, strict=False))
-    bands = [int(k) for k in np.atleast_1d(bands)]
+    bands = check_bands("bands", bands).tolist()
     missing = [k for k in bands if k not in table]
     if missing:
         raise ValueError(
@@ -165,6 +166,9 @@ def band_levels(z, spacing, bands, detrend="linear"):
     of the bins in band k, so that sum_k r_k^2 over all bands = variance of the detrended profile.
     ValueError for a band the profile does not resolve (no FFT bin in it).
     """
+    check_finite("z", z, "m")
+    check_positive("spacing", spacing, "m")
+    bands = check_bands("bands", bands)
     z = jnp.asarray(z)
     n = z.shape[0]
     if detrend not in ("linear", "mean", "none"):
@@ -175,7 +179,6 @@ def band_levels(z, spacing, bands, detrend="linear"):
         if detrend == "linear":
             z = z - t * jnp.sum(t * z) / jnp.sum(t * t)
     bins, weights = _bin_bands(n, spacing)
-    bands = np.atleast_1d(np.asarray(bands, dtype=int))
     missing = sorted(set(bands.tolist()) - set(bins.tolist()))
     if missing:
         have = resolved_bands(n, spacing)
@@ -201,6 +204,10 @@ def synthetic_profile(levels, bands, length, spacing, seed=0):
     phase (NumPy generator seeded with ``seed``); other wavelengths are absent. length, spacing: of the
     profile (m). Returns (x, z) in m; :func:`band_levels` of it gives ``levels`` back to round-off.
     """
+    check_finite("levels", levels, "dB")
+    check_positive("length", length, "m")
+    check_positive("spacing", spacing, "m")
+    check_bands("bands", bands)
     n = int(round(length / spacing))
     bins, weights = _bin_bands(n, spacing)
     bands = np.atleast_1d(np.asarray(bands, dtype=int))

@@ -9,7 +9,7 @@ from typing import Any
 import jax
 import numpy as np
 
-from .objectives import locate, worst_growth, worst_growth_and_grad, worst_wavelength
+from .objectives import check_conditions, locate, worst_growth, worst_growth_and_grad, worst_wavelength
 from .params import ParameterError, check_value, get, parameter_paths, replace
 
 FD_STEP = 1e-4  # relative step of the finite-difference column (absolute 1e-6 SI for zero values)
@@ -96,6 +96,7 @@ def sensitivity(system, conditions, finite_differences=True, progress=None):
     """Gradient, finite difference and elasticity of the worst growth g and of lambda* for every numeric
     parameter of ``system`` over ``conditions`` (:class:`jaxcorr.objectives.Conditions`).
     progress: optional callable(i, n) for the finite-difference loop. Returns a :class:`Sensitivity`."""
+    check_conditions(conditions)
     paths, skipped = numeric_paths(system)
 
     def g_fun(s):

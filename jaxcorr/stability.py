@@ -329,8 +329,8 @@ def stability_map(system, speeds, tractive_ratios) -> StabilityMap:
     _check_inertia(system)
     speeds = jnp.asarray(speeds, dtype=float)
     taus = jnp.asarray(tractive_ratios, dtype=float)
-    if speeds.ndim != 1 or not bool(jnp.all(speeds > 0)):
-        raise ValueError(f"speeds = {np.asarray(speeds)} must be a 1-D array of values > 0 (m/s)")
+    if speeds.ndim != 1 or not bool(jnp.all((speeds > 0) & jnp.isfinite(speeds))):
+        raise ValueError(f"speeds = {np.asarray(speeds)} must be a 1-D array of finite values > 0 (m/s)")
     if taus.ndim != 1 or not bool(jnp.all((taus >= 0) & (taus < 1))):
         raise ValueError(f"tractive_ratios = {np.asarray(taus)} must be a 1-D array in [0, 1)")
 

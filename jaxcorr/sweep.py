@@ -19,7 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 from jax.sharding import Mesh, NamedSharding, PartitionSpec
 
-from ._checks import check_grid, grid_frequencies
+from ._checks import check_count, check_grid, grid_frequencies
 from ._worst import grid, grid_receptance_table, locate, summarise
 from .coupling import check_wavelengths
 from .growth import GrowthMap
@@ -43,7 +43,7 @@ def devices(n=None):
             if available[0].platform == "cpu"
             else ""
         )
-        raise ValueError(f"devices = {n}: need 1 <= devices <= {len(available)} available{hint}")
+        raise ValueError(f"n_devices = {n}: need 1 <= n_devices <= {len(available)} available{hint}")
     return available[:n]
 
 
@@ -53,6 +53,7 @@ def _sharding(devs):
 
 def _chunk_size(per_item, n_items, n_dev, chunk_points):
     """Items per chunk: as many as fit in chunk_points, a multiple of the device count, <= needed."""
+    check_count("chunk_points", chunk_points)
     size = max(chunk_points // max(per_item, 1), 1)
     size = max(n_dev, size - size % n_dev)
     needed = -(-n_items // n_dev) * n_dev

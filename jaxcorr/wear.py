@@ -24,9 +24,10 @@ system's friction coefficient mu (``contact.friction``).
 import jax.numpy as jnp
 
 from . import contact
+from ._checks import check_positive
 from .bogie import bogie_response
 from .growth import w1
-from .params import pytree
+from .params import ParameterTypeError, pytree
 
 RAIL_DENSITY = 7800.0  # kg/m^3, Cologne Egg paper Sec 2.3 (eq 6)
 
@@ -55,12 +56,18 @@ DEFAULT_LAW = EnergyWear()  # the default of every ``law=`` argument (immutable)
 
 
 def energy_coefficient(system, law):
-    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = ``contact.friction``."""
+    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = ``contact.friction``.
+    ValueError for what is not a wear law, or a concrete coefficient that is not finite and > 0."""
     if isinstance(law, EnergyWear):
+        check_positive("law.coefficient", law.coefficient, "kg/J")
+        check_positive("law.density", law.density, "kg/m^3")
         return law.coefficient
     if isinstance(law, ArchardWear):
+        check_positive("law.wear_coefficient", law.wear_coefficient, "-")
+        check_positive("law.hardness", law.hardness, "Pa")
+        check_positive("law.density", law.density, "kg/m^3")
         return law.density * law.wear_coefficient / (system.contact.friction * law.hardness)
-    raise TypeError(f"unknown wear law {type(law).__name__}: use EnergyWear or ArchardWear")
+    raise ParameterTypeError(f"law = {law!r} is not a wear law: use EnergyWear or ArchardWear")
 
 
 def wear_factor(system, speed, law):
@@ -75,13 +82,15 @@ def growth_exponent(system, speed, wavelength, law=DEFAULT_LAW):
     grows), broadcast over speed V (m/s) and wavelength lambda (m); law: a wear law (:class:`EnergyWear`
     by default, k_E = 1e-9 kg/J, rho = 7800 kg/m^3, or :class:`ArchardWear`). After n passages
     Delta_n = Delta_0 exp(n r)."""
-    re = jnp.real(w1(system, speed, wavelength))
-    return -wear_factor(system, speed, law) * re / system.ripple.amplitude
+    kappa = wear_factor(system, speed, law)  # the law checked before W1 is computed
+    return -kappa * jnp.real(w1(system, speed, wavelength)) / system.ripple.amplitude
 
 
 def passes_to_grow(system, speed, wavelength, from_amplitude, to_amplitude, law=DEFAULT_LAW):
     """Number of wheel passages for the ripple to grow from ``from_amplitude`` to ``to_amplitude`` (m)
     under the wear law ``law``; ``inf`` where it does not grow."""
+    check_positive("from_amplitude", from_amplitude, "m")
+    check_positive("to_amplitude", to_amplitude, "m")
     r = growth_exponent(system, speed, wavelength, law)
     log_ratio = jnp.log(jnp.asarray(to_amplitude) / from_amplitude)
     grows = r > 0
@@ -91,7 +100,8 @@ def passes_to_grow(system, speed, wavelength, from_amplitude, to_amplitude, law=
 def wear_rate(system, speed, wavelength, law=DEFAULT_LAW):
     """Müller's complex wear rate per passage, lambda = -kappa W1 / Delta (-): Re = growth exponent,
     Im = phase drift of the ripple per passage (rad)."""
-    return -wear_factor(system, speed, law) * w1(system, speed, wavelength) / system.ripple.amplitude
+    kappa = wear_factor(system, speed, law)
+    return -kappa * w1(system, speed, wavelength) / system.ripple.amplitude
 
 
 def growth_rate_gf(exponent):
@@ -113,8 +123,9 @@ def bogie_growth_exponent(system, speed, wavelength, spacings, law=DEFAULT_LAW):
     """Growth exponent per passage of the whole group of wheels s_j apart (:mod:`jaxcorr.bogie`),
     -kappa Re(W1_rail / Delta) (-); for wheels that do not interact, standing alike in their bays, it
     is n times one wheel's."""
+    kappa = wear_factor(system, speed, law)
     w1_rail = bogie_response(system, speed, wavelength, spacings).w1_rail
-    return -wear_factor(system, speed, law) * jnp.real(w1_rail) / system.ripple.amplitude
+    return -kappa * jnp.real(w1_rail) / system.ripple.amplitude
 
 
 __all__ = [

@@ -141,7 +141,7 @@ def cmd_optimise(args) -> None:
     if args.plot:
         check_out(args.plot, FIGURE_EXTENSIONS, "--plot")
     if args.starts < 1 or args.max_iter < 1:
-        raise UsageError("--starts and --max-iter must be >= 1")
+        raise UsageError(f"--starts = {args.starts} and --max-iter = {args.max_iter} must be >= 1")
     if not args.learning_rate > 0:
         raise UsageError(f"--learning-rate must be > 0, got {args.learning_rate}")
     if args.soft is not None and not args.soft > 0:

@@ -47,7 +47,10 @@ def parse_offsets(text: str) -> tuple[float, ...]:
 
 def cmd_simulate(args) -> None:
     if not (args.speed > 0 and args.f_max_hz > 0 and args.passes >= 0 and args.iterations >= 1):
-        raise UsageError("need --speed > 0, --f-max-hz > 0, --passes >= 0 and --iterations >= 1")
+        raise UsageError(
+            f"need --speed > 0, --f-max-hz > 0, --passes >= 0 and --iterations >= 1; got --speed "
+            f"{args.speed:g}, --f-max-hz {args.f_max_hz:g}, --passes {args.passes:g}, --iterations {args.iterations}"
+        )
     if args.travel_m is not None and not 0 < args.travel_m < 1e5:
         raise UsageError(f"--travel-m = {args.travel_m} must be > 0 (m)")
     freq = None

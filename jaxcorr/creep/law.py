@@ -33,6 +33,7 @@ import jax
 import jax.numpy as jnp
 
 from .. import contact, coupling
+from .._checks import check_positive
 from ..params import CREEP_OPTIONS
 from .fastsim import HARDNESS, WEAR_COEFFICIENT, patch_grid
 from .kalker import creepage_flexibilities
@@ -146,6 +147,10 @@ def wear_distribution(
             "model.creep = 'carter' has no lateral wear distribution: use model.creep = 'fastsim' or "
             "'transient_fastsim'"
         )
+    check_positive("speed", speed, "m/s")
+    check_positive("wavelength", wavelength, "m")
+    check_positive("wear_coefficient", wear_coefficient, "-")
+    check_positive("hardness", hardness, "Pa")
     speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
     grid = strip_grid(system)
     r = coupling.response(system, speed, wavelength)

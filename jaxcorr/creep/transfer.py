@@ -176,8 +176,8 @@ def rolling_transfer(
         if not isinstance(value, int) or value < 1:
             raise ValueError(f"{name} = {value!r} must be a positive integer")
     lam = np.atleast_1d(np.asarray(wavelength, dtype=float))
-    if lam.ndim != 1 or np.any(lam <= 0):
-        raise ValueError(f"wavelength = {wavelength!r} must be positive (scalar or 1-D)")
+    if lam.ndim != 1 or np.any(~np.isfinite(lam) | (lam <= 0)):
+        raise ValueError(f"wavelength = {wavelength!r} (m) must be finite and > 0 (scalar or 1-D)")
     s = setup(system)
     dx, dy = 2 * s.a0 / nx, 2 * s.b / ny
     grow = (1 + amplitude) ** (1 / 3) if drive == "load" else 1.0

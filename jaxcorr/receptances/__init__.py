@@ -5,7 +5,8 @@ import functools
 
 import jax
 
-from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack
+from .._checks import check_finite, check_positive
+from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack, ParameterTypeError
 from .measured_data import check_range, measured
 from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
 from .rail_discrete import cross_receptance, discrete
@@ -26,7 +27,12 @@ def receptance(track, omega, x=0.0):
     try:
         fun = _TRACK_RECEPTANCES[type(track)]
     except KeyError:
-        raise TypeError(f"no receptance model for track type {type(track).__name__}") from None
+        raise ParameterTypeError(
+            f"track = {track!r}: no receptance model for track type {type(track).__name__}; the track "
+            f"models are {', '.join(c.__name__ for c in _TRACK_RECEPTANCES)}"
+        ) from None
+    check_positive("omega", omega, "rad/s")
+    check_finite("x", x, "m")
     if isinstance(x, (int, float)) and x == 0:  # a track model may have a cheaper point receptance
         return _point(fun, track, omega)
     return _transfer(fun, track, omega, x)

@@ -3,6 +3,7 @@
 import jax
 import jax.numpy as jnp
 
+from .._checks import check_positive
 from .._numerics import safe_div
 
 
@@ -31,9 +32,15 @@ def modal_receptance(wheel, omega):
     return jnp.sum(1 / (mass * (wn**2 - w**2 + 2j * zeta * wn * w)), axis=-1)
 
 
-@jax.jit
 def wheel_receptance(wheel, omega):
     """Vertical receptance of the wheel: rigid mass on its primary suspension, plus its flexible modes.
-    Without suspension and modes it is exactly the rigid mass of eq 30."""
+    Without suspension and modes it is exactly the rigid mass of eq 30. omega: angular frequency
+    (rad/s, > 0), any shape. Checked (concrete values), then compiled."""
+    check_positive("omega", omega, "rad/s")
+    return _wheel_receptance(wheel, omega)
+
+
+@jax.jit
+def _wheel_receptance(wheel, omega):
     rigid = 1 / (-wheel.mass * omega**2 + suspension_stiffness(wheel, omega))
     return rigid + modal_receptance(wheel, omega)

@@ -43,8 +43,9 @@ from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
 from .. import friction, stability
+from .._checks import check_nonnegative
 from ..bogie import check_spacings
-from ..params import DiscreteTrack, ParameterError, validate
+from ..params import DiscreteTrack, ParameterError, ParameterTypeError, System, validate
 from . import contact, patch, wheels
 from . import track as trk
 
@@ -183,6 +184,8 @@ class Record(NamedTuple):
 
 def check_system(system):
     """ParameterError unless the time-domain model can run ``system`` (concrete values)."""
+    if not isinstance(system, System):
+        raise ParameterTypeError(f"system = {system!r} is not a jaxcorr.System")
     validate(system)
     trk.check_track(system.track)
     wheel = system.wheel
@@ -276,10 +279,11 @@ def make_plan(
     """
     check_system(system)
     try:
-        wheel_offsets = check_spacings(wheel_offsets)
+        wheel_offsets = check_spacings(wheel_offsets, "wheel_offsets")
     except ValueError as err:
         raise ParameterError(str(err)) from None
     s_max = wheel_offsets[-1]
+    check_nonnegative("settle_time", settle_time, "s")
     speed, travel = float(speed), float(travel)
     for name, value in (("speed", speed), ("travel", travel), ("f_max_hz", f_max_hz)):
         if not (math.isfinite(value) and value > 0):

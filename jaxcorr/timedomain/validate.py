@@ -130,8 +130,12 @@ def validation_table(
     (``plan.strip_offset`` behind the contact), which is what that ``model.creep`` calls W1 (the wear
     deposited at a fixed rail point, in watts)."""
     f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
-    if np.any(f <= 0):
-        raise ParameterError("frequencies must be > 0 (Hz)")
+    if np.any(~np.isfinite(f) | (f <= 0)):
+        raise ParameterError(
+            f"frequencies_hz = {f[~np.isfinite(f) | (f <= 0)][:3]} (Hz) must be finite and > 0"
+        )
+    if not (np.isfinite(amplitude) and amplitude > 0):
+        raise ParameterError(f"amplitude = {amplitude!r} (m) must be finite and > 0")
     speed = float(speed)
     if plan_options.get("creep_law") in FASTSIM_LAWS:
         n = int(system.model.creep_grid)
