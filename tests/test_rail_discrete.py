@@ -168,3 +168,20 @@ def test_short_waves_on_wide_bays_stay_finite_in_value_and_gradient():
         fd = (np.asarray(h(6.0 + step)) - np.asarray(h(6.0 - step))) / (2 * step)
         inside = decay < DECAY_LIMIT  # the hold makes the value flat in L beyond it
         np.testing.assert_allclose(jac[inside], fd[inside], rtol=1e-5, atol=1e-7 * np.abs(value).max())
+
+
+def test_supports_that_carry_nothing_are_the_free_rail():
+    """Two layers with a massless sleeper on no ballast: K = 0, the free rail (each value valid alone).
+    The Floquet roots then fall on rho_j (1 / 0: NaN before); the receptance is the continuous track's
+    with the same support, which is the free rail too, above a sleeper, in the bay and across bays."""
+    omega = 2 * np.pi * np.array([30.0, 91.0, 850.0, 4000.0])
+    for beam in ("euler", "timoshenko"):
+        track = _track(beam, sleeper_mass=0.0, ballast_stiffness=0.0, ballast_damping=0.0, position=0.2)
+        smeared = jc.ContinuousTrack(**{k: v for k, v in vars(track).items() if k != "position"})
+        np.testing.assert_allclose(jc.receptance(track, omega), jc.receptance(smeared, omega), rtol=1e-12)
+        for x in (0.3, 1.7):
+            np.testing.assert_allclose(
+                cross_receptance(track, omega, 0.2 + x, 0.2), jc.receptance(smeared, omega, x), rtol=1e-12
+            )
+        g = jax.grad(lambda t: jnp.sum(jnp.real(jc.receptance(t, omega))))(track)
+        assert all(np.all(np.isfinite(leaf)) for leaf in jax.tree_util.tree_leaves(g))

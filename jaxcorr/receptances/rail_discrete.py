@@ -79,6 +79,9 @@ def floquet(track, omega):
     ks = tuple(jnp.real(k) + 1j * jnp.maximum(jnp.imag(k), -DECAY_LIMIT / spacing) for k in (k1, k2))
     a1, a2 = amps
     big_k = support_stiffness(track, omega)
+    # K = 0 (a massless sleeper on no ballast: the supports carry nothing) is the free rail, which
+    # _sum_over_floquet selects; the roots are solved at a harmless stiffness there (masked input)
+    big_k = jnp.where(big_k == 0, 1 / jnp.abs(a1 + a2), big_k)
     rho = tuple(jnp.exp(-1j * k * spacing) for k in ks)
     inv = tuple(ratio(1.0 + 0 * r, r) for r in rho)
     t = (rho[0] + inv[0], rho[1] + inv[1])
@@ -99,6 +102,7 @@ def _sum_over_floquet(track, omega, m, xp, d0):
     c = mu sum_j a_j [A_j(xp)/(mu - rho_j) + A_j(L - xp)/(1 - rho_j mu)].
     """
     ((k1, k2), (a1, a2)), rho, e, t, mus = floquet(track, omega)
+    free = support_stiffness(track, omega) == 0
     spacing = track.spacing
     ks, amps = (k1, k2), (a1, a2)
     ad = [jnp.exp(-1j * k * d0) for k in ks]
@@ -122,7 +126,10 @@ def _sum_over_floquet(track, omega, m, xp, d0):
         # (mu - 1/mu) (dg_sum / mu), not (1 - 1/mu^2) dg_sum: 1/mu^2 overflows where 1/mu does not
         term = ratio(c * b, -(mu - inv_mu) * ratio(dg_sum, mu))
         total = total + (term if m is None else mu**m * term)
-    return -total
+    # no support: the free rail's G(x - d) = sum_j a_j exp(-i k_j (x - d)), x - d = m L + xp - d0 >= 0
+    distance = 0.0 if m is None else m * spacing + xp - d0
+    free_rail = sum(a * jnp.exp(-1j * k * distance) for k, a in zip(ks, amps, strict=True))
+    return jnp.where(free, free_rail, -total)
 
 
 def cross_receptance(track, omega, x, d):
