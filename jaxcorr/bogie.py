@@ -46,8 +46,8 @@ def check_spacings(spacings, name="spacings"):
         raise ValueError(f"{name} = {spacings!r} (m) is not a list of numbers") from None
     if s.ndim != 1 or s.size < 1 or s[0] != 0 or np.any(~np.isfinite(s)) or np.any(np.diff(s) <= 0):
         raise ValueError(
-            f"{name} = {[float(x) for x in np.atleast_1d(s)]} (m) must be finite, start at 0 and increase "
-            "strictly (wheel spacings: the distance of each wheel behind the leading one)"
+            f"{name} = {[float(x) for x in np.atleast_1d(s)]} (m) must start at 0 and increase strictly, "
+            "every value finite (wheel spacings: the distance of each wheel behind the leading one)"
         )
     return tuple(float(v) for v in s)
 
