@@ -6,7 +6,7 @@ import numpy as np
 
 
 def _concrete_floats(name, value, unit, valid):
-    """``value`` as a float array, or None for a traced value; ValueError for what is not numbers."""
+    """`value` as a float array, or None for a traced value; ValueError for what is not numbers."""
     if isinstance(value, jax.core.Tracer):
         return None
     try:
@@ -16,7 +16,7 @@ def _concrete_floats(name, value, unit, valid):
 
 
 def _check(name, value, unit, valid, bad):
-    """Refuse the concrete values of ``value`` where ``bad(array)``; the message shows up to three."""
+    """Refuse the concrete values of `value` where `bad(array)`; the message shows up to three."""
     arr = _concrete_floats(name, value, unit, valid)
     if arr is None:
         return
@@ -27,22 +27,22 @@ def _check(name, value, unit, valid, bad):
 
 
 def check_positive(name, value, unit):
-    """Refuse a concrete ``value`` (any shape) that is not finite and > 0; tracers pass."""
+    """Refuse a concrete `value` (any shape) that is not finite and > 0; tracers pass."""
     _check(name, value, unit, "finite and > 0", lambda a: ~np.isfinite(a) | (a <= 0))
 
 
 def check_nonnegative(name, value, unit):
-    """Refuse a concrete ``value`` (any shape) that is not finite and >= 0; tracers pass."""
+    """Refuse a concrete `value` (any shape) that is not finite and >= 0; tracers pass."""
     _check(name, value, unit, "finite and >= 0", lambda a: ~np.isfinite(a) | (a < 0))
 
 
 def check_finite(name, value, unit):
-    """Refuse a concrete ``value`` (any shape) that is not finite (NaN, inf); tracers pass."""
+    """Refuse a concrete `value` (any shape) that is not finite (NaN, inf); tracers pass."""
     _check(name, value, unit, "finite", lambda a: ~np.isfinite(a))
 
 
 def check_count(name, value, minimum=1):
-    """Refuse a ``value`` that is not an integer >= ``minimum`` (a bool is not a count)."""
+    """Refuse a `value` that is not an integer >= `minimum` (a bool is not a count)."""
     ok = isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= minimum
     if not ok:
         raise ValueError(f"{name} = {value!r} must be an integer >= {minimum}")

@@ -30,9 +30,9 @@ def _divide(num, den):
 
 @jax.custom_jvp
 def ratio(num, den):
-    """``num / den`` for quantities of any size whose quotient is representable (down to exp(+-700)):
-    the division is scaled (see `_divide`), and the derivative is ``(d num - ratio d den) / den``, not
-    ``d num / den - num d den / den^2``, whose ``den^2`` overflows or underflows there (inf * 0 = NaN)."""
+    """`num / den` for quantities of any size whose quotient is representable (down to exp(+-700)):
+    the division is scaled (see `_divide`), and the derivative is `(d num - ratio d den) / den`, not
+    `d num / den - num d den / den^2`, whose `den^2` overflows or underflows there (inf * 0 = NaN)."""
     return _divide(num, den)
 
 

@@ -39,7 +39,7 @@ from .receptances.rail_discrete import cross_receptance
 
 def check_spacings(spacings, name="spacings"):
     """Validate wheel spacings s_j (m, concrete): a non-empty 1-D tuple, s_0 = 0, strictly increasing
-    (``name``: the argument, for the message)."""
+    (`name`: the argument, for the message)."""
     try:
         s = np.asarray(spacings, dtype=float)
     except (TypeError, ValueError):

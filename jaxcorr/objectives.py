@@ -120,7 +120,7 @@ def _check(system, conditions):
 
 
 def check_conditions(conditions):
-    """ValueError unless ``conditions`` is a :class:`Conditions` (checked at its construction)."""
+    """ValueError unless `conditions` is a `Conditions` (checked at its construction)."""
     if not isinstance(conditions, Conditions):
         raise ValueError(
             f"conditions = {conditions!r} must be a jaxcorr.Conditions(speeds, wavelengths, weights, positions)"

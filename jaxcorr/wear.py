@@ -56,7 +56,7 @@ DEFAULT_LAW = EnergyWear()  # the default of every ``law=`` argument (immutable)
 
 
 def energy_coefficient(system, law):
-    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = ``contact.friction``.
+    """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = `contact.friction`.
     ValueError for what is not a wear law, or a concrete coefficient that is not finite and > 0."""
     if isinstance(law, EnergyWear):
         check_positive("law.coefficient", law.coefficient, "kg/J")

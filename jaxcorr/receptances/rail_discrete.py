@@ -34,7 +34,7 @@ from .rail_continuous import beam_waves
 from .support import support_stiffness
 
 DECAY_LIMIT = 600.0
-"""The largest decay -Im(k_j) L of a free-rail wave over one bay that is resolved (see :func:`floquet`)."""
+"""The largest decay -Im(k_j) L of a free-rail wave over one bay that is resolved (see `floquet`)."""
 
 
 def _stable_quadratic_roots(p, q):
@@ -66,10 +66,10 @@ def floquet(track, omega):
 
     rho_j, e_j and t_j are of size exp(+-|Im k_j| L): short evanescent waves on widely spaced supports
     (tens of kHz on a 5 m bay) reach exp(+-700). Every quotient of them is taken by
-    :func:`jaxcorr._numerics.ratio` (its derivative never squares a denominator), and the roots are
+    `jaxcorr._numerics.ratio` (its derivative never squares a denominator), and the roots are
     solved scaled, so values and gradients stay finite; a wave that decays by more than
-    exp(-``DECAY_LIMIT``) over one bay (it couples no two supports in float64, where
-    exp(-600) = 3e-261) has its decay rate held at ``DECAY_LIMIT`` / L, so that 1 / rho_j cannot
+    exp(-`DECAY_LIMIT`) over one bay (it couples no two supports in float64, where
+    exp(-600) = 3e-261) has its decay rate held at `DECAY_LIMIT` / L, so that 1 / rho_j cannot
     overflow. That changes the receptance only where the wheel stands within a few L / 600 of a
     support, by the difference of two waves that both decay within millimetres.
     """
