@@ -18,6 +18,7 @@ spacing: say so when you report levels of bands close to it).
 import jax.numpy as jnp
 import numpy as np
 
+from ._checks import check_bands, check_finite, check_positive
 from ._csvread import read_rows
 
 REFERENCE_RMS = 1e-6  # m, the reference of the level in dB (eq 1)
@@ -116,7 +117,7 @@ def iso3095_limit(bands=ISO3095_BANDS):
     ```
     """
     table = dict(zip(ISO3095_BANDS, ISO3095_LEVELS_DB, strict=False))
-    bands = [int(k) for k in np.atleast_1d(bands)]
+    bands = check_bands("bands", bands).tolist()
     missing = [k for k in bands if k not in table]
     if missing:
         raise ValueError(
@@ -185,6 +186,9 @@ def band_levels(z, spacing, bands, detrend="linear"):
     print(jc.band_levels(z, 0.001, bands))  # 5 dB back, to round-off
     ```
     """
+    check_finite("z", z, "m")
+    check_positive("spacing", spacing, "m")
+    bands = check_bands("bands", bands)
     z = jnp.asarray(z)
     n = z.shape[0]
     if detrend not in ("linear", "mean", "none"):
@@ -195,7 +199,6 @@ def band_levels(z, spacing, bands, detrend="linear"):
         if detrend == "linear":
             z = z - t * jnp.sum(t * z) / jnp.sum(t * t)
     bins, weights = _bin_bands(n, spacing)
-    bands = np.atleast_1d(np.asarray(bands, dtype=int))
     missing = sorted(set(bands.tolist()) - set(bins.tolist()))
     if missing:
         have = resolved_bands(n, spacing)
@@ -233,6 +236,10 @@ def synthetic_profile(levels, bands, length, spacing, seed=0):
     print(x.shape, z.std())  # heights z (m) at positions x (m)
     ```
     """
+    check_finite("levels", levels, "dB")
+    check_positive("length", length, "m")
+    check_positive("spacing", spacing, "m")
+    check_bands("bands", bands)
     n = int(round(length / spacing))
     bins, weights = _bin_bands(n, spacing)
     bands = np.atleast_1d(np.asarray(bands, dtype=int))

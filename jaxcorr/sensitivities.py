@@ -10,7 +10,7 @@ from typing import Any
 import jax
 import numpy as np
 
-from .objectives import locate, worst_growth, worst_growth_and_grad, worst_wavelength
+from .objectives import check_conditions, locate, worst_growth, worst_growth_and_grad, worst_wavelength
 from .params import ParameterError, check_value, get, parameter_paths, replace
 
 FD_STEP = 1e-4  # relative step of the finite-difference column (absolute 1e-6 SI for zero values)
@@ -111,6 +111,7 @@ def sensitivity(system, conditions, finite_differences=True, progress=None):
     print(s.paths[:3], s.elasticity[:3])  # the three most influential parameters, (p/g) dg/dp (-)
     ```
     """
+    check_conditions(conditions)
     paths, skipped = numeric_paths(system)
 
     def g_fun(s):

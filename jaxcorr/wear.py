@@ -25,9 +25,10 @@ system's friction coefficient mu (`contact.friction`).
 import jax.numpy as jnp
 
 from . import contact
+from ._checks import check_positive
 from .bogie import bogie_response
 from .growth import w1
-from .params import pytree
+from .params import ParameterTypeError, pytree
 
 RAIL_DENSITY = 7800.0  # kg/m^3, Cologne Egg paper Sec 2.3 (eq 6)
 
@@ -58,10 +59,15 @@ DEFAULT_LAW = EnergyWear()  # the default of every `law=` argument (immutable)
 def energy_coefficient(system, law):
     """k_E (kg/J) of a wear law; for Archard k_E = rho k_w / (mu H) with mu = `contact.friction`."""
     if isinstance(law, EnergyWear):
+        check_positive("law.coefficient", law.coefficient, "kg/J")
+        check_positive("law.density", law.density, "kg/m^3")
         return law.coefficient
     if isinstance(law, ArchardWear):
+        check_positive("law.wear_coefficient", law.wear_coefficient, "-")
+        check_positive("law.hardness", law.hardness, "Pa")
+        check_positive("law.density", law.density, "kg/m^3")
         return law.density * law.wear_coefficient / (system.contact.friction * law.hardness)
-    raise TypeError(f"unknown wear law {type(law).__name__}: use EnergyWear or ArchardWear")
+    raise ParameterTypeError(f"law = {law!r} is not a wear law: use EnergyWear or ArchardWear")
 
 
 def wear_factor(system, speed, law):
@@ -105,6 +111,8 @@ def passes_to_grow(system, speed, wavelength, from_amplitude, to_amplitude, law=
     print(jc.passes_to_grow(system, 30.0, 0.065, 1e-6, 10e-6))  # passages from 1 um to 10 um
     ```
     """
+    check_positive("from_amplitude", from_amplitude, "m")
+    check_positive("to_amplitude", to_amplitude, "m")
     r = growth_exponent(system, speed, wavelength, law)
     log_ratio = jnp.log(jnp.asarray(to_amplitude) / from_amplitude)
     grows = r > 0
@@ -125,7 +133,8 @@ def wear_rate(system, speed, wavelength, law=DEFAULT_LAW):
     print(rate.real, rate.imag)  # growth exponent (-) and phase drift (rad)
     ```
     """
-    return -wear_factor(system, speed, law) * w1(system, speed, wavelength) / system.ripple.amplitude
+    kappa = wear_factor(system, speed, law)
+    return -kappa * w1(system, speed, wavelength) / system.ripple.amplitude
 
 
 def growth_rate_gf(exponent):
@@ -157,8 +166,9 @@ def bogie_growth_exponent(system, speed, wavelength, spacings, law=DEFAULT_LAW):
     print(jc.bogie_growth_exponent(system, 30.0, 0.065, (0.0, 2.5)))  # per bogie passage (-)
     ```
     """
+    kappa = wear_factor(system, speed, law)
     w1_rail = bogie_response(system, speed, wavelength, spacings).w1_rail
-    return -wear_factor(system, speed, law) * jnp.real(w1_rail) / system.ripple.amplitude
+    return -kappa * jnp.real(w1_rail) / system.ripple.amplitude
 
 
 __all__ = [

@@ -3,6 +3,7 @@
 import jax
 import jax.numpy as jnp
 
+from .._checks import check_positive
 from .._numerics import safe_div
 
 
@@ -31,7 +32,6 @@ def modal_receptance(wheel, omega):
     return jnp.sum(1 / (mass * (wn**2 - w**2 + 2j * zeta * wn * w)), axis=-1)
 
 
-@jax.jit
 def wheel_receptance(wheel, omega):
     """Vertical receptance of the wheel (m/N, complex) at angular frequency `omega` (rad/s): rigid mass on
     its primary suspension, plus its flexible modes. Without suspension and modes it is exactly the rigid
@@ -47,5 +47,11 @@ def wheel_receptance(wheel, omega):
     print(jc.wheel_receptance(system.wheel, 2 * np.pi * 500.0))  # m/N, about -1 / (M w^2)
     ```
     """
+    check_positive("omega", omega, "rad/s")
+    return _wheel_receptance(wheel, omega)
+
+
+@jax.jit
+def _wheel_receptance(wheel, omega):
     rigid = 1 / (-wheel.mass * omega**2 + suspension_stiffness(wheel, omega))
     return rigid + modal_receptance(wheel, omega)
