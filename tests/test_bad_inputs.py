@@ -707,7 +707,7 @@ CLI_ROWS = [
     (["map", "--out", FIG, "--speeds", "0:60:5"], ("--speeds", "0 < lo < hi")),
     (["map", "--out", FIG, "--speeds", "10:inf:5"], ("--speeds", "inf")),
     (["map", "--out", FIG, "--speeds", "10:60:x"], ("--speeds", "lo:hi:n")),
-    (["map", "--out", FIG, "--wavelengths-mm", "20:200:2"], ("--wavelengths-mm", "n >= 3")),
+    (["map", "--out", FIG, "--wavelengths-mm", "20:200:2"], ("--wavelengths-mm", "3 <= n")),
     (["map", "--out", FIG, "--set", "wheel.mass=inf"], ("wheel.mass", "inf", "(0, inf)")),
     (["map", "--out", FIG, "--set", "contact.friction=nan"], ("contact.friction", "nan", "(0, inf)")),
     (["map", "--out", FIG, "--set", "contact.friction=high"], ("contact.friction", "high")),
