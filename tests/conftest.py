@@ -63,7 +63,9 @@ _XLA_DEFAULT_ENV = "JAXCORR_TEST_XLA_DEFAULT"
 # modules of a --durations=0 run of the default suite, longest first
 FIRST = (
     "test_docs.py",
+    "test_random_systems.py",
     "test_timedomain_patch.py",
+    "test_processes.py",
     "test_growth.py",
     "test_objectives.py",
     "test_sweep.py",
@@ -92,6 +94,9 @@ FIRST = (
     "test_paper.py",
     "test_evolution.py",
     "test_timedomain_wear.py",
+    "test_bad_inputs.py",
+    "test_plots.py",
+    "test_docstrings.py",
 )
 
 
