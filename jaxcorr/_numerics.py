@@ -7,6 +7,7 @@ evaluated at a harmless point; :func:`safe_div` does that for division, and the 
 :mod:`jaxcorr.bessel` and :mod:`jaxcorr.coupling` do it by hand.
 """
 
+import jax
 import jax.numpy as jnp
 
 
@@ -19,8 +20,10 @@ def safe_div(num, den, fill=0.0):
 
 def reciprocal(z):
     """1/z for complex z by conj(z)/|z|^2: one real division instead of XLA's scaled complex division
-    (about 4x faster on a map). Callers pass normalised, O(1) quantities, so |z|^2 cannot overflow or
-    underflow in float32 or float64."""
+    (about 3x faster on a map). The real and imaginary parts are scaled by the real 1/|z|^2 and joined by
+    `lax.complex`: written (a - ib) / |z|^2, JAX promotes |z|^2 to complex and XLA divides as for any
+    complex denominator, no faster than 1/z itself. Callers pass normalised, O(1) quantities, so |z|^2
+    cannot overflow or underflow in float32 or float64."""
     a, b = jnp.real(z), jnp.imag(z)
-    d = a * a + b * b
-    return (a - 1j * b) / d
+    r = 1 / (a * a + b * b)
+    return jax.lax.complex(a * r, -b * r)

@@ -37,8 +37,11 @@ def inertia_factor(system, omega, q_omega, q_omega_scale):
     inertia = jnp.asarray(system.wheel.inertia)
     infinite = jnp.isinf(inertia)
     inertia_safe = jnp.where(infinite, jnp.ones_like(inertia), inertia)
-    den = (1j * omega * inertia_safe / system.wheel.radius - q_omega) / q_omega_scale
-    g = reciprocal(den) / q_omega_scale
+    # multiplied by the reciprocals of the radius and of the scale, not divided: a complex division at
+    # every point of a map costs ~4x a complex product
+    inv_scale = 1 / q_omega_scale
+    den = (1j * (inertia_safe / system.wheel.radius) * omega - q_omega) * inv_scale
+    g = reciprocal(den) * inv_scale
     return jnp.where(infinite, jnp.zeros_like(g), g)
 
 

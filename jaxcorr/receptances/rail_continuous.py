@@ -33,8 +33,11 @@ def euler_tail(track, omega, x=0.0):
     rail = track.rail
     ej = _bending_stiffness(rail)
     m = rail.mass_per_length
-    # omega * sqrt(omega), not omega ** 1.5: XLA's general pow is ~10x slower on a map
-    h0 = jnp.exp(-0.75j * jnp.pi) / (2 * jnp.sqrt(2.0) * (m**3 * ej) ** 0.25 * (omega * jnp.sqrt(omega)))
+    # omega * sqrt(omega), not omega ** 1.5: XLA's general pow is ~10x slower on a map; the complex
+    # constant times a real reciprocal, not a complex division at every frequency (~4x slower)
+    h0 = (
+        jnp.exp(-0.75j * jnp.pi) / (2 * jnp.sqrt(2.0) * (m**3 * ej) ** 0.25) * (1 / (omega * jnp.sqrt(omega)))
+    )
     if isinstance(x, (int, float)) and x == 0:
         return h0
     k = (m * omega**2 / ej) ** 0.25

@@ -3,7 +3,7 @@
 import jax
 import jax.numpy as jnp
 
-from .._numerics import safe_div
+from .._numerics import reciprocal
 
 
 def rigid_wheel(wheel, omega):
@@ -13,10 +13,19 @@ def rigid_wheel(wheel, omega):
 
 def suspension_stiffness(wheel, omega):
     """Dynamic stiffness the primary suspension adds at the wheel: k* in series with the sprung mass,
-    K = k* (-M_b w^2) / (k* - M_b w^2), k* = k1 + i w c1; zero without suspension or sprung mass."""
+    K = k* (-M_b w^2) / (k* - M_b w^2) (N/m, complex), k* = k1 + i w c1; zero without suspension or
+    sprung mass. omega: angular frequency w (rad/s), any shape. The division is the reciprocal of the
+    denominator scaled to O(1) by |Re| + |Im| (a complex division at every frequency of a map costs ~3x
+    more); where the denominator is 0 (neither a suspension nor a sprung mass) K is 0, with finite
+    gradients (the input is masked, as in `jaxcorr._numerics.safe_div`)."""
     k = wheel.suspension_stiffness + 1j * omega * wheel.suspension_damping
     mb = wheel.sprung_mass * omega**2
-    return safe_div(-k * mb, k - mb, 0j)
+    den = k - mb
+    scale = jnp.abs(jnp.real(den)) + jnp.abs(jnp.imag(den))
+    nonzero = scale > 0
+    inv_scale = 1 / jnp.where(nonzero, scale, 1.0)
+    unit = jnp.where(nonzero, den, 1.0) * inv_scale
+    return jnp.where(nonzero, (-k * mb * inv_scale) * reciprocal(unit), 0j)
 
 
 def modal_receptance(wheel, omega):
@@ -35,5 +44,8 @@ def modal_receptance(wheel, omega):
 def wheel_receptance(wheel, omega):
     """Vertical receptance of the wheel: rigid mass on its primary suspension, plus its flexible modes.
     Without suspension and modes it is exactly the rigid mass of eq 30."""
-    rigid = 1 / (-wheel.mass * omega**2 + suspension_stiffness(wheel, omega))
+    # 1/(-M w^2 + K) as -(1/(M w^2)) / (1 - K/(M w^2)): a real division and the reciprocal of an O(1)
+    # number (exactly -1/(M w^2) without suspension) instead of a complex division
+    inv_mass = 1 / (wheel.mass * omega**2)
+    rigid = -inv_mass * reciprocal(1 - suspension_stiffness(wheel, omega) * inv_mass)
     return rigid + modal_receptance(wheel, omega)
