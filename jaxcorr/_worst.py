@@ -5,36 +5,40 @@ Every quantity minimised is a function of the wavelength lambda,
     f(lambda) = sum_s c_s Re(W1(V_s, lambda))
 
 (one speed per map row: c = the unit vector of that speed; a traffic mix: the coefficients c_s of
-:meth:`jaxcorr.objectives.Conditions.speed_coefficients`), and its minimum over a wavelength band is
+`jaxcorr.objectives.Conditions.speed_coefficients`), and its minimum over a wavelength band is
 found in four steps:
 
-1. grid: Re(W1) on the speeds x wavelengths grid (:func:`grid`);
-2. bracket: the grid minimum and its two neighbouring cells (:func:`bracket`);
+1. grid: Re(W1) on the speeds x wavelengths grid (`grid`);
+2. bracket: the grid minimum and its two neighbouring cells (`bracket`);
 3. refine: the vertex of the parabola through the three grid points nearest the minimum, then
-   ``N_NEWTON`` Newton steps on df/dlambda = 0 kept within the neighbouring cells; a result that does not
+   `N_NEWTON` Newton steps on df/dlambda = 0 kept within the neighbouring cells; a result that does not
    lower f is rejected (the grid point is kept), and a minimum on the band edge stays there
-   (:func:`refine`). Newton converges quadratically from the parabola's vertex;
+   (`refine`). Newton converges quadratically from the parabola's vertex. A map on the exact W1
+   refines all its speeds together (`refine_columns`): its Newton derivatives are five-point
+   central differences of W1, it starts from the quartic through five grid points, and it stops once no
+   step exceeds `CONVERGED_STEP` of the cells (two passes on the Table 1 map), so its program holds
+   one evaluation of W1 and no second derivative;
 4. derivatives, with the parameters theta held fixed during 1-3: the envelope theorem for the minimum
-   value, d min f / d theta = partial f / partial theta at lambda* (:func:`envelope_value`), and the
-   implicit-function theorem for the minimiser, d lambda* / d theta = -f_lambda,theta / f_lambda,lambda
-   (0 on a band edge; :func:`implicit_minimiser`; on the costly track models its lambda-derivatives are
+   value, d min f / d theta = partial f / partial theta at λ* (`envelope_value`), and the
+   implicit-function theorem for the minimiser, d λ* / d theta = -f_lambda,theta / f_lambda,lambda
+   (0 on a band edge; `implicit_minimiser`; on the costly track models its lambda-derivatives are
    five-point central differences of f and of its exact parameter derivative). Both are custom JVP
    rules, so they hold in forward and reverse mode and cost a few points, not a differentiated grid;
    nothing extra is computed unless the result is differentiated.
 
-Costly track models (:func:`jaxcorr.receptances.tabulated`) evaluate grids much larger than a
+Costly track models (`jaxcorr.receptances.tabulated`) evaluate grids much larger than a
 log-frequency receptance table on that table and take the Newton derivatives from it; on smaller grids
 (the objectives) they build no table and take the Newton derivatives by central differences of the exact
 W1 (one evaluation at five points per step, compiled once inside the loop, instead of its second
-derivative by automatic differentiation); :func:`locate` evaluates their grid in chunks inside the same
+derivative by automatic differentiation); `locate` evaluates their grid in chunks inside the same
 loop, so an objective's program holds one evaluation of W1. The minimum itself is always evaluated with
 the exact receptance.
 
 The jitted entry points take the System pytree and arrays as arguments (static model options are static
 fields of the pytree), so a call with new values, its gradient and its forward derivative reuse one
-trace and the compiled programs. :func:`worst_value` and :func:`worst_minimiser` go one step further:
+trace and the compiled programs. `worst_value` and `worst_minimiser` go one step further:
 their JVP rule runs the compiled value-and-gradient program at the primal point and contracts it with
-the tangents, so ``jax.grad`` of a function that calls them does not transform the engine again at
+the tangents, so `jax.grad` of a function that calls them does not transform the engine again at
 every call.
 """
 
@@ -55,6 +59,15 @@ N_NEWTON = 4  # Newton steps from the parabolic estimate (3 already reach round-
 # derivative, over 30) against its rounding error (~eps |f| / step). On the discrete track the exact slope
 # at the lambda* found is then below 1e-8 of curvature x cell (asserted in tests/test_tabulate.py)
 DIFFERENCE_STEP = 5e-3
+# refine_columns ends its passes when no speed's Newton step exceeds this share of its two cells, and takes
+# those last steps: Newton converging quadratically, what remains after one is ~ c step^2 with c = half the
+# third over the second derivative; on the sharpest row of the 512 x 512 Table 1 map (c x cells ~ 0.5) that
+# is ~5e-11 of the cells (~1e-12 of lambda*), the size of the five-point rule's own rounding
+CONVERGED_STEP = 1e-5
+# refine_columns's most passes: a row that starts far from its minimum (a coarse grid) may need more Newton
+# steps than N_NEWTON (on a 40 x 61 Table 1 map, N_NEWTON steps from the parabola left lambda* 8e-5 of itself
+# from the minimum); the passes end at convergence, so the limit costs nothing where the steps converge
+MAX_PASSES = 10
 
 # XLA options of the objective programs (locate, the located value and minimiser, their gradients) when
 # they are compiled on their own: the CPU compiler's loop emitter compiles these long chains of complex
@@ -124,11 +137,15 @@ def lambda_derivatives(fun, lam):
 
 def parabola_vertex(x, f, i):
     """Vertex of the parabola through the grid points i - 1, i, i + 1 of (x, f) (i interior)."""
-    x0, x1, x2 = x[i - 1], x[i], x[i + 1]
-    f0, f1, f2 = f[i - 1], f[i], f[i + 1]
-    num = (x1 - x0) ** 2 * (f1 - f2) - (x1 - x2) ** 2 * (f1 - f0)
-    den = (x1 - x0) * (f1 - f2) - (x1 - x2) * (f1 - f0)
-    return jnp.where(den != 0, x1 - 0.5 * num / jnp.where(den != 0, den, 1.0), x1)
+    return vertex((x[i - 1], x[i], x[i + 1]), (f[i - 1], f[i], f[i + 1]))
+
+
+def vertex(x, f):
+    """Vertex of the parabola through the points (x[k], f[k]), k = 0, 1, 2 (x[1] where they are on a
+    line); the points may be arrays of one shape."""
+    num = (x[1] - x[0]) ** 2 * (f[1] - f[2]) - (x[1] - x[2]) ** 2 * (f[1] - f[0])
+    den = (x[1] - x[0]) * (f[1] - f[2]) - (x[1] - x[2]) * (f[1] - f[0])
+    return jnp.where(den != 0, x[1] - 0.5 * num / jnp.where(den != 0, den, 1.0), x[1])
 
 
 def bracket(wavelengths, row):
@@ -204,6 +221,119 @@ def refine(fun, wavelengths, row, derivatives: str = "exact", newton_fun=None):
     return accepted(x, fx, wavelengths[i], row[i], lo, hi)
 
 
+def column_minima(re_t):
+    """Index (n_s,) of the first minimum of each column of `re_t` (n_l, n_s), of the first NaN where a
+    column holds one (as `jnp.argmin`): a minimum and an integer minimum, two reductions that the CPU
+    vectorises along the speeds, instead of `argmin`'s reduction of (value, index) pairs (2-4x slower
+    on the 512 x 512 map)."""
+    n = re_t.shape[0]
+    hit = (re_t == jnp.min(re_t, axis=0)) | jnp.isnan(re_t)
+    return jnp.min(jnp.where(hit, jnp.arange(n, dtype=jnp.int32)[:, None], n), axis=0)
+
+
+def bracket_columns(wavelengths, re_t):
+    """`bracket` of every column of `re_t` (n_l, n_s) at once: (i, lo, hi, x0), each (n_s,)."""
+    n = wavelengths.shape[0]
+    i = column_minima(re_t)
+    ic = jnp.clip(i, 1, n - 2)
+    nodes = ic[None, :] + jnp.arange(-1, 2)[:, None]
+    x0 = vertex(wavelengths[nodes], jnp.take_along_axis(re_t, nodes, axis=0))
+    lo = wavelengths[jnp.maximum(i - 1, 0)]
+    hi = wavelengths[jnp.minimum(i + 1, n - 1)]
+    inner = (i > 0) & (i < n - 1)
+    return i, lo, hi, jnp.where(inner, jnp.clip(x0, lo, hi), wavelengths[i])
+
+
+def quartic_start(wavelengths, re_t, i, x0):
+    """A closer Newton start than the parabola: the minimiser in the neighbouring cells of the quartic
+    through the five grid points i - 2..i + 2 of each column of `re_t` (n_l, n_s) (grid minima i and
+    parabolic estimates x0 (n_s,) from `bracket_columns`), by three Newton steps on the polynomial from
+    x0. Where the five points are not equally spaced or i is within two points of the band edge, x0
+    itself. It only moves the start (on the 512 x 512 Table 1 map from 1e-3 to 4e-5 of λ* at worst): the
+    refinement converges to the same λ* from either. Returns the start (n_s,) in m."""
+    n = wavelengths.shape[0]
+    ic = jnp.clip(i, 2, n - 3)
+    nodes = ic[None, :] + jnp.arange(-2, 3)[:, None]
+    x, f = wavelengths[nodes], jnp.take_along_axis(re_t, nodes, axis=0)
+    d = (x[4] - x[0]) / 4
+    uniform = jnp.all(jnp.abs(jnp.diff(x, axis=0) - d) <= 1e-9 * d, axis=0)
+    # the quartic's Taylor coefficients at x_i in u = (lambda - x_i) / d
+    a1 = (f[0] - f[4] + 8 * (f[3] - f[1])) / 12
+    a2 = (16 * (f[1] + f[3]) - (f[0] + f[4]) - 30 * f[2]) / 24
+    a3 = (f[4] - f[0] + 2 * (f[1] - f[3])) / 12
+    a4 = (f[0] + f[4] - 4 * (f[1] + f[3]) + 6 * f[2]) / 24
+    u = (x0 - x[2]) / d
+    for _ in range(3):
+        slope = a1 + u * (2 * a2 + u * (3 * a3 + 4 * a4 * u))
+        u = _newton_step(u, slope, 2 * a2 + u * (6 * a3 + 12 * a4 * u), -1.0, 1.0)
+    return jnp.where(uniform & (i >= 2) & (i <= n - 3), x[2] + d * u, x0)
+
+
+def value_and_derivatives(fun, lam):
+    """(f(lam), df/dlambda, d2f/dlambda2) of an elementwise function of lam (forward over forward mode)."""
+
+    def first(y):
+        return jax.jvp(fun, (y,), (jnp.ones_like(y),))
+
+    (value, d1), (_, d2) = jax.jvp(first, (lam,), (jnp.ones_like(lam),))
+    return value, d1, d2
+
+
+def map_derivatives(dtype) -> str:
+    """The Newton derivatives of `refine_columns` for a map of this float dtype: "difference" in float64;
+    "exact" in lower precision, where the five-point rule's rounding error (eps f / step) would move λ*
+    by ~1e-3 of itself."""
+    return "difference" if jnp.finfo(dtype).eps < 1e-10 else "exact"
+
+
+def refine_columns(fun, wavelengths, re_t, derivatives: str = "difference"):
+    """`refine`'s "difference" rule for every speed of a map at once, in one loop over all speeds.
+
+    `fun` maps wavelengths λ (k, n_s) m to f (k, n_s) W, column s at the points of speed s (parameters
+    fixed); `re_t` (n_l, n_s) W is `fun` on `wavelengths` (n_l,) m, the wavelength-major grid of `grid`.
+    The long axis is last so that the CPU vectorises along it (on (n_s, 5) points W1 ran 2-3x slower).
+
+    Each pass evaluates `fun` at the five points of `stencil` around every speed's estimate (one
+    evaluation of W1 on (5, n_s) points, compiled once inside the loop) and takes a Newton step from
+    their central differences (`DIFFERENCE_STEP`); `derivatives="exact"` takes f and its derivatives by
+    forward-mode automatic differentiation at the estimates instead (`map_derivatives`). It starts from
+    `quartic_start` and stops after the pass in which no Newton step exceeds `CONVERGED_STEP` of its two
+    cells, taking those last steps, f at their ends from the pass's Taylor polynomial (exact to round-off
+    for such steps): two passes on the 512 x 512 Table 1 map. After `MAX_PASSES` passes a speed whose
+    step is still larger keeps the last centre and its value. A result that does not lower f below the
+    grid minimum is rejected (`accepted`).
+
+    Returns (λ* m, f(λ*) W, interior, width m), each (n_s,), as `refine`."""
+    i, lo, hi, x0 = bracket_columns(wavelengths, re_t)
+    grid_value = jnp.take_along_axis(re_t, i[None, :], axis=0)[0]
+    width = hi - lo
+    h = DIFFERENCE_STEP * width
+    offsets = stencil(x0)[:, None]
+
+    def more(carry):
+        passes, converged = carry[0], carry[4]
+        return (passes < MAX_PASSES) & ~converged
+
+    def newton(carry):
+        passes, x = carry[:2]
+        if derivatives == "exact":
+            value, d1, d2 = value_and_derivatives(lambda y: fun(y[None])[0], x)
+        else:
+            value, d1, d2 = five_point(jnp.moveaxis(fun(x + h * offsets), 0, -1), h)
+        step = _newton_step(x, d1, d2, lo, hi) - x
+        small = jnp.abs(step) <= CONVERGED_STEP * width
+        # a small last step is taken, and f at its end is the pass's Taylor polynomial (its error, the third
+        # derivative x step^3 / 6, is below round-off); otherwise the centre and its value
+        found = jnp.where(small, x + step, x)
+        found_value = jnp.where(small, value + step * (d1 + 0.5 * d2 * step), value)
+        return passes + 1, x + step, found, found_value, jnp.all(small)
+
+    start = quartic_start(wavelengths, re_t, i, x0)
+    carry = (jnp.asarray(0), start, start, grid_value, jnp.asarray(False))
+    x, fx = jax.lax.while_loop(more, newton, carry)[2:4]
+    return accepted(x, fx, wavelengths[i], grid_value, lo, hi)
+
+
 def accepted(x, fx, grid_lambda, grid_value, lo, hi):
     """(lambda*, f(lambda*), interior, width) of a refinement x, f(x) from the grid minimum (grid_lambda,
     grid_value) within the cells [lo, hi]: the grid point where the refinement does not lower f, interior
@@ -277,23 +407,32 @@ def _implicit_jvp(fun, by_differences, primals, tangents):
 
 @jax.jit
 def summarise(system, speeds, wavelengths, re_t, table=None):
-    """Per-speed refined minima of a grid ``re_t`` (n_l, n_s) from :func:`grid` (``table``: the one the
-    grid used, or None). Returns (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, lambda* (n_s,) m,
-    f* = V / lambda* (n_s,) Hz), the minimum and lambda* differentiable (envelope and implicit-function
-    theorems) in ``system`` and ``speeds``."""
-    fixed = jax.lax.stop_gradient(system)
-    table = None if table is None else jax.lax.stop_gradient(table)
+    """Per-speed refined minima of a grid `re_t` (n_l, n_s) W from `grid` at `speeds` (n_s,) m/s and
+    `wavelengths` (n_l,) m (`table`: the receptance table the grid used, or None).
 
-    def one(v, row):
-        v_f = jax.lax.stop_gradient(v)
-        found = refine_point(fixed, lambda s, y, t: point_re_w1(s, v_f, y, t), wavelengths, row, table)
-        lam, value, interior, width = jax.lax.stop_gradient(found)
+    On the exact W1 (no table) all speeds are refined together (`refine_columns`); on a table each speed
+    takes Newton steps on the interpolant and its minimum is evaluated exactly (`refine_point`). Returns
+    (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, λ* (n_s,) m, f* = V / λ* (n_s,) Hz), the minimum and λ*
+    differentiable (envelope and implicit-function theorems) in `system` and `speeds`."""
+    fixed, v_f = jax.lax.stop_gradient((system, speeds))
+    if table is None:  # the exact W1 on the grid: all speeds refined together
+        rule = map_derivatives(re_t.dtype)
+        found = refine_columns(lambda y: point_re_w1(fixed, v_f, y), wavelengths, re_t, rule)
+    else:  # Newton on the table the grid used, each speed on its own (refine_point)
+        table = jax.lax.stop_gradient(table)
+
+        def refine_row(v, row):
+            return refine_point(fixed, lambda s, y, t: point_re_w1(s, v, y, t), wavelengths, row, table)
+
+        found = jax.vmap(refine_row)(v_f, re_t.T)
+
+    def derivatives(v, lam, value, interior, width):
         return (
             envelope_value(point_re_w1, (system, v), lam, value),
             implicit_minimiser(point_re_w1, tabulated(system.track), (system, v), lam, interior, width),
         )
 
-    mins, lam_star = jax.vmap(one)(speeds, re_t.T)
+    mins, lam_star = jax.vmap(derivatives)(speeds, *jax.lax.stop_gradient(found))
     return re_t.T, mins, lam_star, speeds / lam_star
 
 
@@ -454,12 +593,16 @@ worst_minimiser.__doc__ = """:func:`located_minimiser`, differentiable in forwar
 
 
 __all__ = [
+    "CONVERGED_STEP",
     "DIFFERENCE_STEP",
+    "MAX_PASSES",
     "N_NEWTON",
     "OBJECTIVE_COMPILER_OPTIONS",
     "Located",
     "accepted",
     "bracket",
+    "bracket_columns",
+    "column_minima",
     "contract",
     "difference_derivatives",
     "five_point",
@@ -468,18 +611,23 @@ __all__ = [
     "grid_receptance_table",
     "implicit_minimiser",
     "lambda_derivatives",
+    "map_derivatives",
     "locate",
     "located_minimiser",
     "located_value",
     "objective_jit",
     "parabola_vertex",
+    "quartic_start",
     "point_re_w1",
     "receptance_table",
     "refine",
     "refine_point",
+    "refine_columns",
     "stencil",
     "summarise",
     "use_table_for_grid",
+    "value_and_derivatives",
+    "vertex",
     "weighted_re_w1",
     "worst_minimiser",
     "worst_minimiser_and_grad",
