@@ -593,11 +593,16 @@ ROWS = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="simulate is the compiled program itself: no check before it")
-@pytest.mark.parametrize("kind", ["nan", "short", "2-D"])
+@pytest.mark.parametrize("kind", ["nan", "short", "2-D", "inf in a good shape"])
 def test_simulate_refuses_a_bad_profile(kind):
     plan = jc.make_plan(D, 30.0, 2.0)
-    profile = {"nan": np.full((41, 2), NAN), "short": np.zeros((0, 2)), "2-D": np.zeros((2, 2, 2))}[kind]
+    n = 2 * plan.n_steps + 1
+    profile = {
+        "nan": np.full((41, 2), NAN),
+        "short": np.zeros((0, 2)),
+        "2-D": np.zeros((2, 2, 2)),
+        "inf in a good shape": np.where(np.arange(n) == 3, np.inf, 0.0),
+    }[kind]
     with pytest.raises(ValueError, match="profile"):
         jc.simulate(D, plan, profile)
 

@@ -10,7 +10,7 @@ from jaxcorr import evolution as ev
 from jaxcorr.roughness import band_index
 from jaxcorr.timedomain import validate as va
 from jaxcorr.timedomain.forecast import DB_PER_NEPER, linear_levels, measured_window, roughness_forecast
-from jaxcorr.timedomain.integrate import simulate
+from jaxcorr.timedomain.integrate import _simulate
 from jaxcorr.wear import ArchardWear, wear_rate
 
 SPEED = 30.0
@@ -62,11 +62,11 @@ def test_year_zero_is_the_initial_spectrum_and_the_loop_compiles_once(runs):
         assert f.levels.shape == (2, 3) and f.seed_levels.shape == (2, 2, 3)
         assert f.passages_per_iteration == PASSES / ipy
     # one plan for both runs and all iterations: a further run of it compiles nothing
-    before = simulate._cache_size()
+    before = _simulate._cache_size()
     roughness_forecast(
         validation_system(), SPEED, BANDS, LEVELS, 1, PASSES, 2, (3,), LAW, contact_force=False
     )
-    assert simulate._cache_size() == before
+    assert _simulate._cache_size() == before
 
 
 def test_each_band_grows_as_its_components_do_in_the_linear_model(runs):

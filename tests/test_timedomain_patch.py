@@ -288,11 +288,11 @@ def test_strip_wear_sums_to_the_wear_and_lands_under_the_contact(law):
 @pytest.mark.parametrize("law", pt.FASTSIM_LAWS)
 def test_one_trace_per_plan(law):
     plan, profile, _ = _pass(law)
-    before = ig.simulate._cache_size()
+    before = ig._simulate._cache_size()
     other = jc.replace(SYSTEM, {"track.pad_stiffness": 300e6, "contact.friction": 0.35})
     ig.simulate(other, plan, jnp.asarray(0.5 * profile)).normal_force.block_until_ready()
     ig.simulate(SYSTEM, plan, jnp.asarray(profile)).normal_force.block_until_ready()
-    assert ig.simulate._cache_size() == before
+    assert ig._simulate._cache_size() == before
 
 
 def test_gradients_of_the_laws_match_finite_differences():

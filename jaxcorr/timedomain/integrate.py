@@ -45,7 +45,7 @@ from jax.flatten_util import ravel_pytree
 
 from .. import contact as fd_contact
 from .. import friction, stability
-from .._checks import check_nonnegative
+from .._checks import check_finite, check_nonnegative
 from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, ParameterTypeError, System, validate
 from . import contact, patch, wheels
@@ -674,7 +674,20 @@ def _sleepers(state, transform):
     return state._replace(z=transform(state.z), zd=transform(state.zd))
 
 
-@functools.partial(jax.jit, static_argnums=1)
+def check_profile(plan, profile):
+    """Refuse a rail profile that `plan` cannot run: it must be one height (m) at each of
+    `plan.profile_positions()`, shape (2 n_steps + 1,), and finite (checked where concrete; a traced
+    profile is checked for its shape only)."""
+    n = 2 * plan.n_steps + 1
+    shape = tuple(np.shape(profile))
+    if shape != (n,):
+        raise ValueError(
+            f"profile: shape {shape} must be ({n},): one height (m) at each of plan.profile_positions()"
+        )
+    if not isinstance(profile, jax.core.Tracer):
+        check_finite("profile", profile, "m")
+
+
 def simulate(system, plan, profile):
     """One pass of the wheel over the rail profile from static equilibrium: a
     [`Record`][jaxcorr.timedomain.integrate.Record].
@@ -698,14 +711,28 @@ def simulate(system, plan, profile):
     record = jc.simulate(system, plan, 1e-6 * np.cos(2 * np.pi * x / 0.065))  # 1 um ripple, 65 mm
     print(record.normal_force.min(), record.normal_force.max())  # contact force P (N)
     ```
+
+    Raises ValueError for a profile of the wrong shape or with a NaN or infinite height
+    ([`check_profile`][jaxcorr.timedomain.integrate.check_profile]), before anything is compiled.
     """
-    return _pass(system, plan, profile)[1]
+    check_profile(plan, profile)
+    return _simulate(system, plan, profile)
 
 
 @functools.partial(jax.jit, static_argnums=1)
+def _simulate(system, plan, profile):
+    return _pass(system, plan, profile)[1]
+
+
 def run_from(system, plan, profile, state0):
     """Like [`simulate`][jaxcorr.timedomain.integrate.simulate] from a given
     [`State`][jaxcorr.timedomain.integrate.State] `state0`; returns (final State, Record)."""
+    check_profile(plan, profile)
+    return _run_from(system, plan, profile, state0)
+
+
+@functools.partial(jax.jit, static_argnums=1)
+def _run_from(system, plan, profile, state0):
     return _pass(system, plan, profile, state0)
 
 
