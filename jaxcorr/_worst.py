@@ -516,11 +516,6 @@ def locate(system, speeds, coeffs, wavelengths):
     if table is None and tabulated(system.track):
         return _locate_in_one_loop(system, speeds, coeffs, wavelengths)
     re_t = grid(system, speeds, wavelengths, table)
-    if coeffs is None and table is None:  # every speed refined together, as in a map (summarise)
-        rule = map_derivatives(re_t.dtype)
-        return _located(
-            None, *refine_columns(lambda y: point_re_w1(system, speeds, y), wavelengths, re_t, rule)
-        )
     if coeffs is None:
 
         def one(v, row):
