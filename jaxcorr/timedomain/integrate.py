@@ -676,9 +676,9 @@ def _sleepers(state, transform):
 
 def check_profile(plan, profile):
     """Refuse a rail profile that `plan` cannot run: it must be one height (m) at each of
-    `plan.profile_positions()`, shape (2 n_steps + 1,), and finite (checked where concrete; a traced
-    profile is checked for its shape only)."""
-    n = 2 * plan.n_steps + 1
+    `plan.profile_positions()` (2 n_steps + 1 for one wheel, `profile_lead` more for several), and finite
+    (checked where concrete; a traced profile is checked for its shape only)."""
+    n = 2 * plan.n_steps + 1 + plan.profile_lead
     shape = tuple(np.shape(profile))
     if shape != (n,):
         raise ValueError(
@@ -695,7 +695,7 @@ def simulate(system, plan, profile):
     system: the System pytree (differentiable in every leaf); plan: a
     [`Plan`][jaxcorr.timedomain.integrate.Plan] from [`make_plan`][jaxcorr.timedomain.integrate.make_plan]
     (static); profile: rail surface height above its mean (m, positive up, i.e. a crest raises the contact
-    force), sampled at `plan.profile_positions()` (2 n_steps + 1 values). Compiles once per plan.
+    force), sampled at `plan.profile_positions()` (2 n_steps + 1 values for one wheel). Compiles once per plan.
 
     Example:
 
