@@ -83,9 +83,11 @@ def test_transforms_jit_vmap_and_integer_input():
     np.testing.assert_allclose(jax.jit(jc.j0)(x), sp.j0(np.asarray(x)), atol=1e-14)
     np.testing.assert_allclose(jax.vmap(jc.j1)(x), sp.j1(np.asarray(x)), atol=1e-14)
     assert jc.j0(3).dtype == jnp.float64
+    # the pair shares its evaluation with the single functions; compiled as different programs, recent
+    # XLA may contract their multiply-adds differently: equal to a few ulps of O(1) values
     a, b = j0_j1(x)
-    np.testing.assert_array_equal(a, jc.j0(x))
-    np.testing.assert_array_equal(b, jc.j1(x))
+    np.testing.assert_allclose(a, jc.j0(x), rtol=0, atol=8 * np.finfo(float).eps)
+    np.testing.assert_allclose(b, jc.j1(x), rtol=0, atol=8 * np.finfo(float).eps)
 
 
 @pytest.mark.parametrize("x0", [0.0, 0.3, 7.999, 8.0, 8.001, 25.0, 59.0])

@@ -152,5 +152,9 @@ def test_steady_variant_sets_hats_to_one(system):
     s = jc.replace(system, {"model.transient": False})
     c = contact.coefficients(s, 30.0, jnp.linspace(0.01, 0.2, 7))
     c0 = contact.zeroth_order(s, 30.0)
+    # the same expressions in two compiled programs: equal to the last bits they round (recent XLA fuses
+    # and contracts multiply-adds per program, so a 1-ulp difference, or the sign of a zero, may remain)
     for full, zero in zip(c, c0, strict=False):
-        np.testing.assert_array_equal(np.asarray(full), np.full(7, complex(zero)))
+        np.testing.assert_allclose(
+            np.asarray(full), np.full(7, complex(zero)), rtol=4 * np.finfo(float).eps, atol=0
+        )

@@ -41,9 +41,12 @@ def test_first_order_equations_hold(system):
 def test_infinite_inertia_is_constant_creepage_exactly(system):
     s = jc.replace(system, {"wheel.inertia": float("inf"), "model.lag": "none"})
     c, r = _parts(s)
-    np.testing.assert_array_equal(np.asarray(r.w1), np.asarray(c.w_p * r.p1))
+    # omega1 is exactly 0; W1 and Q1 are the constant-creepage products to the rounding of one product
+    # (recent XLA contracts multiply-adds per program, so the chain and the product may differ by an ulp)
+    tight = {"rtol": 4 * np.finfo(float).eps, "atol": 0}
+    np.testing.assert_allclose(np.asarray(r.w1), np.asarray(c.w_p * r.p1), **tight)
     np.testing.assert_array_equal(np.asarray(r.omega1), 0.0)
-    np.testing.assert_array_equal(np.asarray(r.q1), np.asarray(c.q_p * r.p1))
+    np.testing.assert_allclose(np.asarray(r.q1), np.asarray(c.q_p * r.p1), **tight)
 
 
 def test_zero_inertia_is_constant_tangential_force_exactly(system):
