@@ -149,23 +149,31 @@ def test_short_waves_on_wide_bays_stay_finite_in_value_and_gradient():
     from jaxcorr.receptances.rail_discrete import DECAY_LIMIT, point_receptance
 
     omega = 2 * np.pi * np.geomspace(5e4, 8e5, 12)
+    base = _track("euler", spacing=6.0, loss_factor=0.01, position=0.0)
+
+    def h(spacing, position):
+        t = dataclasses.replace(base, spacing=spacing, position=position)
+        return point_receptance(t, omega, position)
+
+    # one program each for all positions (the position is an argument, not a new closure)
+    value_of = jax.jit(h)
+    jac_of = jax.jit(jax.jacfwd(h))
+    grad_of = jax.jit(jax.grad(lambda s, p: jnp.sum(jnp.real(h(s, p)))))
     for position in (0.0, 0.05, 3.0):
         track = _track("euler", spacing=6.0, loss_factor=0.01, position=position)
         (_, k2), _ = beam_waves(track.rail, "euler", omega, 0.0)
         decay = np.abs(np.imag(np.asarray(k2))) * 6.0
         assert decay.min() < 200 and decay.max() > DECAY_LIMIT + 100
-
-        def h(spacing, track=track, position=position):
-            t = dataclasses.replace(track, spacing=spacing)
-            return point_receptance(t, omega, position)
-
-        value = np.asarray(jax.jit(h)(6.0))
-        jac = np.asarray(jax.jit(jax.jacfwd(h))(6.0))
-        grad = np.asarray(jax.jit(jax.grad(lambda s: jnp.sum(jnp.real(h(s)))))(6.0))
+        value = np.asarray(value_of(6.0, position))
+        np.testing.assert_allclose(value, np.asarray(point_receptance(track, omega, position)), rtol=1e-12)
+        jac = np.asarray(jac_of(6.0, position))
+        grad = np.asarray(grad_of(6.0, position))
         assert np.all(np.isfinite(value)) and np.all(np.isfinite(jac)) and np.isfinite(grad)
         assert grad == pytest.approx(np.sum(np.real(jac)), rel=1e-10)
         step = 1e-6
-        fd = (np.asarray(h(6.0 + step)) - np.asarray(h(6.0 - step))) / (2 * step)
+        fd = (np.asarray(value_of(6.0 + step, position)) - np.asarray(value_of(6.0 - step, position))) / (
+            2 * step
+        )
         inside = decay < DECAY_LIMIT  # the hold makes the value flat in L beyond it
         np.testing.assert_allclose(jac[inside], fd[inside], rtol=1e-5, atol=1e-7 * np.abs(value).max())
 

@@ -4,7 +4,7 @@ valid range, its included ends among the draws) of every creep law, every fricti
 model, each at random speeds and wavelengths of the domain of its law.
 
 One compiled program per law evaluates the whole batch (jax.vmap over the stacked System). The default
-run draws 1000 systems of each law whose program compiles in seconds; the slow run 10^4 of every law.
+run draws 1000 systems of three laws whose programs compile in seconds; the slow run 10^4 of every law.
 The FASTSIM laws run on their smallest grid (model.creep_grid = 8): the same program as on the finer
 grids, at a fraction of the cost (the transient FASTSIM's table still costs 33 transient linearisations
 per system)."""
@@ -107,16 +107,13 @@ def test_the_draws_are_valid_and_reach_the_included_ends():
     assert np.all(np.diff(f, axis=-1) > 0)
 
 
-# the default run: the laws whose program compiles in seconds (the FASTSIM laws, the Timoshenko rail on
-# supports and the trailing-edge lag take 10-140 s to compile: the slow run)
+# the default run: one law of each kind whose program compiles in seconds (a creep law, a friction law,
+# a track with supports); every law, these included, runs 10^4 systems in the slow run (the FASTSIM laws,
+# the Timoshenko rail on supports and the trailing-edge lag take 10-140 s to compile)
 DEFAULT = (
     "carter",
-    "carter-steady-no-lag",
     "polach",
-    "constant-friction-torsion",
-    "continuous-euler-1-layer",
     "discrete-euler-1-layer",
-    "measured",
 )
 
 
