@@ -31,8 +31,13 @@ sys.path.insert(0, ROOT)
 
 import jaxcorr as jc  # noqa: E402
 from jaxcorr.growth import GrowthMap  # noqa: E402
-from jaxcorr.outputs import save_figure, write_csv, write_map_data  # noqa: E402
-from jaxcorr.plots import forecast_figure, map_figure, receptance_figure  # noqa: E402
+from jaxcorr.outputs import write_csv, write_map_data  # noqa: E402
+from jaxcorr.plots import (  # noqa: E402
+    forecast_figure,
+    map_figure,
+    receptance_figure,
+    save_figure,  # noqa: E402
+)
 
 
 def peak():

@@ -75,15 +75,6 @@ def write_npz(path, arrays):
     atomic_write(path, write)
 
 
-def save_figure(fig, path):
-    """Save a matplotlib Figure in the house style, the format from the suffix (.png, .pdf or .svg):
-    [`jaxcorr.plots.save_figure`][jaxcorr.plots.save_figure], imported only here so that writing tables
-    does not load matplotlib."""
-    from .plots import save_figure as save
-
-    save(fig, path)
-
-
 def map_columns(m):
     """Long-format columns of a GrowthMap grid: one row per (speed, wavelength)."""
     v, lam = np.meshgrid(np.asarray(m.speeds), np.asarray(m.wavelengths), indexing="ij")

@@ -15,9 +15,9 @@ from ..optimisation import (
     optimise,
     rail_deflection,
 )
-from ..outputs import save_figure, write_csv, write_npz, write_text
+from ..outputs import write_csv, write_npz, write_text
 from ..params import ParameterError, get
-from ..plots import history_figure, sweep_figure, tornado_figure
+from ..plots import history_figure, save_figure, sweep_figure, tornado_figure
 from ..presets import preset_toml
 from ..progress import Progress
 from ..sensitivities import sensitivity

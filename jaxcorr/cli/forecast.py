@@ -6,8 +6,8 @@ import time
 import numpy as np
 
 from .. import evolution as ev
-from ..outputs import save_figure, write_csv
-from ..plots import forecast_figure
+from ..outputs import write_csv
+from ..plots import forecast_figure, save_figure
 from ..roughness import ISO3095_BANDS, ISO3095_LEVELS_DB, ISO3095_WAVELENGTHS, iso3095_limit
 from .args import FIGURE_EXTENSIONS, UsageError, check_in, check_out, load, usage_errors
 from .report import forecast_columns, forecast_report

@@ -6,8 +6,8 @@ import time
 import numpy as np
 
 from ..growth import growth_map
-from ..outputs import save_figure, write_csv, write_map_data
-from ..plots import map_figure, receptance_figure, system_label, tail_valid_hz
+from ..outputs import write_csv, write_map_data
+from ..plots import map_figure, receptance_figure, save_figure, system_label, tail_valid_hz
 from ..receptances import receptance_curves
 from ..sweep import map_chunked
 from .args import FIGURE_EXTENSIONS, check_chunk_points, check_out, load, parse_range, usage_errors

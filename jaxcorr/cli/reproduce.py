@@ -6,7 +6,8 @@ import os
 import time
 
 from .. import reproduce as rp
-from ..outputs import save_figure, write_csv
+from ..outputs import write_csv
+from ..plots import save_figure
 from .args import check_out_folder, load, load_system, parse_sets
 
 

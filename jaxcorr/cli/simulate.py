@@ -8,8 +8,8 @@ import time
 import numpy as np
 
 from ..bogie import check_spacings
-from ..outputs import save_figure, write_csv, write_npz
-from ..plots import quantity, simulation_figure, system_label
+from ..outputs import write_csv, write_npz
+from ..plots import quantity, save_figure, simulation_figure, system_label
 from ..roughness import read_profile_csv
 from ..timedomain import study
 from ..timedomain import validate as va

@@ -9,7 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..growth import growth_map
-from ..outputs import save_figure, write_csv
+from ..outputs import write_csv
 from ..params import replace
 from ..plots import (
     DIVERGING,
@@ -19,6 +19,7 @@ from ..plots import (
     colorbar,
     diverging_norm,
     new_figure,
+    save_figure,
     styled,
     system_label,
     zero_contour,

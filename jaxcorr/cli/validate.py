@@ -14,8 +14,8 @@ import numpy as np
 from matplotlib import colormaps
 from matplotlib.figure import Figure
 
-from ..outputs import save_figure, write_csv, write_npz
-from ..plots import WAVELENGTH_LABEL, log_axis, new_figure, styled
+from ..outputs import write_csv, write_npz
+from ..plots import WAVELENGTH_LABEL, log_axis, new_figure, save_figure, styled
 from ..validation import STUDIES, Study, run_study
 from .args import UsageError, check_out_folder, usage_errors
 
