@@ -2,7 +2,8 @@
 
 Run from the repository root:  python benchmarks/bench_map.py   (add --quick for a smoke run)
 
-Measured, in one process on one machine, after compilation, median of repeats:
+Measured, in one process on one machine, after compilation, median of repeats (the map, its grid and
+the baseline called in turn, round after round):
   * jaxcorr.growth_map (grid + per-speed minimum refined by Newton + lambda*) against the independent
     vectorised NumPy/SciPy implementation of the same formulas (tests/numpy_reference.py) followed by
     a per-speed argmin (no refinement, so the baseline does less work);
@@ -29,7 +30,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import numpy_reference as ref  # noqa: E402
-from timing import median_time  # noqa: E402
+from timing import interleaved_median_times, median_time  # noqa: E402
 
 import jaxcorr as jc  # noqa: E402
 from jaxcorr import _worst  # noqa: E402
@@ -38,7 +39,7 @@ from jaxcorr import _worst  # noqa: E402
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=512)
-    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--repeats", type=int, default=15)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--json", help="write the results to this JSON file")
     a = ap.parse_args()
@@ -78,9 +79,9 @@ def main():
     m = jc.growth_map(system, speeds, waves)
     res["max_rel_diff_vs_numpy"] = float(np.max(np.abs(np.asarray(m.re_w1) - re_np)) / np.max(np.abs(re_np)))
 
-    res["numpy_map_s"] = median_time(numpy_map, reps)
-    res["jax_map_s"] = median_time(jax_map, reps)
-    res["jax_grid_only_s"] = median_time(jax_grid, reps)
+    # the three in turn, round after round (timing.interleaved_median_times)
+    t = interleaved_median_times({"numpy": numpy_map, "map": jax_map, "grid": jax_grid}, reps)
+    res["numpy_map_s"], res["jax_map_s"], res["jax_grid_only_s"] = t["numpy"], t["map"], t["grid"]
     res["speedup_map"] = res["numpy_map_s"] / res["jax_map_s"]
     res["speedup_grid_only"] = res["numpy_map_s"] / res["jax_grid_only_s"]
 

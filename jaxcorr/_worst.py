@@ -286,6 +286,15 @@ def map_derivatives(dtype) -> str:
     return "difference" if jnp.finfo(dtype).eps < 1e-10 else "exact"
 
 
+def whole(f):
+    """f (k, n) itself, through a product with the k x k identity (exact: each element is f x 1 plus
+    zeros), so that XLA's CPU compiler evaluates the expression behind f as one fused loop and stores it
+    once. Read by slices, as the five-point rule reads it, that expression is otherwise split into
+    several partial loops, some recomputed for each slice (the refinement's passes ran 2.7x slower).
+    A non-finite element spreads NaN to its column (0 x inf)."""
+    return jnp.eye(f.shape[0], dtype=f.dtype) @ f
+
+
 def refine_columns(fun, wavelengths, re_t, derivatives: str = "difference"):
     """`refine`'s "difference" rule for every speed of a map at once, in one loop over all speeds.
 
@@ -319,7 +328,7 @@ def refine_columns(fun, wavelengths, re_t, derivatives: str = "difference"):
         if derivatives == "exact":
             value, d1, d2 = value_and_derivatives(lambda y: fun(y[None])[0], x)
         else:
-            value, d1, d2 = five_point(jnp.moveaxis(fun(x + h * offsets), 0, -1), h)
+            value, d1, d2 = five_point(jnp.moveaxis(whole(fun(x + h * offsets)), 0, -1), h)
         step = _newton_step(x, d1, d2, lo, hi) - x
         small = jnp.abs(step) <= CONVERGED_STEP * width
         # a small last step is taken, and f at its end is the pass's Taylor polynomial (its error, the third
@@ -412,8 +421,9 @@ def summarise(system, speeds, wavelengths, re_t, table=None):
 
     On the exact W1 (no table) all speeds are refined together (`refine_columns`); on a table each speed
     takes Newton steps on the interpolant and its minimum is evaluated exactly (`refine_point`). Returns
-    (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, `λ*` (n_s,) m, `f* = V / λ*` (n_s,) Hz), the minimum and `λ*`
-    differentiable (envelope and implicit-function theorems) in `system` and `speeds`."""
+    (re_w1 (n_s, n_l) W, min Re(W1) (n_s,) W, `λ*` (n_s,) m, `f* = V / λ*` (n_s,) Hz, speeds, wavelengths),
+    the minimum and `λ*` differentiable (envelope and implicit-function theorems) in `system` and
+    `speeds`; the last two are the map's axes as given, as device arrays."""
     fixed, v_f = jax.lax.stop_gradient((system, speeds))
     if table is None:  # the exact W1 on the grid: all speeds refined together
         rule = map_derivatives(re_t.dtype)
@@ -433,7 +443,7 @@ def summarise(system, speeds, wavelengths, re_t, table=None):
         )
 
     mins, lam_star = jax.vmap(derivatives)(speeds, *jax.lax.stop_gradient(found))
-    return re_t.T, mins, lam_star, speeds / lam_star
+    return re_t.T, mins, lam_star, speeds / lam_star, speeds, wavelengths
 
 
 class Located(NamedTuple):

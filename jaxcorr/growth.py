@@ -86,6 +86,11 @@ jax.tree_util.register_dataclass(
 )
 
 
+def _array(values):
+    """A JAX or NumPy array as it is (tracers included); anything else (a list) as a NumPy array."""
+    return values if isinstance(values, (jax.Array, np.ndarray)) else np.asarray(values)
+
+
 def _concrete(*arrays):
     return not any(isinstance(a, jax.core.Tracer) for a in arrays)
 
@@ -112,12 +117,14 @@ def growth_map(system, speeds, wavelengths):
     if _concrete(speeds, wavelengths):
         check_frequencies(system.track, grid_frequencies(speeds, wavelengths))
         check_wavelengths(system, wavelengths)
-    speeds, wavelengths = jnp.asarray(speeds), jnp.asarray(wavelengths)
+    # host arrays go to the compiled stages as they are (the stages' own transfer is ~10x cheaper than
+    # jnp.asarray's), and the map's axes come back from summarise as device arrays
+    speeds, wavelengths = _array(speeds), _array(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
     table = grid_receptance_table(system.track, speeds, wavelengths)
     re_t = grid(system, speeds, wavelengths, table)
-    re, mins, lam_star, f_star = summarise(system, speeds, wavelengths, re_t, table)
+    re, mins, lam_star, f_star, speeds, wavelengths = summarise(system, speeds, wavelengths, re_t, table)
     return GrowthMap(
         speeds=speeds,
         wavelengths=wavelengths,

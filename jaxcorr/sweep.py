@@ -115,7 +115,7 @@ def map_chunked(
         part = v[c * rows : (c + 1) * rows]
         chunk = jax.device_put(jnp.asarray(_pad(part, rows)), sharding)
         re_t = grid(system, chunk, lam_j, grid_table)
-        re, mins, lam_star, _ = summarise(system, chunk, lam_j, re_t, grid_table)
+        re, mins, lam_star = summarise(system, chunk, lam_j, re_t, grid_table)[:3]
         n = part.size
         out["min"].append(np.asarray(mins)[:n])
         out["lam"].append(np.asarray(lam_star)[:n])

@@ -130,6 +130,26 @@ def test_difference_derivatives_and_both_refinements_agree():
     assert float(difference_min[2]) == 1.0
 
 
+def test_whole_is_exact_and_the_refinement_through_it_unchanged(system):
+    """`whole` (the identity product that keeps W1 in one fused loop) returns its argument bit for bit,
+    and the map's refinement through it equals the same passes read without it: to round-off in the
+    minimum, and in `λ*` to the five-point rule's rounding (XLA contracts multiply-adds per fused loop,
+    so W1 differs by ulps between the two programs and the slope's rounding, ~eps |f| / h, moves
+    `λ*` by ~1e-12 of itself)."""
+    f = jnp.asarray(np.random.default_rng(1).standard_normal((5, 37)) * 10.0 ** np.arange(-150, 185, 9.1)[:37])
+    assert np.array_equal(np.asarray(_worst.whole(f)), np.asarray(f))
+    v, lam = jnp.asarray(SPEEDS), jnp.asarray(WAVES)
+    re_t = _worst.grid(system, v, lam)
+    fun = lambda y: _worst.point_re_w1(system, v, y)
+    refined = jax.jit(lambda r: _worst.refine_columns(fun, lam, r))(re_t)
+    plain = jax.jit(lambda r: _worst.refine_columns(lambda y: jnp.asarray(fun(y)), lam, r))
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(_worst, "whole", lambda x: x)
+        unread = plain(re_t)
+    for a, b, rtol in zip(refined, unread, (5e-12, 1e-14, 0.0, 0.0)):
+        np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=rtol, atol=0)
+
+
 def test_map_compiles_once_per_shape(system):
     def size():
         return _worst.grid._cache_size() + _worst.summarise._cache_size()
