@@ -146,7 +146,7 @@ def test_whole_is_exact_and_the_refinement_through_it_unchanged(system):
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(_worst, "whole", lambda x: x)
         unread = plain(re_t)
-    for a, b, rtol in zip(refined, unread, (5e-12, 1e-14, 0.0, 0.0)):
+    for a, b, rtol in zip(refined, unread, (5e-12, 1e-14, 0.0, 0.0), strict=True):
         np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=rtol, atol=0)
 
 
