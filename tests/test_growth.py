@@ -136,7 +136,9 @@ def test_whole_is_exact_and_the_refinement_through_it_unchanged(system):
     minimum, and in `λ*` to the five-point rule's rounding (XLA contracts multiply-adds per fused loop,
     so W1 differs by ulps between the two programs and the slope's rounding, ~eps |f| / h, moves
     `λ*` by ~1e-12 of itself)."""
-    f = jnp.asarray(np.random.default_rng(1).standard_normal((5, 37)) * 10.0 ** np.arange(-150, 185, 9.1)[:37])
+    f = jnp.asarray(
+        np.random.default_rng(1).standard_normal((5, 37)) * 10.0 ** np.arange(-150, 185, 9.1)[:37]
+    )
     assert np.array_equal(np.asarray(_worst.whole(f)), np.asarray(f))
     v, lam = jnp.asarray(SPEEDS), jnp.asarray(WAVES)
     re_t = _worst.grid(system, v, lam)
