@@ -108,6 +108,7 @@ nav:
       - jaxcorr.friction: api/friction.md
       - jaxcorr.stability: api/stability.md
       - jaxcorr.bogie: api/bogie.md
+      - jaxcorr.lateral_wear: api/lateral_wear.md
       - jaxcorr.curving: api/curving.md
       - jaxcorr.curving_cases: api/curving_cases.md
       - jaxcorr.growth: api/growth.md

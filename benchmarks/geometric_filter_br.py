@@ -18,7 +18,8 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 import jaxcorr as jc  # noqa: E402
 from jaxcorr import contact  # noqa: E402
-from jaxcorr.geometric_filter import dynamics_omitted_growth, geometric_filter  # noqa: E402
+from jaxcorr.geometric_filter import geometric_filter  # noqa: E402
+from jaxcorr.wear import dynamics_omitted_growth  # noqa: E402
 
 SPEEDS = np.array([20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0])
 WAVELENGTHS = np.linspace(0.020, 0.200, 181)

@@ -46,7 +46,7 @@ _LAZY = {
     "soft_worst_growth": "objectives",
     "worst_growth": "objectives",
     "worst_wavelength": "objectives",
-    "dynamics_omitted_growth": "geometric_filter",
+    "dynamics_omitted_growth": "wear",
     "LAG_OPTIONS": "params",
     "CREEP_OPTIONS": "params",
     "Contact": "params",
@@ -92,7 +92,7 @@ _LAZY = {
     "wear_rate": "wear",
     "kalker_coefficients": "creep.kalker",
     "rolling_transfer": "creep.transfer",
-    "wear_distribution": "creep.law",
+    "wear_distribution": "lateral_wear",
     "enable_compilation_cache": "compilation_cache",
 }
 

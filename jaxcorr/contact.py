@@ -1,5 +1,5 @@
 """Wheel–rail contact: Hertz geometry, the steady 3D partial-slip creep law, its zeroth-order
-coefficients, and the Carter/Barber transient functions.
+coefficients, the Carter/Barber transient functions and the dissipation-lag factor of `model.lag`.
 
 Equation numbers are those of Afferrante & Ciavarella (2009), "Short-pitch rail corrugation: a possible
 resonance-free regime as a step forward to explain the 'enigma'?", Wear; the conventions we chose where the
@@ -13,6 +13,7 @@ import jax
 import jax.numpy as jnp
 
 from .bessel import j0_j1
+from .params import LAG_OPTIONS
 
 
 class Geometry(NamedTuple):
@@ -182,6 +183,24 @@ def transient_functions(zeta, alpha):
     hw_p = 1 + 1j * zeta * one_plus_log * j0p / d
     hw_omega = j0p / d
     return hq_p, hq_omega, hw_p, hw_omega
+
+
+def lag_phase(zeta, tractive_ratio):
+    """phi = (zeta/2)(1 - tau/2): the lag overestimate of placing the dissipation at the wheel position,
+    zeta/2 in full stick (tau = 0) and zeta/4 in full sliding (tau = 1), linear in between (Sec 3)."""
+    return zeta / 2 * (1 - tractive_ratio / 2)
+
+
+def lag_factor(lag, zeta, tractive_ratio):
+    """Multiplier of W1 for the `model.lag` option: `"paper"` exp(-i phi) (default; it reproduces the
+    paper's quoted ~500 Hz results), `"none"` 1, `"trailing_edge"` exp(+i phi). See the README, "The
+    open lag question"."""
+    if lag not in LAG_OPTIONS:
+        raise ValueError(f"model.lag = {lag!r} is not one of {', '.join(LAG_OPTIONS)}")
+    if lag == "none":
+        return jnp.ones_like(zeta) + 0j
+    phi = lag_phase(zeta, tractive_ratio)
+    return jnp.exp(-1j * phi) if lag == "paper" else jnp.exp(1j * phi)
 
 
 @jax.jit

@@ -1,6 +1,6 @@
 """Vertical and rotational coupling: P1 from the receptances (eq 31), the wheel-inertia coupling of
-Q1, Omega1 and W1 (eqs 25–28) with exact limits, and the dissipation-lag option (README, "The open lag
-question").
+Q1, Omega1 and W1 (eqs 25–28) with exact limits, and the dissipation-lag option applied to W1
+([`jaxcorr.contact.lag_factor`][jaxcorr.contact.lag_factor]; README, "The open lag question").
 
 Afferrante & Ciavarella (2009) equation numbers throughout. All functions broadcast over their array
 arguments and are differentiable in every parameter.
@@ -13,7 +13,8 @@ import jax.numpy as jnp
 from . import contact, friction, stability
 from ._checks import check_positive
 from ._numerics import reciprocal
-from .params import CREEP_OPTIONS, LAG_OPTIONS
+from .contact import lag_factor, lag_phase  # noqa: F401 (lag_phase: still reachable here)
+from .params import CREEP_OPTIONS
 from .receptances import receptance, wheel_receptance
 from .receptances.tabulate import hermite_interpolate
 
@@ -44,24 +45,6 @@ def inertia_factor(system, omega, q_omega, q_omega_scale):
     den = (1j * (inertia_safe / system.wheel.radius) * omega - q_omega) * inv_scale
     g = reciprocal(den) * inv_scale
     return jnp.where(infinite, jnp.zeros_like(g), g)
-
-
-def lag_phase(zeta, tractive_ratio):
-    """phi = (zeta/2)(1 - tau/2): the lag overestimate of placing the dissipation at the wheel position,
-    zeta/2 in full stick (tau = 0) and zeta/4 in full sliding (tau = 1), linear in between (Sec 3)."""
-    return zeta / 2 * (1 - tractive_ratio / 2)
-
-
-def lag_factor(lag, zeta, tractive_ratio):
-    """Multiplier of W1 for the `model.lag` option: `"paper"` exp(-i phi) (default; it reproduces the
-    paper's quoted ~500 Hz results), `"none"` 1, `"trailing_edge"` exp(+i phi). See the README, "The
-    open lag question"."""
-    if lag not in LAG_OPTIONS:
-        raise ValueError(f"model.lag = {lag!r} is not one of {', '.join(LAG_OPTIONS)}")
-    if lag == "none":
-        return jnp.ones_like(zeta) + 0j
-    phi = lag_phase(zeta, tractive_ratio)
-    return jnp.exp(-1j * phi) if lag == "paper" else jnp.exp(1j * phi)
 
 
 class Response(NamedTuple):

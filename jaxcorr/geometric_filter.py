@@ -11,8 +11,8 @@ wavelength band between 0.02 and 0.1 m" and "is independent of vehicle speed" (S
 gives the filter as that computed curve, not as a formula. This module gives the two parts of it that the
 project's model can carry (docs/geometric_filter.md derives both):
 
-1. [`dynamics_omitted_growth`][jaxcorr.geometric_filter.dynamics_omitted_growth]: the growth exponent per
-passage with the receptances of wheel and
+1. [`dynamics_omitted_growth`][jaxcorr.wear.dynamics_omitted_growth] (in [`jaxcorr.wear`][jaxcorr.wear],
+   above the solve it omits): the growth exponent per passage with the receptances of wheel and
    track and the wheel's rotational response omitted, Müller's construction of Fig 6 in this model:
    P1 = k_H Delta, Omega1 = 0, so W1 = W_P k_H Delta (times the lag factor) and
    r = -kappa k_H Re(W_P L), kappa = k_E / (rho 2b V). W_P is proportional to V and kappa to 1/V, and the
@@ -182,48 +182,11 @@ def half_gain_wavelength(angle, b):
     return 2 * np.pi * np.abs(angle) * b / HALF_GAIN_ARGUMENT
 
 
-def dynamics_omitted_growth(system, speed, wavelength, law=None):
-    """Growth exponent per passage (-, > 0 grows) with the dynamic motion of wheel and track omitted
-    (Müller 1999, Fig 6): P1 = k_H Delta, Omega1 = 0, W1 = W_P k_H Delta times the lag factor of
-    `model.lag` (and the geometric gain with `model.geometric_filter = "muller"`); law: a wear law of
-    [`jaxcorr.wear`][jaxcorr.wear] (its default when None). Broadcast over speed V (m/s) and wavelength lambda
-    (m); independent of V.
-
-    Example:
-
-    ```python
-    import numpy as np
-    import jaxcorr as jc
-
-    system = jc.load_preset("afferrante2009")
-    lam = np.array([0.03, 0.06, 0.12])  # m
-    print(jc.dynamics_omitted_growth(system, 30.0, lam))  # growth exponent per passage (-)
-    ```
-    """
-    from . import coupling
-    from .wear import DEFAULT_LAW, wear_factor
-
-    check_positive("speed", speed, "m/s")
-    check_positive("wavelength", wavelength, "m")
-    law = DEFAULT_LAW if law is None else law
-    speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
-    g = contact.geometry(system)
-    c, _, lagged = coupling.contact_coefficients(system, speed, wavelength)
-    w_p = c.w_p
-    if lagged:
-        zeta = contact.dimensionless_frequency(g.a0, wavelength)
-        w_p = w_p * coupling.lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
-    if check_geometric_filter(system) == "muller":
-        w_p = w_p * geometric_filter(system, wavelength)
-    return -wear_factor(system, speed, law) * g.k_hertz * jnp.real(w_p)
-
-
 __all__ = [
     "HALF_GAIN_ARGUMENT",
     "GeometricGains",
     "LateralShapes",
     "check_geometric_filter",
-    "dynamics_omitted_growth",
     "filter_gain",
     "geometric_filter",
     "geometric_gains",

@@ -34,7 +34,7 @@ Values: TypeAlias = tuple[float, ...] | np.ndarray | jax.Array
 
 LAG_OPTIONS = ("paper", "none", "trailing_edge")
 """The values of `model.lag`, the lag correction of W1: `paper` exp(-iφ), `none` or `trailing_edge`
-exp(+iφ), φ = (ζ/2)(1 - τ/2) (see [`lag_factor`][jaxcorr.coupling.lag_factor])."""
+exp(+iφ), φ = (ζ/2)(1 - τ/2) (see [`lag_factor`][jaxcorr.contact.lag_factor])."""
 CREEP_OPTIONS = ("carter", "fastsim", "transient_fastsim")
 """The values of `model.creep`, the creep law of the contact coefficients: `carter` (the 3D Carter law),
 `fastsim` (steady FASTSIM linearised by AD) or `transient_fastsim` (linearised transient FASTSIM)."""

@@ -24,9 +24,10 @@ system's friction coefficient mu (`contact.friction`).
 
 import jax.numpy as jnp
 
-from . import contact
+from . import contact, coupling
 from ._checks import check_positive
 from .bogie import bogie_response
+from .geometric_filter import check_geometric_filter, geometric_filter
 from .growth import w1
 from .params import ParameterTypeError, pytree
 
@@ -171,12 +172,46 @@ def bogie_growth_exponent(system, speed, wavelength, spacings, law=DEFAULT_LAW):
     return -kappa * jnp.real(w1_rail) / system.ripple.amplitude
 
 
+def dynamics_omitted_growth(system, speed, wavelength, law=None):
+    """Growth exponent per passage (-, > 0 grows) with the dynamic motion of wheel and track omitted
+    (Müller 1999, Fig 6): P1 = k_H Delta, Omega1 = 0, W1 = W_P k_H Delta times the lag factor of
+    `model.lag` (and the geometric gain of [`jaxcorr.geometric_filter`][jaxcorr.geometric_filter] with
+    `model.geometric_filter = "muller"`); law: a wear law of this module (its default when None).
+    Broadcast over speed V (m/s) and wavelength lambda (m); independent of V.
+
+    Example:
+
+    ```python
+    import numpy as np
+    import jaxcorr as jc
+
+    system = jc.load_preset("afferrante2009")
+    lam = np.array([0.03, 0.06, 0.12])  # m
+    print(jc.dynamics_omitted_growth(system, 30.0, lam))  # growth exponent per passage (-)
+    ```
+    """
+    check_positive("speed", speed, "m/s")
+    check_positive("wavelength", wavelength, "m")
+    law = DEFAULT_LAW if law is None else law
+    speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
+    g = contact.geometry(system)
+    c, _, lagged = coupling.contact_coefficients(system, speed, wavelength)
+    w_p = c.w_p
+    if lagged:
+        zeta = contact.dimensionless_frequency(g.a0, wavelength)
+        w_p = w_p * contact.lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
+    if check_geometric_filter(system) == "muller":
+        w_p = w_p * geometric_filter(system, wavelength)
+    return -wear_factor(system, speed, law) * g.k_hertz * jnp.real(w_p)
+
+
 __all__ = [
     "DEFAULT_LAW",
     "RAIL_DENSITY",
     "ArchardWear",
     "EnergyWear",
     "bogie_growth_exponent",
+    "dynamics_omitted_growth",
     "energy_coefficient",
     "growth_exponent",
     "growth_rate_gf",

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import jaxcorr as jc
-from jaxcorr import contact, coupling
+from jaxcorr import contact, coupling, lateral_wear
 from jaxcorr.cli.args import load_system
 from jaxcorr.creep import law, operating, transient_law
 from jaxcorr.creep import transfer as rolling
@@ -85,7 +85,7 @@ def test_bad_option_and_values_are_rejected():
     with pytest.raises(ValueError, match=r"model.creep = 'kalker' is not one of"):
         coupling.transfer(bad, 30.0, 0.05)
     with pytest.raises(ValueError, match="no lateral wear distribution"):
-        law.wear_distribution(BASE, 30.0, 0.05)
+        lateral_wear.wear_distribution(BASE, 30.0, 0.05)
     assert jc.replace(BASE, {"contact.lateral_creepage": -0.01}).contact.lateral_creepage == -0.01
 
 
@@ -264,7 +264,7 @@ def test_gradient_of_re_w1_matches_central_differences():
 def test_wear_distribution_sums_to_w1_and_is_archard(transient):
     s = fastsim_system(**SPIN, **{"model.transient": transient})
     lam = jnp.array([0.03, 0.07])
-    d = law.wear_distribution(s, 30.0, lam)
+    d = lateral_wear.wear_distribution(s, 30.0, lam)
     assert d.w1.shape == (2, 8) and d.y.shape == (8,)
     np.testing.assert_allclose(jnp.sum(d.w1, axis=-1), jc.w1(s, 30.0, lam), rtol=1e-12)
     per_watt = WEAR_COEFFICIENT / (s.contact.friction * HARDNESS * 30.0 * d.strip_width)
@@ -299,7 +299,7 @@ def test_transient_fastsim_limits_and_options():
     # the mechanics replace the lag and the Carter/Barber functions
     for update in ({"model.lag": "none"}, {"model.transient": False}):
         np.testing.assert_array_equal(jc.w1(jc.replace(s, update), 30.0, lam), w)
-    d = law.wear_distribution(s, 30.0, lam)
+    d = lateral_wear.wear_distribution(s, 30.0, lam)
     np.testing.assert_allclose(jnp.sum(d.w1, axis=-1), w, rtol=1e-10)
     with pytest.raises(ValueError, match="contact.tractive_ratio = 0.0 must be > 0"):
         jc.w1(jc.replace(s, {"contact.tractive_ratio": 0.0}), 30.0, 0.05)

@@ -88,8 +88,8 @@ def test_notebooks_write_nothing_into_the_clone(site):
     [
         ("growth", ["growth_map", "worst_re_w1", "w1"]),
         ("wear", ["growth_exponent", "EnergyWear", "ArchardWear"]),
-        ("contact", ["geometry", "zeroth_order", "transient_functions"]),
-        ("coupling", ["normal_load_amplitude", "lag_factor"]),
+        ("contact", ["geometry", "zeroth_order", "transient_functions", "lag_factor"]),
+        ("coupling", ["normal_load_amplitude", "inertia_factor"]),
         ("params", ["replace", "System"]),
     ],
 )

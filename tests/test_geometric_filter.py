@@ -13,7 +13,6 @@ import pytest
 import jaxcorr as jc
 from jaxcorr import contact
 from jaxcorr.geometric_filter import (
-    dynamics_omitted_growth,
     filter_gain,
     geometric_filter,
     half_gain_wavelength,
@@ -21,6 +20,7 @@ from jaxcorr.geometric_filter import (
 )
 from jaxcorr.objectives import Conditions, locate, worst_growth, worst_growth_and_grad
 from jaxcorr.params import ParameterError
+from jaxcorr.wear import dynamics_omitted_growth
 
 MULLER_ANGLE = np.deg2rad(0.083)  # Müller (1999) Sec 5.2, misalignment angle
 

@@ -5,7 +5,7 @@ drive = "creepage" with Q^_Omega and W^_Omega (Afferrante & Ciavarella 2009, eqs
 angular-speed fluctuation is a creepage fluctuation). The wear ratio is the wear at a fixed rail point,
 and wear / dissipation is the factor that the mechanics puts between the dissipation at the time the
 wheel is over a point and the wear that point receives: the quantity the `model.lag` options
-([`jaxcorr.coupling.lag_factor`][jaxcorr.coupling.lag_factor]) model by exp(-i phi), 1 or exp(+i phi), phi =
+([`jaxcorr.contact.lag_factor`][jaxcorr.contact.lag_factor]) model by exp(-i phi), 1 or exp(+i phi), phi =
 (zeta/2)(1 - tau/2).
 
 `python -m jaxcorr.creep.compare` writes docs/figures/transient_rolling.png and .csv (tau = 0.5) and
@@ -21,7 +21,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import contact as carter
-from ..coupling import lag_factor
+from ..contact import lag_factor
 from ..params import LAG_OPTIONS
 from .transfer import rolling_transfer
 

@@ -2,8 +2,10 @@
 coefficients Q_P, Q_Omega, W_P, W_Omega of Afferrante & Ciavarella (2009, "Short-pitch rail
 corrugation: a possible resonance-free regime as a step forward to explain the 'enigma'?", Wear, eq 6)
 from steady FASTSIM (Kalker 1982, "A fast algorithm for the simplified theory of rolling contact",
-Vehicle System Dynamics 11, 1–13) linearised by automatic differentiation, and the lateral distribution
-of the dissipation (and so of the Archard wear) across the contact strips.
+Vehicle System Dynamics 11, 1–13) linearised by automatic differentiation, and the strip grid and strip
+dissipations from which [`jaxcorr.lateral_wear`][jaxcorr.lateral_wear] distributes the first-order
+dissipation (and so the Archard wear) across the contact. A creep law returns linearised coefficients
+and imports nothing of the solve above it.
 
 The steady contact at load N and wheel speed Omega: creepages (xi, eta, phi) with xi = 1 - Omega R / V
 and eta, phi from `system.contact`; Hertz semi-axes a = a0 (N/P0)^(1/3), b = b0 (N/P0)^(1/3) with
@@ -27,15 +29,12 @@ dissipation are exactly proportional for constant friction.
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
-
 import jax
 import jax.numpy as jnp
 
-from .. import contact, coupling
-from .._checks import check_positive
+from .. import contact
 from ..params import CREEP_OPTIONS
-from .fastsim import HARDNESS, WEAR_COEFFICIENT, patch_grid
+from .fastsim import patch_grid
 from .kalker import creepage_flexibilities
 from .operating import ContactState, Linearisation, linearise, mean_creepage
 
@@ -108,103 +107,4 @@ def zeroth_order(system, speed) -> contact.Coefficients:
         q_omega=-radius / speed * lin.fx_xi,
         w_p=speed * jnp.sum(lin.strips_n),
         w_omega=-radius * jnp.sum(lin.strips_xi) + 0 * speed,
-    )
-
-
-class WearDistribution(NamedTuple):
-    """The first-order dissipation and Archard wear per lateral strip of the contact.
-
-    y: strip centres (ny,) (m); strip_width (m); w1: complex W1 share of each strip, shape
-    broadcast(speed, wavelength) + (ny,) (W), summing over the last axis to [`jaxcorr.w1`][jaxcorr.growth.w1];
-    depth1: complex first-order Archard depth worn per passage on each strip, k_w w1 / (mu H V dy) (m),
-    same shape; w0: steady dissipation of each strip (ny,) at the speed (W), and depth0 its depth (m).
-    """
-
-    y: Any
-    strip_width: Any
-    w1: Any
-    depth1: Any
-    w0: Any
-    depth0: Any
-
-
-def wear_distribution(
-    system, speed, wavelength, wear_coefficient=WEAR_COEFFICIENT, hardness=HARDNESS
-) -> WearDistribution:
-    """Lateral distribution of W1 and of the first-order Archard wear, for the FASTSIM creep laws.
-
-    speed V (m/s) and wavelength lambda (m) broadcast together; wear_coefficient k_w (-) and hardness H
-    (Pa) of Archard's law (defaults of [`jaxcorr.creep.fastsim`][jaxcorr.creep.fastsim]; with
-    `"transient_fastsim"` the wear itself is computed with the defaults, which the conversion to watts then
-    cancels).
-
-    - `"fastsim"`: each strip's share is (W_P,j P1 + W_Omega,j Omega1) times the same transient
-      function and lag factor as the total, W_P,j = V dD_j/dN, W_Omega,j = -R dD_j/dxi
-      ([`jaxcorr.creep.operating.strip_power`][jaxcorr.creep.operating.strip_power]); depth1 = k_w w1 / (mu H
-      V dy).
-    - `"transient_fastsim"`: the wear of each strip at a fixed rail point from the linearised
-      transient FASTSIM ([`jaxcorr.creep.transient_law`][jaxcorr.creep.transient_law]), w1 = (mu H V / k_w) dy
-      depth1.
-    - `"carter"` has no lateral resolution: ValueError.
-
-    Example:
-
-    ```python
-    import jaxcorr as jc
-
-    system = jc.load_preset("afferrante2009", {"model.creep": "fastsim", "model.creep_grid": 16})
-    d = jc.wear_distribution(system, 30.0, 0.065)  # V (m/s), lambda (m)
-    print(d.y.shape, abs(d.depth1).max())  # strip centres y (m); first-order wear depth per passage (m)
-    ```
-    """
-    creep = check_creep(system)
-    if creep == "carter":
-        raise ValueError(
-            "model.creep = 'carter' has no lateral wear distribution: use model.creep = 'fastsim' or "
-            "'transient_fastsim'"
-        )
-    check_positive("speed", speed, "m/s")
-    check_positive("wavelength", wavelength, "m")
-    check_positive("wear_coefficient", wear_coefficient, "-")
-    check_positive("hardness", hardness, "Pa")
-    speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
-    grid = strip_grid(system)
-    r = coupling.response(system, speed, wavelength)
-    radius = system.wheel.radius
-    mu = system.contact.friction
-    v = speed[..., None]
-    per_watt = wear_coefficient / (mu * hardness * v * grid.dy)
-    if creep == "transient_fastsim":
-        from .transient_law import tabulated_response
-
-        g = contact.geometry(system)
-        t = tabulated_response(system, contact.dimensionless_frequency(g.a0, wavelength))
-        p0 = system.contact.normal_load
-        inv_xi = jnp.where(t.xi0 > 0, 1 / jnp.where(t.xi0 > 0, t.xi0, 1.0), 0.0)
-        # the default wear law of the linearisation, converted to the dissipation scale and back to
-        # the requested one
-        to_watts = mu * HARDNESS / WEAR_COEFFICIENT * v * grid.dy
-        w1 = to_watts * (
-            t.load.wear_strips / p0 * r.p1[..., None]
-            - radius / v * t.creepage.wear_strips * inv_xi * r.omega1[..., None]
-        )
-        w0 = to_watts * t.mean.wear_strips
-        return WearDistribution(
-            y=grid.y, strip_width=grid.dy, w1=w1, depth1=per_watt * w1, w0=w0, depth0=per_watt * w0
-        )
-    lin = linearisation(system)
-    g = contact.geometry(system)
-    if system.model.transient:
-        zeta = contact.dimensionless_frequency(g.a0, wavelength)
-        _, _, hw_p, hw_omega = contact.transient_functions(zeta, g.alpha)
-    else:
-        hw_p = hw_omega = jnp.ones_like(r.zeta)
-    lag = coupling.lag_factor(system.model.lag, r.zeta, system.contact.tractive_ratio)
-    w1 = (
-        v * lin.strips_n * (hw_p * r.p1)[..., None]
-        - radius * lin.strips_xi * (hw_omega * r.omega1)[..., None]
-    ) * lag[..., None]
-    w0 = v * lin.strips
-    return WearDistribution(
-        y=grid.y, strip_width=grid.dy, w1=w1, depth1=per_watt * w1, w0=w0, depth0=per_watt * w0
     )
