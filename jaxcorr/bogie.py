@@ -8,8 +8,10 @@ each wheel (eq 31 of Afferrante & Ciavarella 2009 for one wheel) becomes the sma
     sum_l [H_r(x_j, x_l) + delta_jl (H_w + 1/k_H)] P_l = Delta exp(-i k s_j),
 
 with H_r(x_j, x_l) the rail deflection at wheel j per unit force at wheel l (stationary loads: the convection
-of the track's response by V is neglected, as in the one-wheel model). Each wheel's W1_j then follows from its
-P_j through the same chain as one wheel ([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]). Wheel j
+of the track's response by V is neglected, as in the one-wheel model). It is the one linear solve of
+[`jaxcorr.solve`][jaxcorr.solve] that one wheel uses too, with the receptance matrix of the N wheels; each
+wheel's W1_j then follows from its P_j through the same chain as one wheel
+([`jaxcorr.coupling.transfer`][jaxcorr.coupling.transfer]). Wheel j
 passes rail point x at t = (x + s_j)/V, so its wear there is proportional to Re(W1_j exp(i k s_j) exp(i k x)):
 the bogie's dissipation fluctuation in the rail's frame, with the phase of the ripple, is
 
@@ -31,7 +33,7 @@ import numpy as np
 
 from . import contact
 from ._checks import check_positive
-from .coupling import transfer
+from .coupling import linearised, solve_wheels
 from .params import DiscreteTrack, MeasuredTrack
 from .receptances import receptance, wheel_receptance
 from .receptances.rail_discrete import cross_receptance
@@ -147,18 +149,17 @@ def bogie_response(system, speed, wavelength, spacings):
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
     speed, wavelength = jnp.asarray(speed), jnp.asarray(wavelength)
-    t = transfer(system, speed, wavelength)
+    x = linearised(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    m = _contact_force_matrix(system, t.omega, s)
-    p1 = system.ripple.amplitude * jnp.einsum("...jl,...l->...j", m, jnp.exp(-1j * k * s))
-    w1 = t.w1[..., None] * p1
+    h = _receptance_matrix(system.track, x.omega, s)
+    r = solve_wheels(system, x, h, system.ripple.amplitude * jnp.exp(-1j * k * s))
     return BogieResponse(
-        p1=p1,
-        q1=t.q1[..., None] * p1,
-        omega1=t.omega1[..., None] * p1,
-        w1=w1,
-        w1_rail=jnp.sum(w1 * jnp.exp(1j * k * s), axis=-1),
-        omega=t.omega,
-        zeta=t.zeta,
+        p1=r.p1,
+        q1=r.q1,
+        omega1=r.omega1,
+        w1=r.w1,
+        w1_rail=jnp.sum(r.w1 * jnp.exp(1j * k * s), axis=-1),
+        omega=x.omega,
+        zeta=x.zeta,
     )

@@ -1,6 +1,8 @@
-"""Vertical and rotational coupling: P1 from the receptances (eq 31), the wheel-inertia coupling of
-Q1, Omega1 and W1 (eqs 25–28) with exact limits, and the dissipation-lag option applied to W1
-([`jaxcorr.contact.lag_factor`][jaxcorr.contact.lag_factor]; README, "The open lag question").
+"""One wheel on the track: its contact linearised at (speed, wavelength) (the creep coefficients of
+`model.creep`, the wheel-inertia coupling of eqs 25–28 with exact limits, the dissipation-lag option
+([`jaxcorr.contact.lag_factor`][jaxcorr.contact.lag_factor]; README, "The open lag question") and the
+geometric filter), and its response P1, Q1, Omega1, W1 from the one linear solve of
+[`jaxcorr.solve`][jaxcorr.solve], which several wheels on one rail ([`jaxcorr.bogie`][jaxcorr.bogie]) share.
 
 Afferrante & Ciavarella (2009) equation numbers throughout. All functions broadcast over their array
 arguments and are differentiable in every parameter.
@@ -10,7 +12,7 @@ from typing import Any, NamedTuple
 
 import jax.numpy as jnp
 
-from . import contact, friction, stability
+from . import contact, friction, solve, stability
 from ._checks import check_positive
 from ._numerics import reciprocal
 from .contact import lag_factor, lag_phase  # noqa: F401 (lag_phase: still reachable here)
@@ -24,9 +26,16 @@ def normal_load_amplitude(system, omega, k_hertz, h_track=None):
     h_track: the rail receptance at omega if already evaluated (e.g. on a map grid)."""
     if h_track is None:
         h_track = receptance(system.track, omega)
-    # normalised by the contact compliance so the complex reciprocal works on an O(1) number
-    h = (h_track + wheel_receptance(system.wheel, omega)) * k_hertz + 1
-    return system.ripple.amplitude * k_hertz * reciprocal(h)
+    one = jnp.asarray(h_track)[..., None, None]  # the 1 x 1 receptance matrix of one contact
+    p1 = solve.normal_forces(
+        one, _each(system.ripple.amplitude), _each(wheel_receptance(system.wheel, omega)), k_hertz
+    )
+    return p1[..., 0]
+
+
+def _each(x):
+    """x with the trailing contact axis of the solve ([`jaxcorr.solve`][jaxcorr.solve]); None stays None."""
+    return None if x is None else jnp.asarray(x)[..., None]
 
 
 def inertia_factor(system, omega, q_omega, q_omega_scale):
@@ -63,9 +72,8 @@ class Response(NamedTuple):
 class Transfer(NamedTuple):
     """Response per unit normal-force fluctuation P1 at one (speed, wavelength): Q1/P1 (-),
     Omega1/P1 (rad/s/N), W1/P1 (W/N, including the lag option), plus omega (rad/s), zeta (-) and the
-    linearised Hertz stiffness k_hertz (N/m). The chain of eqs 6 and 25-28 after P1 is linear in P1,
-    so one wheel ([`response`][jaxcorr.coupling.response]) and several wheels on one rail
-    ([`jaxcorr.bogie`][jaxcorr.bogie]) share it."""
+    linearised Hertz stiffness k_hertz (N/m): the chain of eqs 6 and 25-28 after P1 on a longitudinally
+    rigid rail ([`jaxcorr.solve.per_unit_load`][jaxcorr.solve.per_unit_load])."""
 
     q1: Any
     omega1: Any
@@ -119,9 +127,26 @@ def check_wavelengths(system, wavelength) -> None:
         transient_law.check_wavelengths(system, wavelength)
 
 
-def transfer(system, speed, wavelength):
-    """The [`Transfer`][jaxcorr.coupling.Transfer] coefficients at (speed V in m/s, wavelength lambda in m),
-    broadcast."""
+class Linearised(NamedTuple):
+    """One wheel's contact linearised at (speed, wavelength), broadcast together: omega (rad/s), zeta (-),
+    k_hertz (N/m), the creep coefficients of `model.creep` with the friction law
+    ([`jaxcorr.contact.Coefficients`][jaxcorr.contact.Coefficients]), the rotation factor g (rad/s/N),
+    the geometric filter's (load, creepage) gains (-; None without the filter) and the lag factor of W1
+    (-; None where `model.creep` places the wear itself): the per-contact inputs of
+    [`jaxcorr.solve.solve_contacts`][jaxcorr.solve.solve_contacts]."""
+
+    omega: Any
+    zeta: Any
+    k_hertz: Any
+    coefficients: Any
+    rotation: Any
+    gains: Any
+    lag: Any
+
+
+def linearised(system, speed, wavelength) -> Linearised:
+    """The [`Linearised`][jaxcorr.coupling.Linearised] contact of `system`'s wheel at (speed V in m/s,
+    wavelength lambda in m), broadcast."""
     g = contact.geometry(system)
     omega = 2 * jnp.pi * speed / wavelength
     zeta = contact.dimensionless_frequency(g.a0, wavelength)
@@ -131,19 +156,44 @@ def transfer(system, speed, wavelength):
         gi = stability.rotation_factor(system, omega, c.q_omega)
     else:
         gi = inertia_factor(system, omega, c.q_omega, -c0.q_omega)
-    omega1 = c.q_p * gi  # from eqs 6 and 25
-    q1 = c.q_p * (1 + c.q_omega * gi)  # eq 26
-    if system.model.geometric_filter == "none":
-        w1 = c.w_p + c.w_omega * c.q_p * gi  # eq 28
-    else:  # Müller's geometric filter on each part of W1 (jaxcorr.geometric_filter)
+    gains = None
+    if system.model.geometric_filter != "none":  # Müller's geometric filter on each part of W1
         from .geometric_filter import check_geometric_filter, geometric_gains
 
         check_geometric_filter(system)
         gains = geometric_gains(system, wavelength)
-        w1 = gains.load * c.w_p + gains.creepage * c.w_omega * c.q_p * gi
-    if lagged:
-        w1 = w1 * lag_factor(system.model.lag, zeta, system.contact.tractive_ratio)
-    return Transfer(q1=q1, omega1=omega1, w1=w1, omega=omega, zeta=zeta, k_hertz=g.k_hertz)
+    lag = lag_factor(system.model.lag, zeta, system.contact.tractive_ratio) if lagged else None
+    return Linearised(
+        omega=omega, zeta=zeta, k_hertz=g.k_hertz, coefficients=c, rotation=gi, gains=gains, lag=lag
+    )
+
+
+def transfer(system, speed, wavelength):
+    """The [`Transfer`][jaxcorr.coupling.Transfer] coefficients at (speed V in m/s, wavelength lambda in m),
+    broadcast."""
+    x = linearised(system, speed, wavelength)
+    u = solve.per_unit_load(x.coefficients, x.rotation, x.gains, x.lag)
+    return Transfer(q1=u.q1, omega1=u.omega1, w1=u.w1, omega=x.omega, zeta=x.zeta, k_hertz=x.k_hertz)
+
+
+def solve_wheels(system, x: Linearised, track, roughness) -> solve.Solution:
+    """The [`jaxcorr.solve.Solution`][jaxcorr.solve.Solution] of N wheels alike to `system`'s, each with
+    the contact `x` ([`linearised`][jaxcorr.coupling.linearised]): track (..., N, N) the vertical
+    receptance matrix between them, or (..., 2N, 2N) vertical and longitudinal per contact (m/N);
+    roughness (..., N) the ripple's amplitude under each wheel (m, complex)."""
+    c = x.coefficients
+    return solve.solve_contacts(
+        track,
+        roughness,
+        _each(wheel_receptance(system.wheel, x.omega)),
+        x.k_hertz,
+        contact.Coefficients(_each(c.q_p), _each(c.q_omega), _each(c.w_p), _each(c.w_omega)),
+        _each(x.rotation),
+        gains=None if x.gains is None else tuple(_each(v) for v in x.gains),
+        lag=_each(x.lag),
+        omega=x.omega,
+        radius=system.wheel.radius,
+    )
 
 
 def response(system, speed, wavelength, table=None):
@@ -164,7 +214,12 @@ def response(system, speed, wavelength, table=None):
     """
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
-    t = transfer(system, speed, wavelength)
-    h_track = None if table is None else hermite_interpolate(table, t.omega)
-    p1 = normal_load_amplitude(system, t.omega, t.k_hertz, h_track)
-    return Response(p1=p1, q1=t.q1 * p1, omega1=t.omega1 * p1, w1=t.w1 * p1, omega=t.omega, zeta=t.zeta)
+    x = linearised(system, speed, wavelength)
+    if table is None:
+        h_track = receptance(system.track, x.omega)
+    else:
+        h_track = hermite_interpolate(table, x.omega)
+    r = solve_wheels(system, x, h_track[..., None, None], _each(system.ripple.amplitude))
+    return Response(
+        p1=r.p1[..., 0], q1=r.q1[..., 0], omega1=r.omega1[..., 0], w1=r.w1[..., 0], omega=x.omega, zeta=x.zeta
+    )

@@ -168,7 +168,7 @@ def solve_contacts(
     n, longitudinal = _check_shapes(track, roughness, omega, radius)
     unit = per_unit_load(coefficients, rotation, gains, lag)
     if not longitudinal:
-        p1 = _vertical_forces(track, roughness, wheel_receptance, k_hertz, n)
+        p1 = normal_forces(track, roughness, wheel_receptance, k_hertz)
         zero = jnp.zeros_like(p1)
         return Solution(p1=p1, q1=unit.q1 * p1, omega1=unit.omega1 * p1, w1=unit.w1 * p1, u1=zero)
     return _coupled_forces(
@@ -176,9 +176,13 @@ def solve_contacts(
     )
 
 
-def _vertical_forces(track, roughness, wheel_receptance, k_hertz, n):
-    """P (..., N) from (H_vv + diag(H_w + 1/k_H)) P = r: eq 31 for one contact, normalised by the contact
-    compliance so that the complex reciprocal (or the solve) works on O(1) numbers."""
+def normal_forces(track, roughness, wheel_receptance, k_hertz):
+    """The normal forces P (..., N) (N, complex) of contacts on a longitudinally rigid rail, from
+    (H + diag(H_w + 1/k_H)) P = r: track (..., N, N) the vertical receptance matrix (m/N), roughness
+    (..., N) (m), wheel_receptance H_w and k_hertz (N/m) per contact (broadcast to (..., N)). For one
+    contact eq 31, P = r k_H / (1 + k_H (H + H_w)) by the fast complex reciprocal; normalised by the
+    contact compliance so that the reciprocal (or the solve) works on O(1) numbers."""
+    n = jnp.shape(track)[-1]
     if n == 1:
         h = (track[..., 0] + wheel_receptance) * k_hertz + 1
         return roughness * k_hertz * reciprocal(h)

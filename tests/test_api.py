@@ -19,6 +19,7 @@ from jaxcorr import (
     objectives,
     optimisation,
     sensitivities,
+    solve,
     sweep,
 )
 from jaxcorr.timedomain import integrate, track, validate
@@ -28,6 +29,9 @@ RESULT_TYPES = [
     growth.GrowthMap,
     coupling.Response,
     coupling.Transfer,
+    coupling.Linearised,
+    solve.Solution,
+    solve.UnitLoad,
     objectives.Worst,
     _worst.Located,
     sensitivities.Sensitivity,
