@@ -72,7 +72,8 @@ on one rail; these are solved as such (N = 1: P = r k_H / (1 + k_H (H_rail + H_w
 eq 31), so that the result is the chain of eqs 6 and 25–28 after P1 in the same arithmetic.
 
 A longitudinal receptance enters only through the track matrix: the 2 x 2 block of each pair of
-contacts (vertical, longitudinal) in the sign convention above.
+contacts (vertical, longitudinal) in the sign convention above, assembled by
+[`interleave`][jaxcorr.solve.interleave].
 """
 
 from typing import Any, NamedTuple
@@ -102,6 +103,18 @@ class Solution(NamedTuple):
     omega1: Any
     w1: Any
     u1: Any
+
+
+def interleave(blocks):
+    """The track matrix of [`solve_contacts`][jaxcorr.solve.solve_contacts], (..., 2N, 2N) ordered per
+    contact (vertical, longitudinal), from the 2 x 2 receptance blocks of each pair of contacts, blocks
+    (..., N, N, 2, 2) (m/N): blocks[..., j, l, a, b] = the displacement a at contact j per unit force b at
+    contact l (a, b = 0 vertical, 1 longitudinal), as a surface receptance between two points gives it."""
+    blocks = jnp.asarray(blocks)
+    if blocks.ndim < 4 or blocks.shape[-2:] != (2, 2) or blocks.shape[-4] != blocks.shape[-3]:
+        raise ValueError(f"blocks.shape = {blocks.shape} must end in (N, N, 2, 2) (N contacts)")
+    n = blocks.shape[-3]
+    return jnp.swapaxes(blocks, -3, -2).reshape(blocks.shape[:-4] + (2 * n, 2 * n))
 
 
 def per_unit_load(coefficients, rotation, gains=None, lag=None) -> UnitLoad:

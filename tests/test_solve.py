@@ -312,6 +312,17 @@ def test_gradients_through_the_solve_are_finite_and_match_differences():
         np.testing.assert_allclose(grad, fd, rtol=1e-6)
 
 
+def test_interleave_orders_the_blocks_per_contact():
+    rng = np.random.default_rng(1)
+    blocks = rng.normal(size=(5, 3, 3, 2, 2)) + 1j * rng.normal(size=(5, 3, 3, 2, 2))
+    h = np.asarray(solve.interleave(blocks))
+    assert h.shape == (5, 6, 6)
+    for j, m, a, b in np.ndindex(3, 3, 2, 2):
+        assert h[:, 2 * j + a, 2 * m + b].tolist() == blocks[:, j, m, a, b].tolist()
+    with pytest.raises(ValueError, match=r"blocks.shape = \(3, 2, 2, 2\) must end in \(N, N, 2, 2\)"):
+        solve.interleave(np.zeros((3, 2, 2, 2)))
+
+
 def test_bad_shapes_are_refused():
     c = contact.Coefficients(1.0, -1.0, 1.0, -1.0)
     with pytest.raises(ValueError, match=r"track.shape = \(3, 3\) must end in \(N, N\)"):
