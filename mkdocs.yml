@@ -104,10 +104,12 @@ nav:
       - jaxcorr.creep.transient_law: api/creep/transient_law.md
       - jaxcorr.creep.compare: api/creep/compare.md
       - jaxcorr.receptances: api/receptances.md
+      - jaxcorr.solve: api/solve.md
       - jaxcorr.coupling: api/coupling.md
       - jaxcorr.friction: api/friction.md
       - jaxcorr.stability: api/stability.md
       - jaxcorr.bogie: api/bogie.md
+      - jaxcorr.lateral_wear: api/lateral_wear.md
       - jaxcorr.curving: api/curving.md
       - jaxcorr.curving_cases: api/curving_cases.md
       - jaxcorr.growth: api/growth.md
