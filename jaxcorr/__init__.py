@@ -68,6 +68,7 @@ _LAZY = {
     "load_preset": "presets",
     "preset_toml": "presets",
     "receptance": "receptances",
+    "surface_receptance": "receptances",
     "wheel_receptance": "receptances",
     "band_levels": "roughness",
     "iso3095_limit": "roughness",

@@ -91,3 +91,17 @@ __all__ = [
     "check_positive",
     "grid_frequencies",
 ]
+
+
+def track_model(models, track, what="receptance"):
+    """`models[type(track)]`, the function of a track model, or a `ParameterTypeError` (a ValueError)
+    naming the track models there are."""
+    from .params import ParameterTypeError
+
+    try:
+        return models[type(track)]
+    except KeyError:
+        raise ParameterTypeError(
+            f"track = {track!r}: no {what} model for track type {type(track).__name__}; the track "
+            f"models are {', '.join(c.__name__ for c in models)}"
+        ) from None

@@ -240,6 +240,15 @@ class Rail:
     loss_factor: Scalar = param(
         0.0, unit="-", range="[0, inf)", symbol="η_r", doc="rail loss factor: hysteretic damping on E and G"
     )
+    head_height: Scalar = param(
+        0.0,
+        unit="m",
+        range="[0, inf)",
+        symbol="h",
+        doc="height of the running surface above the neutral axis of vertical bending, the lever arm of a "
+        "longitudinal surface force (used only by jaxcorr.surface_receptance; 0 = none). 60E1/UIC60: "
+        "0.091 = the 172 mm rail height of EN 13674-1 less the neutral axis at about 81 mm above the foot",
+    )
 
 
 @pytree_dataclass
@@ -282,6 +291,28 @@ class SupportedTrack:
     )
     ballast_loss_factor: Scalar = param(
         0.0, unit="-", range="[0, inf)", symbol="η_b", doc="hysteretic ballast loss factor"
+    )
+    pad_longitudinal_stiffness: Scalar = param(
+        0.0,
+        unit="N/m",
+        range="[0, inf)",
+        symbol="k_x",
+        doc="longitudinal (shear) stiffness of the pad and fastening per support, on a sleeper held "
+        "longitudinally (used only by jaxcorr.surface_receptance; 0 = a free bar)",
+    )
+    pad_longitudinal_damping: Scalar = param(
+        0.0,
+        unit="N s/m",
+        range="[0, inf)",
+        symbol="c_x",
+        doc="viscous longitudinal pad damping, per support (jaxcorr.surface_receptance)",
+    )
+    pad_longitudinal_loss_factor: Scalar = param(
+        0.0,
+        unit="-",
+        range="[0, inf)",
+        symbol="η_x",
+        doc="hysteretic loss factor of the longitudinal pad stiffness (jaxcorr.surface_receptance)",
     )
     beam: str = option("timoshenko", choices=("euler", "timoshenko"), doc="beam theory of the rail")
     layers: int = option(

@@ -231,6 +231,30 @@ ROWS = [
     ("receptance x", lambda x: jc.receptance(D.track, 3000.0, x), (NAN, INF), ("x", "finite")),
     ("receptance track", lambda x: jc.receptance(x, 3000.0), ("discrete", None), ("track", "EulerTail")),
     (
+        "surface_receptance omega",
+        lambda x: jc.surface_receptance(D.track, x, 0.0, 0.0),
+        (-1.0, 0.0, NAN, INF, "fast"),
+        ("omega", "> 0"),
+    ),
+    (
+        "surface_receptance x_response",
+        lambda x: jc.surface_receptance(D.track, 3000.0, x, 0.0),
+        (NAN, INF),
+        ("x_response", "finite"),
+    ),
+    (
+        "surface_receptance x_force",
+        lambda x: jc.surface_receptance(D.track, 3000.0, 0.0, x),
+        (NAN, INF),
+        ("x_force", "finite"),
+    ),
+    (
+        "surface_receptance track",
+        lambda x: jc.surface_receptance(x, 3000.0, 0.0, 0.0),
+        ("discrete", None),
+        ("track", "EulerTail"),
+    ),
+    (
         "wheel_receptance omega",
         lambda x: jc.wheel_receptance(S.wheel, x),
         (-1.0, 0.0, NAN, INF),

@@ -5,12 +5,13 @@ import functools
 
 import jax
 
-from .._checks import check_finite, check_positive
-from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack, ParameterTypeError
+from .._checks import check_finite, check_positive, track_model
+from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack
 from .measured_data import check_range, measured
 from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
 from .rail_discrete import cross_receptance, discrete
 from .support import support_stiffness
+from .surface import surface_receptance
 from .wheel import rigid_wheel, wheel_receptance
 
 _TRACK_RECEPTANCES = {
@@ -36,13 +37,7 @@ def receptance(track, omega, x=0.0):
     print(abs(jc.receptance(system.track, omega)))  # |point receptance| (m/N)
     ```
     """
-    try:
-        fun = _TRACK_RECEPTANCES[type(track)]
-    except KeyError:
-        raise ParameterTypeError(
-            f"track = {track!r}: no receptance model for track type {type(track).__name__}; the track "
-            f"models are {', '.join(c.__name__ for c in _TRACK_RECEPTANCES)}"
-        ) from None
+    fun = track_model(_TRACK_RECEPTANCES, track)
     check_positive("omega", omega, "rad/s")
     check_finite("x", x, "m")
     if isinstance(x, (int, float)) and x == 0:  # a track model may have a cheaper point receptance
@@ -104,6 +99,7 @@ def check_frequencies(track, omega):
 
 __all__ = [
     "receptance",
+    "surface_receptance",
     "wheel_receptance",
     "rigid_wheel",
     "euler_tail",

@@ -89,6 +89,19 @@ def timoshenko_waves(rail, omega, kf):
     a quadratic a s^2 + b s + c in s = k^2 with roots s_1, s_2; the residues give
     a_j = -i N(k_j) / (2 k_j a (s_j - s_other)), Im k_j <= 0.
     """
+    t = timoshenko_terms(rail, omega, kf)
+    ks, amps = [], []
+    for k, s, other in t["roots"]:
+        ks.append(k)
+        amps.append(-1j * (t["ej"] * s + t["kga"] - t["rho_j_w2"]) / (2 * k * t["a"] * (s - other)))
+    return tuple(ks), tuple(amps)
+
+
+def timoshenko_terms(rail, omega, kf):
+    """The terms of the Timoshenko dispersion relation D = a s^2 + b s + c, s = k^2 (see
+    [`timoshenko_waves`][jaxcorr.receptances.rail_continuous.timoshenko_waves]): a dict with `ej` (EJ),
+    `kga` (κGA), `rho_j_w2` (ρJ ω^2), `q` (k_f - m ω^2), `a` and `roots`, the two (k_j, s_j, s_other)
+    with Im k_j <= 0."""
     ej = _bending_stiffness(rail)
     shear = rail.youngs_modulus / (2 * (1 + rail.poisson_ratio)) * (1 + 1j * rail.loss_factor)
     kga = rail.shear_coefficient * shear * rail.area
@@ -102,12 +115,8 @@ def timoshenko_waves(rail, omega, kf):
     # numerically stable pair of roots
     qq = -0.5 * (b + jnp.where(jnp.real(jnp.conj(b) * disc) >= 0, disc, -disc))
     s1, s2 = qq / a, c / qq
-    ks, amps = [], []
-    for s, other in ((s1, s2), (s2, s1)):
-        k = _outgoing(jnp.sqrt(s))
-        ks.append(k)
-        amps.append(-1j * (ej * s + kga - rho_j * w2) / (2 * k * a * (s - other)))
-    return tuple(ks), tuple(amps)
+    roots = tuple((_outgoing(jnp.sqrt(s)), s, other) for s, other in ((s1, s2), (s2, s1)))
+    return {"ej": ej, "kga": kga, "rho_j_w2": rho_j * w2, "q": kf - m * w2, "a": a, "roots": roots}
 
 
 def beam_waves(rail, beam, omega, kf=0.0):

@@ -93,18 +93,26 @@ def floquet(track, omega):
     return (ks, amps), rho, e, t, (_inside_root(u1), _inside_root(u2))
 
 
-def _sum_over_floquet(track, omega, m, xp, d0):
+def _sum_over_floquet(track, omega, m, xp, d0, pair=None, lattice=None):
     """-sum_r mu_r^m c(mu_r) b(mu_r) / (mu_r g'(mu_r)) for 0 <= d0, xp < L, m >= 0 (module docstring).
+
+    `pair` (None: the deflection under a force) = (response, load, direct) for other free-rail Green's
+    functions sharing the wavenumbers: response = (amplitudes, odd) of the response at x to a support
+    force, load = (amplitudes, odd) of the support deflection under the load at d, direct = the
+    amplitudes of the response to the load (x - d >= 0); an odd Green's function changes sign with x.
+    The residues at rho_j still cancel the direct term, as each wave's response-to-deflection ratio is
+    the same for every load. `lattice`: `floquet(track, omega)` where the caller has it already.
 
     The exponentials are written with A_j(y) = exp(-i k_j y) for 0 <= y <= L only, using
     exp(+i k_j y) rho_j = A_j(L - y), so that no growing exponential appears:
     b = sum_j a_j [A_j(L - d0)/(mu - rho_j) + A_j(d0)/(1 - rho_j mu)],
     c = mu sum_j a_j [A_j(xp)/(mu - rho_j) + A_j(L - xp)/(1 - rho_j mu)].
     """
-    ((k1, k2), (a1, a2)), rho, e, t, mus = floquet(track, omega)
+    ((k1, k2), (a1, a2)), rho, e, t, mus = floquet(track, omega) if lattice is None else lattice
     free = support_stiffness(track, omega) == 0
     spacing = track.spacing
     ks, amps = (k1, k2), (a1, a2)
+    (amps_c, odd_c), (amps_b, odd_b), direct = ((amps, False), (amps, False), amps) if pair is None else pair
     ad = [jnp.exp(-1j * k * d0) for k in ks]
     ad_rest = [jnp.exp(-1j * k * (spacing - d0)) for k in ks]
     same = xp is d0
@@ -118,8 +126,9 @@ def _sum_over_floquet(track, omega, m, xp, d0):
         for j in range(2):
             inv_minus = ratio(one, mu - rho[j])
             inv_one = ratio(one, 1 - rho[j] * mu)
-            b = b + amps[j] * (ad_rest[j] * inv_minus + ad[j] * inv_one)
-            c = c + amps[j] * (ax[j] * inv_minus + ax_rest[j] * inv_one)
+            behind_b, behind_c = ad[j] * inv_one, ax_rest[j] * inv_one
+            b = b + amps_b[j] * (ad_rest[j] * inv_minus + (-behind_b if odd_b else behind_b))
+            c = c + amps_c[j] * (ax[j] * inv_minus + (-behind_c if odd_c else behind_c))
             gap = mu + inv_mu - t[j]  # of the size of e_j: divided in turn, not squared
             dg_sum = dg_sum + ratio(ratio(e[j], gap), gap)
         # c carries a factor mu, and mu g'(mu) = -(mu - 1/mu) dg_sum: the mu cancels. As
@@ -128,7 +137,7 @@ def _sum_over_floquet(track, omega, m, xp, d0):
         total = total + (term if m is None else mu**m * term)
     # no support: the free rail's G(x - d) = sum_j a_j exp(-i k_j (x - d)), x - d = m L + xp - d0 >= 0
     distance = 0.0 if m is None else m * spacing + xp - d0
-    free_rail = sum(a * jnp.exp(-1j * k * distance) for k, a in zip(ks, amps, strict=True))
+    free_rail = sum(a * jnp.exp(-1j * k * distance) for k, a in zip(ks, direct, strict=True))
     return jnp.where(free, free_rail, -total)
 
 
@@ -138,14 +147,30 @@ def cross_receptance(track, omega, x, d):
     x, d: positions along the rail (m) measured from a support (supports at multiples of
     `track.spacing`); any values, broadcast with omega. Reciprocal: H(x, d) = H(d, x).
     """
-    omega, x, d = jnp.asarray(omega), jnp.asarray(x), jnp.asarray(d)
-    spacing = track.spacing
+    return mirrored_sum(track, omega, x, d)
+
+
+def mirrored_sum(track, omega, x, d, pair=None, odd=False, lattice=None):
+    """`_sum_over_floquet` at any x, d: positions with x < d by the mirror symmetry of the track about a
+    support, H(x, d) = H(-x, -d), or -H(-x, -d) where the Green's function of `pair` is `odd` (a
+    rotation responding to a force, a deflection to a moment)."""
+    omega = jnp.asarray(omega)
+    flip, m, xp, d0 = bay_coordinates(track.spacing, x, d)
+    total = _sum_over_floquet(track, omega, m, xp, d0, pair, lattice)
+    return jnp.where(flip, -total, total) if odd else total
+
+
+def bay_coordinates(spacing, x, d):
+    """(flip, m, xp, d0) of a response at x to a load at d (m): flip = x < d (mirrored about a support,
+    x, d -> -x, -d), then the load d0 and the response xp in [0, spacing) of their bays, m >= 0 bays
+    apart."""
+    x, d = jnp.asarray(x), jnp.asarray(d)
     flip = x < d
     xs, ds = jnp.where(flip, -x, x), jnp.where(flip, -d, d)
     d0 = jnp.mod(ds, spacing)
     x0 = xs + (d0 - ds)
     m = jnp.floor(x0 / spacing)
-    return _sum_over_floquet(track, omega, m, x0 - m * spacing, d0)
+    return flip, m, x0 - m * spacing, d0
 
 
 def point_receptance(track, omega, d):
