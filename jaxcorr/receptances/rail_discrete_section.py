@@ -27,7 +27,7 @@ from .support import layer_stiffness
 
 def bending_cross(track, omega, x, d, names=("wF", "psiF", "wM", "psiM")):
     """{name: H_RL(x, d)} for the Green's functions `names` of
-    [`GREENS`][jaxcorr.receptances.rail_section.GREENS] ("wF", "psiF", "wM", "psiM"): response at x to a
+    `GREENS` ("wF", "psiF", "wM", "psiM"): response at x to a
     unit load at d (positions from a support, m; broadcast with omega, rad/s). The Floquet waves are
     solved once for all of them."""
     omega = jnp.asarray(omega)

@@ -51,7 +51,7 @@ ODD = {"wF": False, "psiF": True, "wM": True, "psiM": False}
 
 
 def section_waves(rail, beam, omega, kf=0.0):
-    """(k1, k2) and {name: (a1, a2)} of the four bending Green's functions of [`GREENS`][jaxcorr.receptances.rail_section.GREENS]:
+    """(k1, k2) and {name: (a1, a2)} of the four bending Green's functions of `GREENS`:
     G(x) = σ(x) Σ_j a_j exp(-i k_j |x|), σ = sign(x) for the odd ones, 1 otherwise. `beam`: "euler" or
     "timoshenko"; `kf`: foundation stiffness per metre (N/m^2, 0 = free rail); omega (rad/s)."""
     if beam == "euler":
