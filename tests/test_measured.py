@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -21,24 +23,11 @@ def measured_system(tmp_path):
     h = np.asarray(jc.receptance(x2.track, 2 * np.pi * f))
     _write(tmp_path / "H.csv", f, h)
     text = jc.preset_toml(x2, "m").replace('model = "discrete"', 'model = "measured"\nfile = "H.csv"')
-    lines = [
-        ln
-        for ln in text.splitlines()
-        if ln.split(" = ")[0]
-        not in (
-            "beam",
-            "layers",
-            "pad_stiffness",
-            "pad_damping",
-            "pad_loss_factor",
-            "sleeper_mass",
-            "ballast_stiffness",
-            "ballast_damping",
-            "ballast_loss_factor",
-            "spacing",
-            "position",
-        )
-    ]
+    # the discrete track's own keys (its supports), which a measured track does not have
+    support_keys = {f.name for f in dataclasses.fields(jc.DiscreteTrack)} - {
+        f.name for f in dataclasses.fields(jc.MeasuredTrack)
+    }
+    lines = [ln for ln in text.splitlines() if ln.split(" = ")[0] not in support_keys]
     (tmp_path / "m.toml").write_text("\n".join(lines))
     return x2, jc.load_preset(str(tmp_path / "m.toml"))
 
