@@ -367,7 +367,7 @@ def test_discrete_euler_against_a_dense_finite_lattice():
                 )
             keep = ~symmetric if i != j else slice(None)
             err = np.abs(H[keep, i, j] - ref[keep, i, j]) / np.abs(ref[keep, i, j])
-            assert np.all(err < 1e-6), (omega, i, j, err)  # the finite lattice: 1e-9 (axial), 1e-14
+            assert np.all(err < 1e-6), (omega, i, j, err)  # the finite lattice: 2e-7 (axial), 3e-13
 
 
 @functools.partial(jax.jit, static_argnums=1)
