@@ -104,6 +104,7 @@ nav:
       - jaxcorr.creep.transient_law: api/creep/transient_law.md
       - jaxcorr.creep.compare: api/creep/compare.md
       - jaxcorr.receptances: api/receptances.md
+      - jaxcorr.track_matrix: api/track_matrix.md
       - jaxcorr.solve: api/solve.md
       - jaxcorr.coupling: api/coupling.md
       - jaxcorr.friction: api/friction.md

@@ -34,9 +34,8 @@ import numpy as np
 from . import contact
 from ._checks import check_positive
 from .coupling import linearised, solve_wheels
-from .params import DiscreteTrack, MeasuredTrack
-from .receptances import receptance, wheel_receptance
-from .receptances.rail_discrete import cross_receptance
+from .receptances import wheel_receptance
+from .track_matrix import surface_contact_matrix, vertical_matrix
 
 
 def check_spacings(spacings, name="spacings"):
@@ -67,19 +66,7 @@ def receptance_matrix(track, omega, spacings):
 
 @jax.jit
 def _receptance_matrix(track, omega, s):
-    if isinstance(track, MeasuredTrack):
-        raise ValueError(
-            "a measured track receptance has no cross-receptance between wheels: several "
-            "wheels on one rail need a track model (euler_tail, continuous or discrete)"
-        )
-    omega = jnp.asarray(omega)[..., None, None]
-    if isinstance(track, DiscreteTrack):
-        x = track.position - s
-        return cross_receptance(track, omega, x[:, None], x[None, :])
-    distance = jnp.abs(s[:, None] - s[None, :])
-    diagonal = jnp.eye(s.shape[0], dtype=bool)
-    # the point receptance on the diagonal (x = 0 exactly), transfer receptances off it
-    return jnp.where(diagonal, receptance(track, omega), receptance(track, omega, distance))
+    return vertical_matrix(track, omega, s)
 
 
 class BogieResponse(NamedTuple):
@@ -152,7 +139,10 @@ def bogie_response(system, speed, wavelength, spacings):
     x = linearised(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    h = _receptance_matrix(system.track, x.omega, s)
+    if system.model.rail_longitudinal == "surface":  # vertical and longitudinal, (..., 2n, 2n)
+        h = surface_contact_matrix(system.track, x.omega, s)
+    else:
+        h = _receptance_matrix(system.track, x.omega, s)
     r = solve_wheels(system, x, h, system.ripple.amplitude * jnp.exp(-1j * k * s))
     return BogieResponse(
         p1=r.p1,

@@ -19,6 +19,9 @@ from .contact import lag_factor, lag_phase  # noqa: F401 (lag_phase: still reach
 from .params import CREEP_OPTIONS
 from .receptances import receptance, wheel_receptance
 from .receptances.tabulate import hermite_interpolate
+from .track_matrix import contact_matrix
+
+ONE_CONTACT = (0.0,)  # the wheel's spacing behind itself: one contact at the wheel (track_matrix)
 
 
 def normal_load_amplitude(system, omega, k_hertz, h_track=None):
@@ -215,11 +218,11 @@ def response(system, speed, wavelength, table=None):
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
     x = linearised(system, speed, wavelength)
-    if table is None:
-        h_track = receptance(system.track, x.omega)
-    else:
-        h_track = hermite_interpolate(table, x.omega)
-    r = solve_wheels(system, x, h_track[..., None, None], _each(system.ripple.amplitude))
+    # the table holds the vertical point receptance only: with model.rail_longitudinal = "surface" the
+    # surface receptance is evaluated at every point
+    vertical = None if table is None else hermite_interpolate(table, x.omega)[..., None, None]
+    h_track = contact_matrix(system, x.omega, ONE_CONTACT, vertical)
+    r = solve_wheels(system, x, h_track, _each(system.ripple.amplitude))
     return Response(
         p1=r.p1[..., 0], q1=r.q1[..., 0], omega1=r.omega1[..., 0], w1=r.w1[..., 0], omega=x.omega, zeta=x.zeta
     )

@@ -43,6 +43,12 @@ CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
 CREEP_PATCH_OPTIONS = ("hertz", "fixed")
 FRICTION_LAWS = ("constant", "polach")
 WHEEL_ROTATIONS = ("rigid", "torsion")
+RAIL_LONGITUDINAL_OPTIONS = ("rigid", "surface")
+"""The values of `model.rail_longitudinal`: `rigid`, the running surface moves only vertically (the
+Afferrante & Ciavarella 2009 model); `surface`, it also moves along the rail, by the section's rotation
+times `rail.head_height` and by the rail's axial motion on the pads
+([`surface_receptance`][jaxcorr.receptances.surface.surface_receptance]), and that motion enters each
+contact's creepage in the coupled solve ([`jaxcorr.solve`][jaxcorr.solve])."""
 GEOMETRIC_FILTER_OPTIONS = ("none", "muller")
 
 _META_KEY = "jaxcorr"
@@ -530,6 +536,13 @@ class Model:
         choices=WHEEL_ROTATIONS,
         doc="wheel rotation: rigid, inertia I_w; or torsion, on an elastic axle to a drive (wheel.axle_*, "
         "wheel.drive_inertia)",
+    )
+    rail_longitudinal: str = option(
+        "rigid",
+        choices=RAIL_LONGITUDINAL_OPTIONS,
+        doc="the running surface along the rail: rigid (moves only vertically), or surface (it also moves "
+        "longitudinally, by the section rotation times rail.head_height and the rail's axial motion on "
+        "the pads; that slip enters every contact's creepage)",
     )
     geometric_filter: str = option(
         "none",

@@ -352,6 +352,7 @@ def test_static_paths_are_the_options():
         "model.creep_patch",
         "model.friction_law",
         "model.wheel_rotation",
+        "model.rail_longitudinal",
         "model.geometric_filter",
     }
     leaves = {

@@ -112,6 +112,14 @@ def surface_receptance(track, omega, x_response, x_force):
     return _surface(fun, track, omega, x_response, x_force)
 
 
+def surface_matrix(track, omega, x_response, x_force):
+    """[`surface_receptance`][jaxcorr.receptances.surface.surface_receptance] without the argument checks,
+    for use inside compiled programs (the coupled solve): shape broadcast(omega, x_response, x_force) +
+    (2, 2) (m/N). A measured track gives its point receptance whatever the positions."""
+    omega, x1, x2 = (jnp.asarray(v, dtype=float) for v in (omega, x_response, x_force))
+    return _SURFACE[type(track)](track, omega, x1, x2)
+
+
 def _check_point(x_response, x_force):
     if isinstance(x_response, jax.core.Tracer) or isinstance(x_force, jax.core.Tracer):
         return
@@ -125,5 +133,4 @@ def _check_point(x_response, x_force):
 
 @functools.partial(jax.jit, static_argnums=0)
 def _surface(fun, track, omega, x_response, x_force):
-    omega, x1, x2 = (jnp.asarray(v, dtype=float) for v in (omega, x_response, x_force))
-    return fun(track, omega, x1, x2)
+    return surface_matrix(track, omega, x_response, x_force)

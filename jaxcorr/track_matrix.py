@@ -1,0 +1,66 @@
+"""The track's receptances between N wheel–rail contacts, as the coupled solve
+([`jaxcorr.solve`][jaxcorr.solve]) takes them: vertical only (N x N), or vertical and longitudinal at
+the running surface (2N x 2N, ordered per contact (vertical, longitudinal)), by `model.rail_longitudinal`.
+
+The contacts stand at positions x_j = x_0 - s_j along the rail for wheels s_j (m) behind the leading one
+(the vehicle runs toward +x, so that the longitudinal axis of the surface receptance is the direction
+of travel, as the solve's tangential forces are): x_0 = `track.position` on a
+[`DiscreteTrack`][jaxcorr.params.DiscreteTrack] (measured from a support), 0 on the other tracks, which
+depend on x_j - x_l only.
+"""
+
+import jax.numpy as jnp
+
+from .params import DiscreteTrack, MeasuredTrack
+from .receptances import receptance
+from .receptances.rail_discrete import cross_receptance
+from .receptances.surface import surface_matrix
+from .solve import interleave
+
+
+def contact_positions(track, spacings):
+    """x_j (m), shape (N,): the contacts of wheels `spacings` s_j (m, (N,)) behind the leading one."""
+    s = jnp.asarray(spacings, dtype=float)
+    return (track.position if isinstance(track, DiscreteTrack) else 0.0) - s
+
+
+def vertical_matrix(track, omega, spacings):
+    """H[..., j, l] = deflection at contact j per unit force at contact l (m/N), omega.shape + (N, N).
+    A measured track has no transfer receptance: it is refused for more than one contact."""
+    s = jnp.asarray(spacings, dtype=float)
+    omega = jnp.asarray(omega)[..., None, None]
+    if s.shape[0] == 1:
+        return receptance(track, omega)
+    if isinstance(track, MeasuredTrack):
+        raise ValueError(
+            "a measured track receptance has no cross-receptance between wheels: several "
+            "wheels on one rail need a track model (euler_tail, continuous or discrete)"
+        )
+    if isinstance(track, DiscreteTrack):
+        x = contact_positions(track, s)
+        return cross_receptance(track, omega, x[:, None], x[None, :])
+    distance = jnp.abs(s[:, None] - s[None, :])
+    diagonal = jnp.eye(s.shape[0], dtype=bool)
+    # the point receptance on the diagonal (x = 0 exactly), transfer receptances off it
+    return jnp.where(diagonal, receptance(track, omega), receptance(track, omega, distance))
+
+
+def surface_contact_matrix(track, omega, spacings):
+    """The (..., 2N, 2N) surface receptances between the contacts (m/N), per contact (vertical,
+    longitudinal): [`surface_matrix`][jaxcorr.receptances.surface.surface_matrix] of every pair,
+    interleaved ([`interleave`][jaxcorr.solve.interleave])."""
+    x = contact_positions(track, spacings)
+    omega = jnp.asarray(omega)[..., None, None]
+    return interleave(surface_matrix(track, omega, x[:, None], x[None, :]))
+
+
+def contact_matrix(system, omega, spacings, vertical=None):
+    """The track matrix of the solve for `system`'s `model.rail_longitudinal`: `vertical_matrix` (or
+    `vertical`, the (..., N, N) vertical receptances if already evaluated, e.g. from a map's receptance
+    table) for `rigid`; `surface_contact_matrix` for `surface`."""
+    if system.model.rail_longitudinal == "surface":
+        return surface_contact_matrix(system.track, omega, spacings)
+    return vertical_matrix(system.track, omega, spacings) if vertical is None else vertical
+
+
+__all__ = ["contact_matrix", "contact_positions", "surface_contact_matrix", "vertical_matrix"]

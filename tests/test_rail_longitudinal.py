@@ -1,0 +1,106 @@
+"""model.rail_longitudinal: the running surface's longitudinal motion in the coupled solve, for one wheel
+(jaxcorr.coupling.response) and for wheels on one rail (jaxcorr.bogie.bogie_response)."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import jaxcorr as jc
+from jaxcorr import contact, solve, track_matrix
+from jaxcorr.coupling import linearised
+
+SPEEDS = np.array([30.0, 55.6])
+WAVES = np.array([0.035, 0.05, 0.08])
+
+
+def _surface(system):
+    return jc.replace(system, {"model.rail_longitudinal": "surface"})
+
+
+def _w1(system):
+    return np.asarray(jc.response(system, SPEEDS[:, None], WAVES[None, :]).w1)
+
+
+def test_default_is_rigid_and_the_euler_tail_has_no_longitudinal_motion():
+    """Every preset keeps today's rigid rail by default; on the Euler tail of Afferrante & Ciavarella
+    (2009), which has no cross-section, the surface option solves the same equations with a zero
+    longitudinal block: the same W1 to round-off."""
+    for name in jc.list_presets():
+        assert jc.load_preset(name).model.rail_longitudinal == "rigid"
+    paper = jc.load_preset("afferrante2009")
+    np.testing.assert_allclose(_w1(_surface(paper)), _w1(paper), rtol=1e-13)
+
+
+def test_one_wheel_solves_with_the_surface_receptance_at_its_contact():
+    """On the X2 track the surface option is the solve with `jc.surface_receptance` at the wheel's
+    position in the bay (built here from the public function), and it changes W1."""
+    system = _surface(jc.replace(jc.load_preset("x2_uic60"), {"track.position": 0.15}))
+    v, lam = SPEEDS[:, None], WAVES[None, :]
+    x = linearised(system, v, lam)
+    p = system.track.position
+    h = np.asarray(jc.surface_receptance(system.track, np.asarray(x.omega), p, p))  # (..., 2, 2)
+    c = x.coefficients
+    each = lambda a: None if a is None else jnp.asarray(a)[..., None]
+    ref = solve.solve_contacts(
+        jnp.asarray(h),
+        each(system.ripple.amplitude + 0 * v * lam),
+        each(jc.wheel_receptance(system.wheel, x.omega)),
+        x.k_hertz,
+        contact.Coefficients(*(each(a) for a in (c.q_p, c.q_omega, c.w_p, c.w_omega))),
+        each(x.rotation),
+        lag=each(x.lag),
+        omega=x.omega,
+        radius=system.wheel.radius,
+    )
+    got = jc.response(system, v, lam)
+    np.testing.assert_allclose(np.asarray(got.w1), np.asarray(ref.w1)[..., 0], rtol=1e-12)
+    rigid = _w1(jc.replace(system, {"model.rail_longitudinal": "rigid"}))
+    assert np.max(np.abs(np.asarray(got.w1) - rigid) / np.abs(rigid)) > 1e-3
+
+
+def test_bogie_couples_the_wheels_through_the_rail_slope():
+    """Two wheelsets on the X2 track: the surface option's 4 x 4 track matrix from the public surface
+    receptance between the two contacts, and a response that differs from the rigid rail's."""
+    system = _surface(jc.load_preset("x2_uic60"))
+    spacings = (0.0, 2.9)
+    b = jc.bogie_response(system, 55.6, WAVES, spacings)
+    assert np.all(np.isfinite(np.asarray(b.w1)))
+    x = np.asarray(system.track.position) - np.asarray(spacings)
+    omega = 2 * np.pi * 55.6 / WAVES
+    blocks = np.asarray(jc.surface_receptance(system.track, omega[:, None, None], x[:, None], x[None, :]))
+    h = np.asarray(track_matrix.surface_contact_matrix(system.track, omega, spacings))
+    tiny = 1e-13 * np.max(np.abs(blocks))  # a wheel's own cross terms above a sleeper: zero to round-off
+    np.testing.assert_allclose(h[:, 0::2, 0::2], blocks[..., 0, 0], rtol=1e-12, atol=tiny)
+    np.testing.assert_allclose(h[:, 1::2, 0::2], blocks[..., 1, 0], rtol=1e-12, atol=tiny)
+    np.testing.assert_allclose(h[:, 0::2, 1::2], blocks[..., 0, 1], rtol=1e-12, atol=tiny)
+    # the slope at one wheel under the other wheel's load (zero for a wheel's own point above a sleeper)
+    assert np.min(np.abs(blocks[:, 0, 1, 1, 0])) > 0
+    rigid = jc.bogie_response(jc.replace(system, {"model.rail_longitudinal": "rigid"}), 55.6, WAVES, spacings)
+    assert np.max(np.abs(np.asarray(b.w1_rail) - np.asarray(rigid.w1_rail))) > 1e-3 * np.max(
+        np.abs(np.asarray(rigid.w1_rail))
+    )
+
+
+@pytest.mark.parametrize("path", ["rail.head_height", "track.pad_longitudinal_stiffness"])
+def test_gradient_in_the_new_parameters_equals_central_differences(path):
+    system = _surface(jc.replace(jc.load_preset("x2_uic60"), {"track.position": 0.15}))
+
+    def f(s):
+        return jnp.real(jc.response(s, 55.6, 0.05).w1)
+
+    g = jc.get(jax.grad(f)(system), path)
+    x0 = float(jc.get(system, path))
+    h = 1e-4 * x0
+    fd = (float(f(jc.replace(system, {path: x0 + h}))) - float(f(jc.replace(system, {path: x0 - h})))) / (
+        2 * h
+    )
+    assert abs(fd) > 0
+    assert float(g) == pytest.approx(fd, rel=1e-5)
+
+
+def test_a_map_with_the_surface_term_is_finite():
+    system = _surface(jc.load_preset("x2_uic60"))
+    m = jc.growth_map(system, np.linspace(40.0, 60.0, 3), np.linspace(0.03, 0.08, 11))
+    assert np.all(np.isfinite(np.asarray(m.re_w1)))
+    assert np.all(np.isfinite(np.asarray(m.dominant_wavelength)))
