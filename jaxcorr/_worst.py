@@ -104,12 +104,13 @@ def grid(system, speeds, wavelengths, table=None):
     return point_re_w1(system, speeds[None, :], wavelengths[:, None], table)
 
 
-@jax.jit
-def receptance_table(track, speeds, wavelengths):
-    """The receptance table covering every frequency 2 pi V / lambda of the grid."""
+@functools.partial(jax.jit, static_argnames="surface")
+def receptance_table(track, speeds, wavelengths, surface=False):
+    """The receptance table covering every frequency 2 pi V / lambda of the grid (surface: of the 2 x 2
+    surface receptance, for `model.rail_longitudinal = "surface"`)."""
     omega_min = 2 * jnp.pi * jnp.min(speeds) / jnp.max(wavelengths)
     omega_max = 2 * jnp.pi * jnp.max(speeds) / jnp.min(wavelengths)
-    return grid_table(track, omega_min, omega_max)
+    return grid_table(track, omega_min, omega_max, surface)
 
 
 def use_table_for_grid(n_speeds, n_wavelengths):
@@ -117,12 +118,14 @@ def use_table_for_grid(n_speeds, n_wavelengths):
     return n_speeds * n_wavelengths > 4 * N_TABLE
 
 
-def grid_receptance_table(track, speeds, wavelengths):
-    """The receptance table `grid` uses on this track and grid, or None (exact receptance): only
+def grid_receptance_table(system, speeds, wavelengths):
+    """The receptance table `grid` uses for this system and grid, or None (exact receptance): only
     for the costly track models ([`jaxcorr.receptances.tabulated`][jaxcorr.receptances.tabulated]) on grids of
-    many more points than the table has nodes."""
-    if tabulated(track) and use_table_for_grid(jnp.shape(speeds)[0], jnp.shape(wavelengths)[0]):
-        return receptance_table(track, speeds, wavelengths)
+    many more points than the table has nodes; of the 2 x 2 surface receptance with
+    `model.rail_longitudinal = "surface"`."""
+    if tabulated(system.track) and use_table_for_grid(jnp.shape(speeds)[0], jnp.shape(wavelengths)[0]):
+        surface = system.model.rail_longitudinal == "surface"
+        return receptance_table(system.track, speeds, wavelengths, surface)
     return None
 
 
@@ -522,7 +525,7 @@ def locate(system, speeds, coeffs, wavelengths):
     operating point); coeffs (n_s,): the refined minimum of f(lambda) = sum_s c_s Re(W1(V_s, lambda)).
     Returns a `Located`."""
     system, speeds, coeffs = jax.lax.stop_gradient((system, speeds, coeffs))
-    table = grid_receptance_table(system.track, speeds, wavelengths)
+    table = grid_receptance_table(system, speeds, wavelengths)
     if table is None and tabulated(system.track):
         return _locate_in_one_loop(system, speeds, coeffs, wavelengths)
     re_t = grid(system, speeds, wavelengths, table)

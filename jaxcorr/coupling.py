@@ -218,10 +218,11 @@ def response(system, speed, wavelength, table=None):
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
     x = linearised(system, speed, wavelength)
-    # the table holds the vertical point receptance only: with model.rail_longitudinal = "surface" the
-    # surface receptance is evaluated at every point
-    vertical = None if table is None else hermite_interpolate(table, x.omega)[..., None, None]
-    h_track = contact_matrix(system, x.omega, ONE_CONTACT, vertical)
+    if table is None:
+        h_track = contact_matrix(system, x.omega, ONE_CONTACT)
+    else:  # the map's table: the vertical point receptance, or the 2 x 2 surface one (model.rail_longitudinal)
+        h = hermite_interpolate(table, x.omega)
+        h_track = h if system.model.rail_longitudinal == "surface" else h[..., None, None]
     r = solve_wheels(system, x, h_track, _each(system.ripple.amplitude))
     return Response(
         p1=r.p1[..., 0], q1=r.q1[..., 0], omega1=r.omega1[..., 0], w1=r.w1[..., 0], omega=x.omega, zeta=x.zeta

@@ -122,7 +122,7 @@ def growth_map(system, speeds, wavelengths):
     speeds, wavelengths = _array(speeds), _array(wavelengths)
     # two compiled stages, not one: fused into one program, XLA merges the row reductions into the
     # grid loops and the map runs ~2x slower on CPU
-    table = grid_receptance_table(system.track, speeds, wavelengths)
+    table = grid_receptance_table(system, speeds, wavelengths)
     re_t = grid(system, speeds, wavelengths, table)
     re, mins, lam_star, f_star, speeds, wavelengths = summarise(system, speeds, wavelengths, re_t, table)
     return GrowthMap(

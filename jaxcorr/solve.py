@@ -238,8 +238,29 @@ def _coupled_forces(
     t = 1 + c.q_omega * g  # T = 1 / (1 - m Q_Omega)
     slip = 1j * jnp.asarray(omega)[..., None] / (radius * ones)  # i omega / R (1/(m s))
     d = t * c.q_omega * slip  # D (N/m)
-    eye = jnp.eye(n)
     h_own = (wheel_receptance + 1 / k_hertz) * ones
+    if n == 1:  # one contact: the 2 x 2 system (3) by Cramer's rule, with the fast reciprocal of its
+        # determinant (a batched LAPACK solve of 2 x 2 systems took ~6x the rest of a map's point)
+        a_vv, a_vl = (h_vv[..., 0, 0] + h_own[..., 0]) * k[..., 0], h_vl[..., 0, 0] * k[..., 0]
+        a_lv, a_ll = -(unit.q1[..., 0] + d[..., 0] * h_lv[..., 0, 0]), 1 - d[..., 0] * h_ll[..., 0, 0]
+        scale = roughness[..., 0] * reciprocal(a_vv * a_ll - a_vl * a_lv)
+        y = jnp.stack([a_ll * scale, -a_lv * scale], axis=-1)
+    else:
+        y = _solve_blocks(h_vv, h_vl, h_lv, h_ll, h_own, k, d, unit, roughness, ones)
+    p1, q1 = k * y[..., :n], k * y[..., n:]
+    u1 = jnp.einsum("...jl,...l->...j", h_lv, p1) + jnp.einsum("...jl,...l->...j", h_ll, q1)
+    v = slip * u1  # i omega u / R (rad/s)
+    omega1 = unit.omega1 * p1 + g * c.q_omega * v
+    creepage_gain = 1.0 if gains is None else gains[1]
+    lag_w = 1.0 if lag is None else lag
+    w1 = unit.w1 * p1 + lag_w * creepage_gain * c.w_omega * t * v
+    return Solution(p1=p1, q1=q1, omega1=omega1, w1=w1, u1=u1)
+
+
+def _solve_blocks(h_vv, h_vl, h_lv, h_ll, h_own, k, d, unit, roughness, ones):
+    """(P / k_H, Q / k_H) (..., 2N) (m) of N > 1 contacts from system (3), assembled and solved."""
+    n = ones.shape[0]
+    eye = jnp.eye(n)
     col, row = _row(k), _column(1 / k)
     # unknowns P / k_H and Q / k_H (m); the normal rows in m, the tangential rows divided by k_H (m)
     a_vv = (h_vv + eye * h_own[..., None, :]) * col
@@ -250,12 +271,4 @@ def _coupled_forces(
     blocks = [[jnp.broadcast_to(b, batch + (n, n)) for b in pair] for pair in ((a_vv, a_vl), (a_lv, a_ll))]
     a = jnp.concatenate([jnp.concatenate(pair, axis=-1) for pair in blocks], axis=-2)
     rhs = jnp.concatenate([roughness * ones, jnp.zeros(jnp.shape(roughness * ones), dtype=a.dtype)], axis=-1)
-    y = _linear_solve(a, rhs)
-    p1, q1 = k * y[..., :n], k * y[..., n:]
-    u1 = jnp.einsum("...jl,...l->...j", h_lv, p1) + jnp.einsum("...jl,...l->...j", h_ll, q1)
-    v = slip * u1  # i omega u / R (rad/s)
-    omega1 = unit.omega1 * p1 + g * c.q_omega * v
-    creepage_gain = 1.0 if gains is None else gains[1]
-    lag_w = 1.0 if lag is None else lag
-    w1 = unit.w1 * p1 + lag_w * creepage_gain * c.w_omega * t * v
-    return Solution(p1=p1, q1=q1, omega1=omega1, w1=w1, u1=u1)
+    return _linear_solve(a, rhs)

@@ -107,7 +107,7 @@ def map_chunked(
     rows = _chunk_size(lam.size, v.size, len(devs), chunk_points)
     lam_j = jnp.asarray(lam)
     # the same table and the same table rule as growth_map, so both agree to round-off
-    grid_table = grid_receptance_table(system.track, jnp.asarray(v), lam_j)
+    grid_table = grid_receptance_table(system, jnp.asarray(v), lam_j)
     out = {k: [] for k in ("min", "lam", "map")}
     n_chunks = -(-v.size // rows)
     bar = Progress(n_chunks, "map", enabled=progress)

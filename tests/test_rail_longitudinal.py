@@ -104,3 +104,24 @@ def test_a_map_with_the_surface_term_is_finite():
     m = jc.growth_map(system, np.linspace(40.0, 60.0, 3), np.linspace(0.03, 0.08, 11))
     assert np.all(np.isfinite(np.asarray(m.re_w1)))
     assert np.all(np.isfinite(np.asarray(m.dominant_wavelength)))
+
+
+def test_the_map_table_of_the_surface_receptance_interpolates_it():
+    """A large map on a discrete track interpolates the 2 x 2 surface receptance at the wheel from a
+    log-frequency Hermite table (as the vertical one): against the exact point surface receptance between
+    the nodes, 300-2000 Hz on the X2 track 0.15 m into the bay."""
+    from jaxcorr.receptances import grid_table
+    from jaxcorr.receptances.surface import surface_point
+    from jaxcorr.receptances.tabulate import hermite_interpolate
+
+    track = jc.replace(jc.load_preset("x2_uic60"), {"track.position": 0.15}).track
+    w0, w1 = 2 * np.pi * 300.0, 2 * np.pi * 2000.0
+    table = jax.jit(lambda t: grid_table(t, w0, w1, surface=True))(track)
+    omega = jnp.asarray(np.exp(np.random.default_rng(3).uniform(np.log(w0), np.log(w1), 200)))
+    got = np.asarray(jax.jit(hermite_interpolate)(table, omega))
+    exact = np.asarray(jax.jit(surface_point)(track, omega))
+    assert got.shape == (200, 2, 2)
+    for a in range(2):
+        for b in range(2):
+            scale = np.max(np.abs(exact[:, a, b]))
+            assert np.max(np.abs(got[:, a, b] - exact[:, a, b])) < 1e-6 * scale

@@ -120,6 +120,14 @@ def surface_matrix(track, omega, x_response, x_force):
     return _SURFACE[type(track)](track, omega, x1, x2)
 
 
+def surface_point(track, omega):
+    """The point surface receptance (..., 2, 2) (m/N) at the wheel: at `track.position` on a
+    [`DiscreteTrack`][jaxcorr.params.DiscreteTrack] (as [`receptance`][jaxcorr.receptances.receptance] there),
+    at any point of the other tracks."""
+    x = track.position if isinstance(track, DiscreteTrack) else 0.0
+    return surface_matrix(track, omega, x, x)
+
+
 def _check_point(x_response, x_force):
     if isinstance(x_response, jax.core.Tracer) or isinstance(x_force, jax.core.Tracer):
         return

@@ -41,4 +41,6 @@ def hermite_interpolate(table, omega):
     h10 = t3 - 2 * t2 + t
     h01 = -2 * t3 + 3 * t2
     h11 = t3 - t2
+    # values (n,) or (n, ...) per node (a 2 x 2 surface receptance): the weights broadcast over the rest
+    h00, h10, h01, h11 = (h.reshape(h.shape + (1,) * (values.ndim - 1)) for h in (h00, h10, h01, h11))
     return h00 * values[k] + h10 * step * slopes[k] + h01 * values[k + 1] + h11 * step * slopes[k + 1]
