@@ -120,6 +120,7 @@ nav:
       - jaxcorr.roughness: api/roughness.md
       - jaxcorr.geometric_filter: api/geometric_filter.md
       - jaxcorr.evolution: api/evolution.md
+      - jaxcorr.band_energy: api/band_energy.md
       - jaxcorr.traffic: api/traffic.md
       - jaxcorr.validation: api/validation.md
       - jaxcorr.validation.common: api/validation/common.md

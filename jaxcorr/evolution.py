@@ -8,14 +8,19 @@ a component has grown by exp(y R(lambda)) with the annual exponent
 
     R(lambda) = sum_c n_c sum_i p_i r_c(V_i, lambda),     r_c = growth exponent per wheelset passage.
 
-A band's level is represented by its centre wavelength: L_k(y) = L_k(0) + (20 / ln 10) R(lambda_k) y.
+A band is read as the energy of narrow-band components spread over it ([`jaxcorr.band_energy`][jaxcorr.band_energy],
+`band_reading="energy"`, the default): with R_j = R(lambda_kj) at its n components and e_j their energy
+shares, L_k(y) = L_k(0) + 10 log10(sum_j e_j exp(2 R_j y) / sum_j e_j), and its exponent per wheelset passage
+over the N passages of the forecast is ln(E_k(N) / E_k(0)) / (2 N). `band_reading="centre"` reads it at its
+centre wavelength alone: L_k(y) = L_k(0) + (20 / ln 10) R(lambda_k) y.
 
 Threshold convention: a corrugation "reaches 50 um" when the peak amplitude of the equivalent harmonic
 of its band, sqrt(2) r_k, reaches the threshold (r_k the band rms of eq 1): 50 um peak is
-r_k = 35.4 um, L_k = 31.0 dB re 1 um. Years to the threshold are ln(threshold / (sqrt2 r_k0)) / R,
-0 where the band is already above it and inf where it does not grow; passes are years times the
-wheelset passages of the whole mix per year. Everything below is differentiable (jax.grad of
-years-to-threshold with respect to any parameter of any class).
+r_k = 35.4 um, L_k = 31.0 dB re 1 um. Years to the threshold are when L_k(y) first reaches that level
+([`jaxcorr.band_energy.years_to_level`][jaxcorr.band_energy.years_to_level]; for the centre reading
+ln(threshold / (sqrt2 r_k0)) / R), 0 where the band is already above it and inf where it does not grow;
+passes are years times the wheelset passages of the whole mix per year. Everything below is differentiable
+(jax.grad of years-to-threshold with respect to any parameter of any class).
 """
 
 import dataclasses
@@ -29,12 +34,23 @@ import jax.numpy as jnp
 import numpy as np
 
 from ._checks import check_finite, check_positive
+from .band_energy import (
+    DB_PER_NEPER,
+    DEFAULT_COMPONENTS,
+    band_levels,
+    check_reading,
+    component_shares,
+    component_wavelengths,
+    energy_exponent,
+    threshold_level,
+    years_to_level,
+)
 from .bogie import check_spacings
 from .coupling import check_wavelengths
 from .params import ParameterError, pytree, replace
 from .presets import load_preset
 from .receptances import check_frequencies
-from .roughness import band_wavelengths, rms_from_level
+from .roughness import band_wavelengths
 from .wear import (
     DEFAULT_LAW,
     ArchardWear,
@@ -45,7 +61,6 @@ from .wear import (
 )
 
 DEFAULT_THRESHOLD = 50e-6  # m, peak amplitude at which railways grind (a common grinding limit)
-DB_PER_NEPER = 20 / np.log(10)
 
 
 @pytree(["system", "speeds", "weights", "passes_per_year"], ["name", "spacings"])
@@ -134,29 +149,46 @@ def annual_exponent(traffic, wavelengths, law=DEFAULT_LAW):
     return _passes(traffic) @ class_exponents(traffic, wavelengths, law)
 
 
-def _check_levels(initial_levels, n, per):
-    """Concrete initial levels: n finite values (dB), one per band or wavelength."""
+def _check_levels(initial_levels, n, per, components=1):
+    """Concrete initial levels: n finite values (dB), one per band or wavelength, or (energy reading,
+    `components` > 1) n rows of `components` values, one per component."""
     check_finite("initial_levels", initial_levels, "dB")
-    if not isinstance(initial_levels, jax.core.Tracer) and np.size(initial_levels) != n:
+    if isinstance(initial_levels, jax.core.Tracer):
+        return
+    shape = np.shape(initial_levels)
+    if shape != (n,) and (components == 1 or shape != (n, components)):
+        per_component = f" or ({n}, {components}), one per component" if components > 1 else ""
         raise ValueError(
-            f"initial_levels = {np.asarray(initial_levels)} must be {n} values (dB), one per {per}"
+            f"initial_levels of shape {shape} = {np.asarray(initial_levels)} must be {n} values (dB), one "
+            f"per {per}{per_component}"
         )
 
 
 @jax.jit
-def _years(rate, initial_level, threshold):
-    """Years for a band of level `initial_level` (dB) growing at `rate` (1/year) to reach the
-    threshold peak amplitude (m); 0 if above it already, inf if it does not grow."""
-    log_ratio = jnp.log(threshold / (jnp.sqrt(2.0) * rms_from_level(initial_level)))
-    grows = rate > 0
-    years = jnp.where(grows, log_ratio / jnp.where(grows, rate, 1.0), jnp.inf)
-    return jnp.where(log_ratio <= 0, jnp.zeros_like(years), years)
+def _threshold_years(traffic, components, initial_levels, threshold, law):
+    n_b, n = components.shape
+    exps = _class_exponents(traffic, components.reshape(-1), law).reshape(-1, n_b, n)
+    level0, shares = component_shares(initial_levels, n)
+    return years_to_level(
+        jnp.tensordot(_passes(traffic), exps, 1), shares, level0, threshold_level(threshold)
+    )
 
 
-def years_to_threshold(traffic, wavelengths, initial_levels, threshold=DEFAULT_THRESHOLD, law=DEFAULT_LAW):
+def years_to_threshold(
+    traffic,
+    wavelengths,
+    initial_levels,
+    threshold=DEFAULT_THRESHOLD,
+    law=DEFAULT_LAW,
+    band_reading="energy",
+    components=DEFAULT_COMPONENTS,
+):
     """Years until each band's equivalent peak amplitude sqrt(2) r_k reaches `threshold` (m); shape
-    (n_wavelengths,). initial_levels: dB re 1 um per wavelength. Differentiable in the traffic (every
-    class's system), the initial levels, the threshold and the wear law.
+    (n_wavelengths,). Each of `wavelengths` (m) is the centre of a one-third-octave band, read as
+    `band_reading` says ([`jaxcorr.band_energy`][jaxcorr.band_energy]: "energy", `components` narrow-band
+    components over the band, or "centre"). initial_levels: dB re 1 um per wavelength, shape (n,), or
+    per component, shape (n, components) (energy reading). Differentiable in the traffic (every class's
+    system), the initial levels, the threshold and the wear law.
 
     Example:
 
@@ -172,20 +204,32 @@ def years_to_threshold(traffic, wavelengths, initial_levels, threshold=DEFAULT_T
     print(years)  # years to a 50 um peak amplitude (inf where the band does not grow)
     ```
     """
-    check_traffic(traffic, np.atleast_1d(np.asarray(wavelengths, dtype=float)))
-    _check_levels(initial_levels, np.size(wavelengths), "wavelength")
+    check_reading(band_reading, components)
+    lam = np.atleast_1d(np.asarray(wavelengths, dtype=float))
+    check_positive("wavelengths", lam, "m")
+    comp = component_wavelengths(lam, components, band_reading)
+    check_traffic(traffic, comp.ravel())
+    _check_levels(initial_levels, lam.size, "wavelength", comp.shape[1])
     check_positive("threshold", threshold, "m")
-    return _years(annual_exponent(traffic, wavelengths, law), jnp.asarray(initial_levels), threshold)
+    return _threshold_years(tuple(traffic), jnp.asarray(comp), jnp.asarray(initial_levels), threshold, law)
 
 
 @dataclasses.dataclass(frozen=True)
 class Forecast:
-    """A roughness forecast. bands (n_b,) band indices k; wavelengths (n_b,) m; years (n_y + 1,)
-    0 ... N; levels (n_y + 1, n_b) dB re 1 um after each year; exponents (n_c, n_b) per wheelset passage
-    per class; growth_rate_gf (n_c, n_b) the Cologne Egg G_f per passage; annual (n_b,) 1/year;
-    rate_db_per_year (n_b,); years_to_threshold (n_b,); passes_to_threshold (n_b,) wheelset passages
-    of the mix; threshold (m, peak); passes_per_year (total of the mix). A registered pytree (every
-    field is data)."""
+    """A roughness forecast. bands (n_b,) band indices k; wavelengths (n_b,) their centres (m); years
+    (n_y + 1,) 0 ... n_y; levels (n_y + 1, n_b) dB re 1 um after each year; exponents (n_c, n_b) each
+    class's growth exponent per wheelset passage of the band as read (energy reading: of the band's
+    energy, ln(E(N) / E(0)) / (2 N), had all N = `passages` wheelset passages of the forecast been of
+    that class; centre reading: r_c(lambda_k)); growth_rate_gf (n_c, n_b) the Cologne Egg G_f =
+    exp(exponent) - 1 per passage; annual (n_b,) the band's exponent per year of the mix over the
+    forecast (1/year, ln(E(n_y) / E(0)) / (2 n_y); with several classes not the sum of n_c times
+    `exponents`, the components adding their energies); rate_db_per_year (n_b,) 8.686 annual, the mean
+    dB a year over the forecast; years_to_threshold (n_b,); passes_to_threshold (n_b,) wheelset passages
+    of the mix; threshold (m, peak); passes_per_year (total of the mix); passages: wheelset passages of
+    the mix over the forecast, n_y passes_per_year; component_wavelengths (n_b, n) m;
+    component_annual (n_b, n) each component's amplitude exponent per year (1/year); component_shares
+    (n_b, n) their initial energy shares (relative); band_reading: "energy" or "centre" (n = 1). A
+    registered pytree (every field is data but band_reading)."""
 
     bands: Any
     wavelengths: Any
@@ -199,30 +243,57 @@ class Forecast:
     passes_to_threshold: Any
     threshold: Any
     passes_per_year: Any
+    passages: Any
+    component_wavelengths: Any
+    component_annual: Any
+    component_shares: Any
+    band_reading: str = "energy"
 
 
 jax.tree_util.register_dataclass(
-    Forecast, data_fields=[f.name for f in dataclasses.fields(Forecast)], meta_fields=[]
+    Forecast,
+    data_fields=[f.name for f in dataclasses.fields(Forecast) if f.name != "band_reading"],
+    meta_fields=["band_reading"],
 )
 
 
 @jax.jit
-def _forecast_arrays(traffic, wavelengths, initial_levels, years, threshold, law):
-    exponents = _class_exponents(traffic, wavelengths, law)
-    n = _passes(traffic)
-    annual = n @ exponents
-    levels = initial_levels[None, :] + DB_PER_NEPER * annual[None, :] * years[:, None]
-    to_go = _years(annual, initial_levels, threshold)
-    total = jnp.sum(n)
+def _forecast_arrays(traffic, components, initial_levels, years, threshold, law):
+    # one call of the growth exponent for every component of every band: shape (n_c, n_b, n)
+    n_b, n = components.shape
+    per_class = _class_exponents(traffic, components.reshape(-1), law).reshape(-1, n_b, n)
+    per_year = _passes(traffic)
+    rates = jnp.tensordot(per_year, per_class, 1)  # (n_b, n), 1/year
+    level0, shares = component_shares(initial_levels, n)
+    levels = band_levels(level0, shares, rates, years)
+    total = jnp.sum(per_year)
+    passages = years[-1] * total
+    exponents = energy_exponent(per_class, shares[None], passages)
+    annual = energy_exponent(rates, shares, years[-1])
+    to_go = years_to_level(rates, shares, level0, threshold_level(threshold))
     # inf years stay inf passes (also for a mix with no passes at all, where inf * 0 would be nan)
     passes = jnp.where(jnp.isinf(to_go), jnp.inf, to_go * total)
-    return exponents, annual, levels, to_go, passes, total
+    return exponents, annual, levels, to_go, passes, total, passages, rates, shares
 
 
-def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD, law=DEFAULT_LAW):
+def forecast(
+    traffic,
+    bands,
+    initial_levels,
+    years,
+    threshold=DEFAULT_THRESHOLD,
+    law=DEFAULT_LAW,
+    band_reading="energy",
+    components=DEFAULT_COMPONENTS,
+):
     """Roughness level spectra after each of `years` years (int >= 1) of `traffic` for one-third-
-    octave `bands` (indices k, eq 2) starting from `initial_levels` (dB re 1 um, one per band).
-    Jitted after the checks; returns a [`Forecast`][jaxcorr.evolution.Forecast].
+    octave `bands` (indices k, eq 2) starting from `initial_levels` (dB re 1 um, one per band, shape
+    (n_b,), shared equally in energy among the band's components; or one per component, shape
+    (n_b, components), energy reading). band_reading: "energy" (default: each band the energy sum of
+    `components` narrow-band components, log-spaced over the band, each growing with its own exponent,
+    [`jaxcorr.band_energy`][jaxcorr.band_energy]) or "centre" (the band centre's exponent). Cost: one
+    evaluation of the growth exponent at n_b components wavelengths per class and speed. Jitted after
+    the checks; returns a [`Forecast`][jaxcorr.evolution.Forecast].
 
     Example:
 
@@ -238,17 +309,19 @@ def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD,
     print(f.levels[-1])  # dB re 1 um per band after two years
     ```
     """
+    check_reading(band_reading, components)
     bands = np.atleast_1d(np.asarray(bands, dtype=int))
     lam = band_wavelengths(bands)
+    comp = component_wavelengths(lam, components, band_reading)
     initial_levels = np.asarray(initial_levels, dtype=float)
-    _check_levels(initial_levels, bands.size, "band")
+    _check_levels(initial_levels, bands.size, "band", comp.shape[1])
     if not (np.isfinite(years) and int(years) == years and years >= 1):
         raise ValueError(f"years = {years} must be an integer >= 1")
     check_positive("threshold", threshold, "m")
-    check_traffic(traffic, lam)
+    check_traffic(traffic, comp.ravel())
     t = jnp.arange(int(years) + 1, dtype=float)
-    exponents, annual, levels, to_go, passes, total = _forecast_arrays(
-        tuple(traffic), jnp.asarray(lam), jnp.asarray(initial_levels), t, threshold, law
+    exponents, annual, levels, to_go, passes, total, passages, rates, shares = _forecast_arrays(
+        tuple(traffic), jnp.asarray(comp), jnp.asarray(initial_levels), t, threshold, law
     )
     return Forecast(
         bands=bands,
@@ -263,6 +336,11 @@ def forecast(traffic, bands, initial_levels, years, threshold=DEFAULT_THRESHOLD,
         passes_to_threshold=passes,
         threshold=threshold,
         passes_per_year=total,
+        passages=passages,
+        component_wavelengths=comp,
+        component_annual=rates,
+        component_shares=shares,
+        band_reading=band_reading,
     )
 
 

@@ -59,6 +59,23 @@ def test_forecast_writes_figure_and_data(tmp_path, capsys):
         d["gf_per_pass_freight_locomotive"], np.asarray(f.growth_rate_gf[2]), rtol=1e-8
     )
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".jaxcorr-")]
+    np.testing.assert_array_equal(d["passages"], 3 * float(f.passes_per_year))
+    assert "bands read by their energy: 9 components each" in out
+
+
+def test_forecast_band_reading_flag(tmp_path, capsys):
+    """--band-reading centre gives the library's centre reading; an unknown reading is a usage error."""
+    png, csv = tmp_path / "f.png", tmp_path / "f.csv"
+    argv = ["forecast", "--years", "2", "--bands", "6:8", "--out", str(png), "--data", str(csv)]
+    code, out, _ = run(capsys, *argv, "--band-reading", "centre")
+    assert code == 0 and "bands read at their centre wavelengths" in out
+    d = np.genfromtxt(csv, delimiter=",", names=True)
+    traffic, law = ev.read_traffic(ev.example_traffic_path(), jc.load_preset("x2_uic60"))
+    bands = [8, 7, 6]
+    f = ev.forecast(traffic, bands, ro.iso3095_limit(bands), 2, law=law, band_reading="centre")
+    np.testing.assert_allclose(d["rate_db_per_year"], np.asarray(f.rate_db_per_year), rtol=1e-8)
+    code, _, err = run(capsys, *argv[:-4], "--out", str(tmp_path / "g.png"), "--band-reading", "mean")
+    assert code == 2 and "--band-reading" in err and not (tmp_path / "g.png").exists()
 
 
 @pytest.mark.parametrize(

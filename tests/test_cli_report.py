@@ -71,6 +71,10 @@ def small_forecast(rate):
         passes_to_threshold=to_go * 1e5,
         threshold=50e-6,
         passes_per_year=1e5,
+        passages=2e5,
+        component_wavelengths=np.ones((2, 9)),
+        component_annual=np.ones((2, 9)),
+        component_shares=np.ones((2, 9)),
     )
 
 
@@ -83,21 +87,24 @@ def test_forecast_report_and_columns():
     assert lines[0] == "Intercity coach: 1e+05 wheelset passes/year at 44.4, 55.6 m/s"
     # 50 um peak is a band rms of 50 / sqrt(2) = 35.36 um, 20 log10(35.36) = 30.97 dB re 1 um
     assert lines[1] == "threshold 50 um peak (band rms 35.4 um, 31.0 dB); 1e+05 wheelset passes/year"
-    assert lines[3].split() == ["5", "31.62", "-5.0", "-4.0", "0.5000", "12.5", "1.25e+06"]
-    assert lines[4].split() == ["4", "25.12", "-5.6", "-5.8", "-0.1000", "inf", "inf", "lag"]
-    assert lines[5] == "first to the threshold: band 5 (31.6 mm) after 12.5 years (1.25e+06 wheelset passes)"
+    assert lines[2] == "bands read by their energy: 9 components each, exponents over 2e+05 wheelset passes"
+    assert lines[4].split() == ["5", "31.62", "-5.0", "-4.0", "0.5000", "12.5", "1.25e+06"]
+    assert lines[5].split() == ["4", "25.12", "-5.6", "-5.8", "-0.1000", "inf", "inf", "lag"]
+    assert lines[6] == "first to the threshold: band 5 (31.6 mm) after 12.5 years (1.25e+06 wheelset passes)"
     none = report.forecast_report(small_forecast(np.array([-0.5, -0.1])), traffic, ["", ""])
     assert none[-1] == "no band grows: the threshold is never reached"
     cols = report.forecast_columns(f, [1.0, np.nan], traffic)
-    assert list(cols)[:6] == [
+    assert list(cols)[:7] == [
         "band",
         "wavelength_m",
         "iso3095_limit_db",
         "rate_db_per_year",
         "years_to_threshold",
         "passes_to_threshold",
+        "passages",
     ]
-    assert list(cols)[6:] == [
+    np.testing.assert_array_equal(cols["passages"], [2e5, 2e5])
+    assert list(cols)[7:] == [
         "exponent_per_pass_intercity_coach",
         "gf_per_pass_intercity_coach",
         "level_db_year_0",

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import jaxcorr as jc
+from jaxcorr import band_energy as be
 from jaxcorr import evolution as ev
 from jaxcorr import roughness as ro
 from jaxcorr import wear
@@ -54,7 +55,7 @@ def test_class_exponent_is_the_speed_weighted_mean(base):
 def test_forecast_levels_and_threshold_by_hand(base):
     mix = _mix(base)
     levels0 = np.array([-6.2, -5.0, -1.1, 2.9])
-    f = ev.forecast(mix, BANDS, levels0, 4)
+    f = ev.forecast(mix, BANDS, levels0, 4, band_reading="centre")
     annual = np.asarray(ev.annual_exponent(mix, ro.band_wavelengths(BANDS)))
     np.testing.assert_allclose(
         np.asarray(f.levels), levels0 + 20 / np.log(10) * annual * np.arange(5)[:, None], rtol=1e-13
@@ -67,14 +68,20 @@ def test_forecast_levels_and_threshold_by_hand(base):
     np.testing.assert_allclose(np.asarray(f.growth_rate_gf), np.expm1(np.asarray(f.exponents)), rtol=1e-12)
     assert np.any(annual > 0) and np.any(annual < 0)  # the case tests both branches
     # a band already above the threshold needs 0 years
-    above = ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), np.full(4, 40.0))
-    assert np.all(np.asarray(above) == 0)
+    for reading in ("centre", "energy"):
+        above = ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), np.full(4, 40.0), band_reading=reading)
+        assert np.all(np.asarray(above) == 0)
 
 
 def test_twice_the_passes_squares_the_growth_factor(base):
+    """At the band centre; the energy reading's levels depend on the passages alone too (year 1 of twice
+    the passes is year 2), but the sum of components is no longer a power of one factor."""
     levels0 = np.zeros(4)
-    one = ev.forecast(_mix(base), BANDS, levels0, 2)
-    two = ev.forecast(_mix(base, passes=(4e5, 1e5)), BANDS, levels0, 1)
+    one = ev.forecast(_mix(base), BANDS, levels0, 2, band_reading="centre")
+    two = ev.forecast(_mix(base, passes=(4e5, 1e5)), BANDS, levels0, 1, band_reading="centre")
+    one_e = ev.forecast(_mix(base), BANDS, levels0, 2)
+    two_e = ev.forecast(_mix(base, passes=(4e5, 1e5)), BANDS, levels0, 1)
+    np.testing.assert_allclose(np.asarray(two_e.levels[1]), np.asarray(one_e.levels[2]), rtol=1e-12)
     factor = lambda f, y: 10 ** ((np.asarray(f.levels[y]) - levels0) / 20)  # amplitude growth factor
     np.testing.assert_allclose(factor(two, 1), factor(one, 1) ** 2, rtol=1e-12)
     np.testing.assert_allclose(factor(one, 2), factor(one, 1) ** 2, rtol=1e-12)
@@ -192,7 +199,7 @@ def test_years_gradient_three_ways_and_at_the_edges(base):
     levels = np.array([0.0, 0.0, 40.0])
 
     def years(tau):
-        return ev.years_to_threshold(_mix(base, tau=tau), lam, levels)
+        return ev.years_to_threshold(_mix(base, tau=tau), lam, levels, band_reading="centre")
 
     fwd, rev = jax.jit(jax.jacfwd(years)), jax.jit(jax.jacrev(years))
     g = np.asarray(fwd(0.3))
@@ -231,7 +238,7 @@ def test_exponents_check_the_mix_before_their_compiled_program(base):
     # the checked mix gives what the forecast's own compiled program gives
     np.testing.assert_allclose(
         np.asarray(ev.class_exponents(mix, lam)),
-        np.asarray(ev.forecast(mix, BANDS, np.zeros(lam.size), 1).exponents),
+        np.asarray(ev.forecast(mix, BANDS, np.zeros(lam.size), 1, band_reading="centre").exponents),
         rtol=1e-13,
     )
 
@@ -249,3 +256,102 @@ def test_measured_track_frequencies_are_checked(base):
     )
     with pytest.raises(ValueError):
         ev.forecast((c,), [7, 16], np.zeros(2), 1)  # 30 m/s over 398 mm is 75 Hz, below the table
+
+
+# ---- the band read as the energy of its components -------------------------------------------------
+
+
+def test_energy_forecast_is_the_sum_of_component_energies(base):
+    """Levels, annual and class exponents, passages and years to the threshold of the default (energy)
+    reading against NumPy on the class exponents at the components."""
+    mix = _mix(base)
+    levels0 = np.array([-6.2, -5.0, -1.1, 2.9])
+    f = ev.forecast(mix, BANDS, levels0, 4)
+    assert f.band_reading == "energy" and f.component_wavelengths.shape == (4, 9)
+    lam = be.component_wavelengths(ro.band_wavelengths(BANDS), 9)
+    np.testing.assert_array_equal(f.component_wavelengths, lam)
+    r = np.asarray(ev.class_exponents(mix, lam.ravel())).reshape(2, 4, 9)  # per passage
+    per_year = np.array([2e5, 5e4])
+    rates = np.einsum("c,cbj->bj", per_year, r)
+    years = np.arange(5.0)
+    ms = (
+        (1e-6 * 10 ** (levels0 / 20))[None, :, None] ** 2 / 9 * np.exp(2 * rates[None] * years[:, None, None])
+    )
+    np.testing.assert_allclose(np.asarray(f.levels), 10 * np.log10(ms.sum(axis=2) / 1e-12), rtol=1e-12)
+    n = 4 * per_year.sum()
+    assert float(f.passages) == n
+    np.testing.assert_allclose(
+        np.asarray(f.annual), np.log(np.mean(np.exp(2 * rates * 4), axis=1)) / 8, rtol=1e-10
+    )
+    np.testing.assert_allclose(
+        np.asarray(f.exponents), np.log(np.mean(np.exp(2 * r * n), axis=2)) / (2 * n), rtol=1e-10
+    )
+    np.testing.assert_allclose(
+        np.asarray(f.rate_db_per_year) * 4, np.asarray(f.levels[-1] - f.levels[0]), rtol=1e-10
+    )
+    # years to the threshold: where the band level reaches 31.0 dB (peak 50 um), the same from years_to_threshold
+    y = np.asarray(f.years_to_threshold)
+    np.testing.assert_allclose(
+        np.asarray(ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), levels0)), y, rtol=1e-12
+    )
+    finite = np.isfinite(y)
+    assert np.any(finite)
+    ms0 = (1e-6 * 10 ** (levels0[finite] / 20))[:, None] ** 2
+    at = 10 * np.log10(np.mean(ms0 * np.exp(2 * rates[finite] * y[finite, None]), axis=1) / 1e-12)
+    np.testing.assert_allclose(at, 20 * np.log10(50 / np.sqrt(2)), atol=1e-9)
+    assert np.all(rates[~finite].max(axis=1) <= 0)  # inf only where no component grows
+    np.testing.assert_allclose(np.asarray(f.passes_to_threshold)[finite], y[finite] * 2.5e5, rtol=1e-12)
+
+
+def test_reading_switch_and_component_count(base):
+    """The centre reading is the one-component energy reading; the component count changes the
+    components; one level per component is an initial spectrum inside the band."""
+    mix = _mix(base)
+    levels0 = np.zeros(4)
+    centre = ev.forecast(mix, BANDS, levels0, 2, band_reading="centre")
+    one = ev.forecast(mix, BANDS, levels0, 2, components=1)
+    np.testing.assert_allclose(np.asarray(one.levels), np.asarray(centre.levels), rtol=1e-14, atol=1e-14)
+    np.testing.assert_array_equal(centre.component_wavelengths[:, 0], ro.band_wavelengths(BANDS))
+    energy = ev.forecast(mix, BANDS, levels0, 2)
+    assert np.max(np.abs(np.asarray(energy.exponents) - np.asarray(centre.exponents))) > 1e-9
+    assert ev.forecast(mix, BANDS, levels0, 1, components=5).component_wavelengths.shape == (4, 5)
+    # one level per component, equal: the same as one level per band 10 log10(9) dB higher
+    spread = ev.forecast(mix, BANDS, np.full((4, 9), -10 * np.log10(9)), 2)
+    np.testing.assert_allclose(np.asarray(spread.levels), np.asarray(energy.levels), atol=1e-12)
+
+
+def test_band_exponent_gradient_matches_finite_differences(base):
+    """d(band energy exponent)/d(tau) of the forecast and d(years)/d(tau) of the energy reading."""
+
+    def exponent(tau):
+        return ev.forecast(_mix(base, tau=tau), [7, 9], np.zeros(2), 3).exponents[0]
+
+    def years(tau):
+        return ev.years_to_threshold(_mix(base, tau=tau), ro.band_wavelengths([9]), np.zeros(1))[0]
+
+    h = 1e-5
+    g = np.asarray(jax.jacfwd(exponent)(0.3))
+    fd = (np.asarray(exponent(0.3 + h)) - np.asarray(exponent(0.3 - h))) / (2 * h)
+    assert np.all(np.isfinite(g)) and np.all(g != 0)
+    np.testing.assert_allclose(g, fd, rtol=1e-6)
+    assert np.isfinite(float(years(0.3)))
+    np.testing.assert_allclose(
+        float(jax.grad(years)(0.3)), (float(years(0.3 + h)) - float(years(0.3 - h))) / (2 * h), rtol=1e-5
+    )
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"components": 0}, r"components = 0 must be an integer >= 1"),
+        ({"band_reading": "mean"}, r"band_reading = 'mean' must be one of 'energy', 'centre'"),
+    ],
+)
+def test_bad_reading_is_refused_before_any_computation(base, kwargs, match):
+    mix = _mix(base)
+    with pytest.raises(ValueError, match=match):
+        ev.forecast(mix, BANDS, np.zeros(4), 1, **kwargs)
+    with pytest.raises(ValueError, match=match):
+        ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), np.zeros(4), **kwargs)
+    with pytest.raises(ValueError, match=r"one per band or \(4, 9\), one per component"):
+        ev.forecast(mix, BANDS, np.zeros((4, 3)), 1)

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import jaxcorr as jc
+from jaxcorr import band_energy as be
 from jaxcorr import cli
 from jaxcorr.curving_cases import x2_creepages
 from jaxcorr.outputs import write_csv
@@ -95,7 +96,8 @@ def carter():
 
 
 def test_linear_forecast_is_the_closed_form_of_the_growth_exponent(carter):
-    fc, levels = x2.linear_spectra(carter)
+    """At the band centre (the ablation row's reading)."""
+    fc, levels = x2.linear_spectra(carter, band_reading="centre")
     lam = band_wavelengths(x2_case.BANDS)
     r = (
         np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, lam, x2_case.SPACINGS, x2_case.wear_law()))
@@ -111,15 +113,40 @@ def test_linear_forecast_is_the_closed_form_of_the_growth_exponent(carter):
     np.testing.assert_array_equal(levels.levels[0], x2_case.initial_levels())  # year 0 = ISO 3095
 
 
+def test_linear_forecast_reads_the_band_energy(carter):
+    """By default each band is the energy sum of its components, each growing with its own exponent, and
+    growth_per_pass is the exponent of the band energy over the study's 6 years of passages."""
+    fc, levels = x2.linear_spectra(carter)
+    lam = be.component_wavelengths(band_wavelengths(x2_case.BANDS))
+    law = x2_case.wear_law()
+    r = np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, lam.ravel(), x2_case.SPACINGS, law)) / 2
+    r = r.reshape(lam.shape)
+    n = x2_case.passes_per_year() * np.arange(x2_case.YEARS + 1)
+    gain = np.mean(np.exp(2 * r[None] * n[:, None, None]), axis=2)
+    np.testing.assert_allclose(
+        levels.levels, x2_case.initial_levels() + 10 * np.log10(gain), rtol=1e-10, atol=1e-10
+    )
+    big_n = x2.study_passages()
+    assert big_n == n[-1] and float(fc.passages) == big_n
+    np.testing.assert_allclose(levels.growth_per_pass, np.log(gain[-1]) / (2 * big_n), rtol=1e-9)
+    # the key bands of the study's one-shot evaluation read the same way
+    key = [x2_case.BANDS.index(k) for k in x2_case.KEY_BANDS]
+    np.testing.assert_allclose(x2.growth_per_pass(carter), levels.growth_per_pass[key], rtol=1e-9)
+    centre = x2.growth_per_pass(carter, band_reading="centre")
+    assert np.max(np.abs(centre - levels.growth_per_pass[key])) > 0  # the ablation row differs
+    rows = [row for row in x2.ablation_cases(quick=True) if row[0] == "band centre instead of band energy"]
+    assert len(rows) == 1 and rows[0][-1] == "centre"
+
+
 @pytest.mark.slow
 def test_core_growth_is_the_library_growth(carter):
     """The study's one-shot evaluation against jaxcorr.wear: the bogie per wheelset, and one wheelset."""
     key = band_wavelengths(x2_case.KEY_BANDS)
     law = x2_case.wear_law()
     bog = np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, key, x2_case.SPACINGS, law)) / 2
-    np.testing.assert_allclose(x2.growth_per_pass(carter), bog, rtol=1e-10)
+    np.testing.assert_allclose(x2.growth_per_pass(carter, band_reading="centre"), bog, rtol=1e-10)
     one = np.asarray(growth_exponent(carter, x2_case.SPEED, key, law))
-    np.testing.assert_allclose(x2.growth_per_pass(carter, None), one, rtol=1e-8)
+    np.testing.assert_allclose(x2.growth_per_pass(carter, None, "centre"), one, rtol=1e-8)
 
 
 # --- the whole study (transient FASTSIM: compiling it takes minutes on a loaded machine) --------------
@@ -138,10 +165,8 @@ def test_study_spectra_and_statements(study):
     assert td.levels.shape == s.levels.shape[:1] + (len(x2_case.KEY_BANDS),)  # quick: the key bands
     assert s.levels.shape == (x2_case.YEARS + 1, len(x2_case.BANDS))
     np.testing.assert_array_equal(s.levels[0], jc.iso3095_limit(x2_case.BANDS))
-    # the linear forecast is linear in the years
-    np.testing.assert_allclose(
-        np.diff(s.levels, axis=0), np.diff(s.levels, axis=0)[:1].repeat(6, 0), atol=1e-9
-    )
+    # the band energy's level is convex in the years (a log-sum-exp of lines)
+    assert np.all(np.diff(s.levels, 2, axis=0) >= -1e-12)
     assert len(study.statements) >= 7
     for row in study.statements:
         assert any(ch.isdigit() for ch in row.ours), row

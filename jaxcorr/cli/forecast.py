@@ -46,7 +46,9 @@ def cmd_forecast(args) -> None:
         traffic, law = ev.read_traffic(args.traffic or ev.example_traffic_path(), system)
         levels = ev.initial_levels(bands, args.roughness)
         t0 = time.perf_counter()
-        f = ev.forecast(traffic, bands, levels, args.years, args.threshold_um * 1e-6, law)
+        f = ev.forecast(
+            traffic, bands, levels, args.years, args.threshold_um * 1e-6, law, band_reading=args.band_reading
+        )
     print(
         f"{args.years}-year forecast, {len(bands)} bands, {len(traffic)} classes in "
         f"{time.perf_counter() - t0:.2f} s (incl. compilation)"

@@ -113,6 +113,13 @@ def add_forecast_parser(sub) -> None:
         default=50.0,
         help="grinding threshold, peak amplitude in um (default 50)",
     )
+    p.add_argument(
+        "--band-reading",
+        choices=("energy", "centre"),
+        default="energy",
+        help="how a band is read: energy (default), the energy sum of 9 narrow-band components over the "
+        "band, each growing with its own exponent; centre, the band-centre exponent alone",
+    )
     p.add_argument("--out", required=True, help=FIGURE)
     p.add_argument("--data", help="numbers behind the figure (.csv)")
     add_force_arg(p)

@@ -26,6 +26,12 @@ def forecast_report(f, traffic, notes: list[str]) -> list[str]:
         f"{20 * np.log10(f.threshold / np.sqrt(2) / 1e-6):.1f} dB); "
         f"{float(f.passes_per_year):.4g} wheelset passes/year"
     )
+    n = np.shape(f.component_wavelengths)[1]
+    lines.append(
+        f"bands read by their energy: {n} components each, exponents over {float(f.passages):.4g} wheelset passes"
+        if f.band_reading == "energy"
+        else "bands read at their centre wavelengths"
+    )
     lines.append(
         f"{'band':>4} {'lambda_mm':>9} {'L0_dB':>7} {'L_end_dB':>8} {'dB/year':>9} "
         f"{'years':>10} {'passes':>10}  note"
@@ -52,8 +58,9 @@ def forecast_report(f, traffic, notes: list[str]) -> list[str]:
 
 def forecast_columns(f, iso_limit_db, traffic=()) -> dict[str, Any]:
     """CSV columns of a forecast: one row per band, the levels after each year as columns, the ISO 3095
-    limit `iso_limit_db` (dB per band, NaN outside its range), and with `traffic` each class's
-    growth exponent per wheelset passage (Müller's Re lambda) and its Cologne Egg G_f per passage."""
+    limit `iso_limit_db` (dB per band, NaN outside its range), `passages` (the wheelset passages of the
+    mix over the forecast, the N of the band exponents), and with `traffic` each class's growth exponent
+    per wheelset passage (Müller's Re lambda, of the band as read) and its Cologne Egg G_f per passage."""
     cols = {
         "band": f.bands,
         "wavelength_m": f.wavelengths,
@@ -61,6 +68,7 @@ def forecast_columns(f, iso_limit_db, traffic=()) -> dict[str, Any]:
         "rate_db_per_year": f.rate_db_per_year,
         "years_to_threshold": f.years_to_threshold,
         "passes_to_threshold": f.passes_to_threshold,
+        "passages": np.full(np.shape(f.bands), float(f.passages)),
     }
     for i, c in enumerate(traffic or ()):
         key = "".join(ch if ch.isalnum() else "_" for ch in c.name.lower())

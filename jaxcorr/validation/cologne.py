@@ -31,11 +31,12 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ..band_energy import component_wavelengths
 from ..bogie import contact_force_matrix
 from ..evolution import DB_PER_NEPER, VehicleClass, class_exponents
 from ..params import System, replace
 from ..receptances.wheel import wheel_receptance
-from ..roughness import band_edges, band_wavelengths, iso3095_limit
+from ..roughness import band_wavelengths, iso3095_limit
 from ..wear import EnergyWear
 from .cologne_case import SPEED, rail_contacts, rail_system
 from .common import Ablation, BandLevels, Statement, Study
@@ -64,10 +65,10 @@ def _no_modes(system: System) -> System:
 
 def band_grid(bands: np.ndarray, points: int) -> np.ndarray:
     """Wavelengths (m), shape (n_bands, points): `points` log-spaced values inside each band's edges
-    (cell centres, so that their mean is the band mean of a function smooth on the grid)."""
-    lo, hi = band_edges(bands)
-    u = (np.arange(points) + 0.5) / points
-    return np.exp(np.log(lo)[:, None] + u[None, :] * np.log(hi / lo)[:, None])
+    (cell centres, so that their mean is the band mean of a function smooth on the grid), the components
+    of the forecast's energy reading
+    ([`jaxcorr.band_energy.component_wavelengths`][jaxcorr.band_energy.component_wavelengths])."""
+    return component_wavelengths(band_wavelengths(bands), int(points))
 
 
 def band_growth(system: System, bands: np.ndarray, points: int) -> np.ndarray:

@@ -6,8 +6,11 @@ difference. The set-up (every number and its source):
 
 The linear model ([`jaxcorr.evolution`][jaxcorr.evolution]): each Fourier component of the rail profile grows
 by exp(r) per wheelset passage, r the bogie's growth exponent per wheelset
-([`jaxcorr.wear.bogie_growth_exponent`][jaxcorr.wear.bogie_growth_exponent] over 2), so L_k(y) = L_k(0) + (20
-/ ln 10) n r(lambda_k) y with n wheelset passages a year. The contact force follows the roughness through the
+([`jaxcorr.wear.bogie_growth_exponent`][jaxcorr.wear.bogie_growth_exponent] over 2), and a band is the energy
+sum of narrow-band components over it ([`jaxcorr.band_energy`][jaxcorr.band_energy]): L_k(y) = L_k(0) + 10
+log10(mean_j exp(2 n r(lambda_kj) y)) with n wheelset passages a year, and the band's growth per wheelset
+passage is that of its energy over the study's N = 6 n passages, ln(E_k(N) / E_k(0)) / (2 N). The band-centre
+reading, L_k(y) = L_k(0) + (20 / ln 10) n r(lambda_k) y, is an ablation row. The contact force follows the roughness through the
 coupled receptances of the two wheels and the rail
 ([`jaxcorr.bogie.bogie_response`][jaxcorr.bogie.bogie_response]), so in a band it grows as the roughness does.
 """
@@ -23,6 +26,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import bogie
+from ..band_energy import DEFAULT_COMPONENTS, component_wavelengths, energy_exponent, years_to_level
 from ..evolution import DB_PER_NEPER, forecast
 from ..params import System, replace
 from ..receptances import receptance
@@ -72,38 +76,69 @@ def _core(system, lam_f, lam_key, omega_track, spacings):
     }
 
 
-def core(system: System, spacings=case.SPACINGS, freq_hz=FREQ_HZ, key_bands=case.KEY_BANDS) -> dict:
+def study_passages() -> float:
+    """N, the wheelset passages of the study's forecast ([`case.YEARS`][jaxcorr.validation.x2_case.YEARS]
+    years of [`case.passes_per_year`][jaxcorr.validation.x2_case.passes_per_year]) over which a band's energy
+    exponent is read."""
+    return case.YEARS * case.passes_per_year()
+
+
+def core(
+    system: System,
+    spacings=case.SPACINGS,
+    freq_hz=FREQ_HZ,
+    key_bands=case.KEY_BANDS,
+    band_reading="energy",
+    components=DEFAULT_COMPONENTS,
+) -> dict:
     """One jitted evaluation of everything the study needs from one system at
     [`case.SPEED`][jaxcorr.validation.x2_case.SPEED]: p1 (n_f, n) the contact force of each wheel per ripple
-    (N, complex; ripple of `ripple.amplitude`), m (n_f, n, n) the contact-force matrix (N/m), r_f (n_f,) and
-    r_key (n_key,) the growth exponents per wheelset passage (-) at V / freq_hz and at the key bands,
-    track_mid (n_t,) |receptance| at mid-span (m/N) on [`TRACK_FREQ_HZ`][jaxcorr.validation.x2.TRACK_FREQ_HZ].
-    spacings: the wheelsets (m); None is one wheelset (spacings (0,), the bogie formulas of one wheel).
-    Recompiled once per model option set and spacings."""
+    (N, complex; ripple of `ripple.amplitude`), m (n_f, n, n) the contact-force matrix (N/m), r_f (n_f,) the
+    growth exponents per wheelset passage (-) at V / freq_hz, r_key_components (n_key, n_c) those at the
+    components of the key bands ([`jaxcorr.band_energy.component_wavelengths`][jaxcorr.band_energy.component_wavelengths]
+    of `band_reading` and `components`), r_key (n_key,) the key bands' exponents as read (energy: of the band
+    energy over [`study_passages`][jaxcorr.validation.x2.study_passages], components sharing the band's energy
+    equally; centre: at the centre), track_mid (n_t,) |receptance| at mid-span (m/N) on
+    [`TRACK_FREQ_HZ`][jaxcorr.validation.x2.TRACK_FREQ_HZ]. spacings: the wheelsets (m); None is one wheelset
+    (spacings (0,), the bogie formulas of one wheel). Recompiled once per model option set, spacings and
+    component count."""
     sp = (0.0,) if spacings is None else tuple(float(x) for x in spacings)
+    key = component_wavelengths(band_wavelengths(key_bands), components, band_reading)
     out = _core(
         system,
         jnp.asarray(case.SPEED / np.asarray(freq_hz)),
-        jnp.asarray(band_wavelengths(key_bands)),
+        jnp.asarray(key.ravel()),
         jnp.asarray(2 * np.pi * TRACK_FREQ_HZ),
         sp,
     )
-    return {k: np.asarray(v) for k, v in out.items()}
+    out = {k: np.asarray(v) for k, v in out.items()}
+    out["r_key_components"] = out["r_key"].reshape(key.shape)
+    rk = out["r_key_components"]
+    out["r_key"] = np.asarray(energy_exponent(jnp.asarray(rk), jnp.ones(rk.shape), study_passages()))
+    return out
 
 
-def growth_per_pass(system: System, spacings=case.SPACINGS) -> np.ndarray:
+def growth_per_pass(
+    system: System, spacings=case.SPACINGS, band_reading="energy", components=DEFAULT_COMPONENTS
+) -> np.ndarray:
     """Growth exponent per wheelset passage (-; > 0 grows) in
     [`case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS] at
     [`case.SPEED`][jaxcorr.validation.x2_case.SPEED] with Archard's law of the study; spacings: the wheelsets
-    of the bogie (m), None for one wheelset."""
-    return core(system, spacings)["r_key"]
+    of the bogie (m), None for one wheelset; band_reading: "energy" (the exponent of the band's energy over
+    the study's passages, `components` components per band) or "centre" (at the band centre)."""
+    return core(system, spacings, band_reading=band_reading, components=components)["r_key"]
 
 
-def linear_spectra(system: System, years: int = case.YEARS):
+def linear_spectra(system: System, years: int = case.YEARS, band_reading="energy"):
     """The linear forecast of the study: ([`jaxcorr.evolution.Forecast`][jaxcorr.evolution.Forecast], its
-    BandLevels)."""
+    BandLevels); band_reading: of [`jaxcorr.evolution.forecast`][jaxcorr.evolution.forecast]."""
     fc = forecast(
-        [case.vehicle_class(system)], case.BANDS, case.initial_levels(case.BANDS), years, law=case.wear_law()
+        [case.vehicle_class(system)],
+        case.BANDS,
+        case.initial_levels(case.BANDS),
+        years,
+        law=case.wear_law(),
+        band_reading=band_reading,
     )
     levels = BandLevels(
         model="linear",
@@ -150,12 +185,20 @@ def _ranges(f: np.ndarray, mask: np.ndarray, shortest: float = 20.0) -> str:
     return ", ".join(f"{lo:.0f}-{hi:.0f}" for lo, hi in wide) or "none"
 
 
-def _years_to(level: float, start: np.ndarray, rate: np.ndarray) -> str:
-    """Fewest years for any band starting at `start` (dB) growing at `rate` (dB/year) to `level`."""
-    grows = rate > 0
-    if not np.any(grows):
+def _years_to(level: float, fc, bands: np.ndarray) -> str:
+    """Fewest years for any of the forecast `fc`'s `bands` (a mask) to reach `level` (dB), its levels read
+    as the forecast reads them ([`jaxcorr.band_energy.years_to_level`][jaxcorr.band_energy.years_to_level])."""
+    years = np.asarray(
+        years_to_level(
+            jnp.asarray(fc.component_annual)[bands],
+            jnp.asarray(fc.component_shares)[bands],
+            jnp.asarray(fc.levels)[0][bands],
+            level,
+        )
+    )
+    if np.all(np.isinf(years)):
         return "never (no band grows)"
-    return f"{np.min((level - start[grows]) / rate[grows]):.0f}"
+    return f"{np.min(years):.0f}"
 
 
 def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
@@ -228,7 +271,7 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
             "field levels after about 10 years are reached after 6 simulated years (Sec 5.2.2, Fig 13)",
             f"about {FIELD_LEVEL_DB:.0f} dB re 1 um at 3-8 cm after 6 years (model), 10 years (field)",
             f"largest level at 3-7 cm after 6 years {np.max(final[in_peak]):.1f} dB; years to "
-            f"{FIELD_LEVEL_DB:.0f} dB there: {_years_to(FIELD_LEVEL_DB, levels[0][in_peak], rate[in_peak])}",
+            f"{FIELD_LEVEL_DB:.0f} dB there: {_years_to(FIELD_LEVEL_DB, fc, in_peak)}",
             bool(np.max(final[in_peak]) >= FIELD_LEVEL_DB - 3),
             "field level: see FIELD_LEVEL_DB (our reading of Secs 1 and 2.2; Fig 13 gives no number in the "
             "text); the model's forecast after 6 years",
@@ -255,7 +298,8 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
             "the model underestimates the growth at 8-16 cm (Sec 5.2.2, Fig 13)",
             "model below the field at 8-16 cm (no number)",
             f"8-16 cm bands change by {np.min(rate[band]) * case.YEARS:+.2f} to "
-            f"{np.max(rate[band]) * case.YEARS:+.2f} dB in 6 years, the largest growth of our spectrum",
+            f"{np.max(rate[band]) * case.YEARS:+.2f} dB in 6 years; the largest growth of our spectrum is "
+            f"{np.max(rate) * case.YEARS:+.2f} dB at {1e3 * lam[np.argmax(rate)]:.0f} mm",
             None,
             "the paper gives no field number; in our model 8-16 cm is where the roughness grows",
         )
@@ -299,12 +343,20 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
     return tuple(rows)
 
 
-def ablation_cases(quick: bool) -> list[tuple[str, dict, tuple | None, str]]:
-    """(ingredient, updates of the study's system, spacings, note) of each ablation row."""
+def ablation_cases(quick: bool) -> list[tuple]:
+    """(ingredient, updates of the study's system, spacings, note[, band_reading]) of each ablation row;
+    band_reading "energy" where not given."""
     base = case.system()
     p0, mu = float(base.contact.normal_load), float(base.contact.friction)
     rows = [
         ("the study (transient FASTSIM, spin, two wheelsets)", {}, case.SPACINGS, "the reference row"),
+        (
+            "band centre instead of band energy",
+            {},
+            case.SPACINGS,
+            "each band read at its centre wavelength alone, not as the energy of its components",
+            "centre",
+        ),
         (
             "spin off (lateral creepage is 0 already)",
             {"contact.spin": 0.0},
@@ -405,12 +457,13 @@ def ablations(system: System, quick: bool, progress, base_key: np.ndarray) -> tu
     [`case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS]. system: the study's (with its grid); base_key:
     its own key-band growth (the first row, not recomputed)."""
     out = []
-    for ingredient, updates, spacings, note in ablation_cases(quick):
-        if not updates and spacings == case.SPACINGS:
+    for ingredient, updates, spacings, note, *reading in ablation_cases(quick):
+        reading = reading[0] if reading else "energy"
+        if not updates and spacings == case.SPACINGS and reading == "energy":
             out.append(Ablation(ingredient, base_key, note))
             continue
         progress(f"ablation: {ingredient}")
-        out.append(Ablation(ingredient, growth_per_pass(replace(system, updates), spacings), note))
+        out.append(Ablation(ingredient, growth_per_pass(replace(system, updates), spacings, reading), note))
     return tuple(out)
 
 
@@ -460,4 +513,5 @@ __all__ = [
     "linear_spectra",
     "run",
     "statements",
+    "study_passages",
 ]
