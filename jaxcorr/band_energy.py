@@ -31,9 +31,12 @@ import numpy as np
 
 from .roughness import REFERENCE_RMS, band_edges
 
-DEFAULT_COMPONENTS = 9
-"""Narrow-band components per band of the energy reading: 9 log-spaced wavelengths, 2.6 % apart, the
-middle one at the band centre."""
+DEFAULT_COMPONENTS = 33
+"""Narrow-band components per band of the energy reading: 33 log-spaced wavelengths, 0.70 % apart, the
+middle one at the band centre. Enough to resolve the beat of a bogie's two wheelsets, whose wear beats with
+the period V / s in frequency (19.2 Hz for the X2 power bogie, 10-20 beats in one band at 3-7 cm): there the
+key-band exponents with 33, 65 and 129 components agree within 0.5 %, while 9 and 17 components are off by up
+to a factor 3.5 (63 mm)."""
 BAND_READINGS = ("energy", "centre")
 """The readings of a band: the energy of its components, or its centre wavelength alone."""
 DB_PER_NEPER = 20 / np.log(10)

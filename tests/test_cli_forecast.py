@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 
 import jaxcorr as jc
+from jaxcorr import band_energy as be
 from jaxcorr import cli
 from jaxcorr import evolution as ev
 from jaxcorr import roughness as ro
+from jaxcorr.cli.parser import build_parser
 
 
 def run(capsys, *argv):
@@ -60,7 +62,10 @@ def test_forecast_writes_figure_and_data(tmp_path, capsys):
     )
     assert not [p for p in os.listdir(tmp_path) if p.startswith(".jaxcorr-")]
     np.testing.assert_array_equal(d["passages"], 3 * float(f.passes_per_year))
-    assert "bands read by their energy: 9 components each" in out
+    assert f"bands read by their energy: {be.DEFAULT_COMPONENTS} components each" in out
+    sub = next(a for a in build_parser()._actions if getattr(a, "choices", None) and "forecast" in a.choices)
+    help_text = " ".join(sub.choices["forecast"].format_help().split())
+    assert f"{be.DEFAULT_COMPONENTS} narrow-band components" in help_text
 
 
 def test_forecast_band_reading_flag(tmp_path, capsys):

@@ -267,15 +267,16 @@ def test_energy_forecast_is_the_sum_of_component_energies(base):
     mix = _mix(base)
     levels0 = np.array([-6.2, -5.0, -1.1, 2.9])
     f = ev.forecast(mix, BANDS, levels0, 4)
-    assert f.band_reading == "energy" and f.component_wavelengths.shape == (4, 9)
-    lam = be.component_wavelengths(ro.band_wavelengths(BANDS), 9)
+    n = be.DEFAULT_COMPONENTS
+    assert f.band_reading == "energy" and f.component_wavelengths.shape == (4, n)
+    lam = be.component_wavelengths(ro.band_wavelengths(BANDS), n)
     np.testing.assert_array_equal(f.component_wavelengths, lam)
-    r = np.asarray(ev.class_exponents(mix, lam.ravel())).reshape(2, 4, 9)  # per passage
+    r = np.asarray(ev.class_exponents(mix, lam.ravel())).reshape(2, 4, n)  # per passage
     per_year = np.array([2e5, 5e4])
     rates = np.einsum("c,cbj->bj", per_year, r)
     years = np.arange(5.0)
     ms = (
-        (1e-6 * 10 ** (levels0 / 20))[None, :, None] ** 2 / 9 * np.exp(2 * rates[None] * years[:, None, None])
+        (1e-6 * 10 ** (levels0 / 20))[None, :, None] ** 2 / n * np.exp(2 * rates[None] * years[:, None, None])
     )
     np.testing.assert_allclose(np.asarray(f.levels), 10 * np.log10(ms.sum(axis=2) / 1e-12), rtol=1e-12)
     n = 4 * per_year.sum()
@@ -315,8 +316,9 @@ def test_reading_switch_and_component_count(base):
     energy = ev.forecast(mix, BANDS, levels0, 2)
     assert np.max(np.abs(np.asarray(energy.exponents) - np.asarray(centre.exponents))) > 1e-9
     assert ev.forecast(mix, BANDS, levels0, 1, components=5).component_wavelengths.shape == (4, 5)
-    # one level per component, equal: the same as one level per band 10 log10(9) dB higher
-    spread = ev.forecast(mix, BANDS, np.full((4, 9), -10 * np.log10(9)), 2)
+    # one level per component, equal: the same as one level per band 10 log10(n) dB higher
+    n = be.DEFAULT_COMPONENTS
+    spread = ev.forecast(mix, BANDS, np.full((4, n), -10 * np.log10(n)), 2)
     np.testing.assert_allclose(np.asarray(spread.levels), np.asarray(energy.levels), atol=1e-12)
 
 
@@ -353,5 +355,5 @@ def test_bad_reading_is_refused_before_any_computation(base, kwargs, match):
         ev.forecast(mix, BANDS, np.zeros(4), 1, **kwargs)
     with pytest.raises(ValueError, match=match):
         ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), np.zeros(4), **kwargs)
-    with pytest.raises(ValueError, match=r"one per band or \(4, 9\), one per component"):
+    with pytest.raises(ValueError, match=rf"one per band or \(4, {be.DEFAULT_COMPONENTS}\), one per component"):
         ev.forecast(mix, BANDS, np.zeros((4, 3)), 1)

@@ -117,7 +117,7 @@ def add_forecast_parser(sub) -> None:
         "--band-reading",
         choices=("energy", "centre"),
         default="energy",
-        help="how a band is read: energy (default), the energy sum of 9 narrow-band components over the "
+        help="how a band is read: energy (default), the energy sum of 33 narrow-band components over the "
         "band, each growing with its own exponent; centre, the band-centre exponent alone",
     )
     p.add_argument("--out", required=True, help=FIGURE)
