@@ -355,5 +355,7 @@ def test_bad_reading_is_refused_before_any_computation(base, kwargs, match):
         ev.forecast(mix, BANDS, np.zeros(4), 1, **kwargs)
     with pytest.raises(ValueError, match=match):
         ev.years_to_threshold(mix, ro.band_wavelengths(BANDS), np.zeros(4), **kwargs)
-    with pytest.raises(ValueError, match=rf"one per band or \(4, {be.DEFAULT_COMPONENTS}\), one per component"):
+    with pytest.raises(
+        ValueError, match=rf"one per band or \(4, {be.DEFAULT_COMPONENTS}\), one per component"
+    ):
         ev.forecast(mix, BANDS, np.zeros((4, 3)), 1)

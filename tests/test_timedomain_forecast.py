@@ -84,12 +84,13 @@ def test_each_band_grows_as_its_components_do_in_the_linear_model(runs):
 
 
 def test_agrees_with_the_linear_forecast_within_the_band_averaging(runs):
-    """evolution.forecast gives a band the growth exponent of its centre wavelength, exp(N Re lambda_k),
+    """evolution.forecast read at the band centre gives a band the growth exponent of its centre wavelength,
+    exp(N Re lambda_k),
     the time domain the mean over the band's bins of the Euler step: their difference, computed from the
     linear model, plus the 3 % of the numerics bounds the simulated difference to the linear forecast."""
     s, out, rates = runs
     traffic = (ev.VehicleClass(va.steady_linear(s, 1.0), (SPEED,), (1.0,), PASSES),)
-    lin = ev.forecast(traffic, BANDS, LEVELS, 1, law=LAW)
+    lin = ev.forecast(traffic, BANDS, LEVELS, 1, law=LAW, band_reading="centre")
     change = np.asarray(lin.levels[1] - lin.levels[0])
     for ipy, f in out.items():
         z = [PASSES / ipy * r for r in rates]
