@@ -56,6 +56,10 @@ TYPICAL = {
     "track.ballast_stiffness": 100e6,
     "track.ballast_damping": 80e3,
     "track.ballast_loss_factor": 0.1,
+    "rail.head_height": 0.09,
+    "track.pad_longitudinal_stiffness": 20e6,
+    "track.pad_longitudinal_damping": 3e3,
+    "track.pad_longitudinal_loss_factor": 0.1,
 }
 """A usual value of each half-line parameter (SI units): the centre of its log-uniform draw."""
 

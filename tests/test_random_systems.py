@@ -40,6 +40,8 @@ LAWS = [
     ("discrete-timoshenko", "discrete", {}, {}),
     ("discrete-euler-1-layer", "discrete", {}, {"beam": "euler", "layers": 1}),
     ("measured", "measured", {}, {}),
+    ("discrete-euler-surface", "discrete", {"rail_longitudinal": "surface"}, {"beam": "euler", "layers": 1}),
+    ("continuous-timoshenko-surface", "continuous", {"rail_longitudinal": "surface"}, {}),
 ]
 
 
@@ -114,6 +116,7 @@ DEFAULT = (
     "carter",
     "polach",
     "discrete-euler-1-layer",
+    "discrete-euler-surface",
 )
 
 
