@@ -116,6 +116,7 @@ nav:
       - jaxcorr.objectives: api/objectives.md
       - jaxcorr.sensitivities: api/sensitivities.md
       - jaxcorr.optimisation: api/optimisation.md
+      - jaxcorr.design_study: api/design_study.md
       - jaxcorr.sweep: api/sweep.md
       - jaxcorr.processes: api/processes.md
       - jaxcorr.wear: api/wear.md
