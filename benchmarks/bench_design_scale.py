@@ -68,6 +68,7 @@ class Recorder:
         self.study, self.budget_s = study, budget_s
         self.t0 = time.perf_counter()
         self.best = -np.inf
+        self.best_u = None  # the coordinates u (n,) of the best feasible design
         self.trace = [(0.0, -np.inf)]  # (t s, best feasible g W) at every improvement
         self.evaluations = 0
 
@@ -78,31 +79,31 @@ class Recorder:
     def spent(self):
         return time.perf_counter() - self.t0 > self.budget_s
 
-    def _note(self, g, violation, count):
+    def _note(self, u, g, violation, count):
         self.evaluations += count
         if violation <= 1e-12 and g > self.best:
-            self.best = g
+            self.best, self.best_u = g, np.array(u, dtype=float)
             self.trace.append((time.perf_counter() - self.t0, g))
 
     def loss(self, u):
         if self.spent():
             raise BudgetSpent
         value, g, violation = ds.loss(self.study, u)
-        self._note(g, violation, 1)
+        self._note(u, g, violation, 1)
         return value
 
     def exact(self, u):
         if self.spent():
             raise BudgetSpent
         value, grad, g, violation = ds.loss_and_grad(self.study, u)
-        self._note(g, violation, 1)
+        self._note(u, g, violation, 1)
         return value, grad
 
     def fd(self, u):
         if self.spent():
             raise BudgetSpent
         value, grad, g, violation = ds.fd_loss_and_grad(self.study, u)
-        self._note(g, violation, 2 * len(u) + 1)
+        self._note(u, g, violation, 2 * len(u) + 1)
         return value, grad
 
 
@@ -283,7 +284,7 @@ def gradient_cost(study, repeats):
 
 def race(config, stability=True, log=print):
     """Run every optimiser on every study size of `config`; rows of the summary and traces."""
-    summary, traces = [], []
+    summary, traces, best = [], [], {}
     for n in config["sizes"]:
         study = ds.make_study(n, stability_speeds=ds.conditions().speeds if stability else None)
         ds.loss_and_grad(study, study.u0)  # compile
@@ -297,6 +298,8 @@ def race(config, stability=True, log=print):
             s_adam = (
                 speedup(runs["adam_fd"].trace, runs["adam_exact"].trace)[0] if "adam_fd" in runs else None
             )
+            if largest:
+                best[seed] = (study, runs)
             for name, rec in runs.items():
                 summary.append(
                     {
@@ -318,7 +321,7 @@ def race(config, stability=True, log=print):
             summary[-1]["speedup_lbfgs"] = s
             if s_adam is not None:
                 summary[-1]["speedup_adam"] = s_adam
-    return summary, traces
+    return summary, traces, best
 
 
 def _atomic_csv(path, header, rows):
@@ -334,7 +337,9 @@ def write_outputs(out, summary, traces, config):
     """design_scale_summary.csv, design_scale_traces.csv and design_scale.png under `out`."""
     os.makedirs(out, exist_ok=True)
     keys = ["n", "seed", "optimiser", "g0_w", "best_g_w", "evaluations", "t_best_s"]
-    _atomic_csv(os.path.join(out, "design_scale_summary.csv"), keys, [[r[k] for k in keys] for r in summary])
+    keys += ["speedup_lbfgs", "speedup_adam"]  # on the last row of each (n, seed)
+    rows = [[r.get(k, "") for k in keys] for r in summary]
+    _atomic_csv(os.path.join(out, "design_scale_summary.csv"), keys, rows)
     _atomic_csv(
         os.path.join(out, "design_scale_traces.csv"), ["n", "seed", "optimiser", "t_s", "best_g_w"], traces
     )
@@ -369,6 +374,39 @@ def write_outputs(out, summary, traces, config):
     os.replace(tmp, os.path.join(out, "design_scale.png"))
 
 
+def report_reach(largest):
+    """Print, on the whole study, the time each exact-gradient optimiser takes to reach the final value of
+    each other optimiser, against that optimiser's own time to it."""
+    print("time to reach the final best g of each other optimiser (whole study):")
+    for seed, (_, runs) in largest.items():
+        for other in ("lbfgs_fd", "adam_fd", "nelder_mead", "cma_es"):
+            final = runs[other].best
+            own = time_to_reach(runs[other].trace, final)
+            exact = ", ".join(
+                f"{e} {time_to_reach(runs[e].trace, final):.3f} s" for e in ("lbfgs_exact", "adam_exact")
+            )
+            print(f"  seed {seed}: {other:<11} g {final:.4g} W at {own:.2f} s; {exact}")
+
+
+def report_design(largest):
+    """Print the best design found on the whole study (start -> best; bounds hit marked)."""
+    seed, name, rec = max(
+        ((s, n, r) for s, (_, runs) in largest.items() for n, r in runs.items()), key=lambda x: x[2].best
+    )
+    study = largest[seed][0]
+    print(f"best design: {name}, seed {seed}, g {-study.scale:.4g} -> {rec.best:.4g} W")
+    start = ds.to_values(study.variables, study.u0)
+    for v, p0, p in zip(study.variables, start, ds.to_values(study.variables, rec.best_u), strict=True):
+        edge = (
+            " (lower bound)"
+            if p <= v.lo * (1 + 1e-3) + 1e-12
+            else " (upper bound)"
+            if p >= v.hi * (1 - 1e-3)
+            else ""
+        )
+        print(f"  {v.name:<34} {p0:11.4g} -> {p:11.4g} {v.unit}{edge}")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="a run of at most ~5 minutes")
@@ -391,10 +429,13 @@ def main(argv=None):
     t_loss, t_exact, t_fd = gradient_cost(whole, 5 if args.quick else 20)
     print(
         f"one loss {t_loss * 1e3:.2f} ms; loss and exact gradient {t_exact * 1e3:.2f} ms = {t_exact / t_loss:.2f}x; "
-        f"central FD gradient {t_fd * 1e3:.0f} ms = {t_fd / t_loss:.1f}x"
+        f"central FD gradient {t_fd * 1e3:.0f} ms = {t_fd / t_loss:.1f}x "
+        f"(target for the exact gradient <= 3x: {'met' if t_exact <= 3 * t_loss else 'NOT met'})"
     )
-    summary, traces = race(config)
+    summary, traces, largest = race(config)
     write_outputs(args.out, summary, traces, config)
+    report_reach(largest)
+    report_design(largest)
     n = max(config["sizes"])
     print(f"{'n':>3} {'optimiser':<12} {'median best g (W)':>18} {'evaluations':>12}")
     for size in config["sizes"]:

@@ -153,3 +153,29 @@ def test_benchmark_core_on_a_tiny_configuration(study, tmp_path):
         "design_scale_summary.csv",
         "design_scale_traces.csv",
     }
+
+
+def test_benchmark_race_and_reports_on_a_tiny_configuration(study, tmp_path, capsys):
+    pytest.importorskip("cma", reason="CMA-ES is in the bench extra: pip install -e .[bench]")
+    jax.config.update("jax_enable_x64", True)
+    bench = _bench()
+    config = {
+        "sizes": (2, 3),
+        "budget_s": 0.3,
+        "seeds": 1,
+        "small": ("lbfgs_exact", "lbfgs_fd"),
+        "small_seeds": 1,
+    }
+    summary, traces, largest = bench.race(config, log=lambda line: None)
+    assert [(r["n"], r["optimiser"]) for r in summary] == [(2, "lbfgs_exact"), (2, "lbfgs_fd")] + [
+        (3, o) for o in bench.OPTIMISERS
+    ]
+    assert all(r["evaluations"] > 0 for r in summary)
+    assert "speedup_lbfgs" in summary[1] and "speedup_adam" in summary[-1]
+    bench.report_reach(largest)
+    bench.report_design(largest)
+    out = capsys.readouterr().out
+    assert "cma_es" in out and "best design:" in out and "track.pad_damping" in out
+    bench.write_outputs(str(tmp_path), summary, traces, config)
+    with open(tmp_path / "design_scale_summary.csv") as f:
+        assert len(f.readlines()) == 1 + len(summary)
