@@ -19,7 +19,7 @@ engineer choose, each with engineering bounds (inside the valid range the parame
 - contact (2): tractive ratio (traction share of the axle) and friction coefficient (friction management).
 
 Every one of them enters the objective (the tests check a nonzero gradient for each at the start). The
-frame's sprung mass is not a variable: its effect on the growth at 25-700 Hz is nil (elasticity ~1e-8).
+frame's sprung mass is not a variable: its effect on the growth at 25-700 Hz is nil (elasticity below 1e-7).
 
 Operating conditions ([`conditions`][jaxcorr.design_study.conditions]): a traffic mix of 30, 40, 50, 60
 and 70 km/h (weights 1, 2, 3, 2, 1 passages), ripple wavelengths 30-300 mm, the wheel above a support and
@@ -50,9 +50,13 @@ from .params import ParameterError, check_value, get, replace
 from .presets import load_preset
 
 PRESET = "metro_cologne_egg"
-PENALTY = 100.0  # weight of the squared constraint violations in the loss (-)
-DEFLECTION_LIMIT = 1.5e-3  # m: the static rail deflection allowed under the wheel load (1.25 mm at the start)
-START_MARGIN = 0.05  # the start design is clipped to sigmoid(u) in [0.05, 0.95] (off the flat ends)
+"""The base preset of the study."""
+PENALTY = 100.0
+"""Weight (-) of the squared constraint violations in the loss."""
+DEFLECTION_LIMIT = 1.5e-3
+"""The static rail deflection allowed under the wheel load (m; 1.25 mm at the start design)."""
+START_MARGIN = 0.05
+"""The start design is the preset's values moved to sigmoid(u) in [0.05, 0.95], off the map's flat ends."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,14 +113,16 @@ VARIABLES = (
     _v("contact.tractive_ratio", 0.2, 0.4, "-"),
     _v("contact.friction", 0.3, 0.4, "-"),
 )
+"""The 31 design variables of the study, in order (the subsets of [`make_study`][jaxcorr.design_study.make_study]
+take the first n): track, wheelset, wheelset modes, drive, contact, each with its bounds (SI)."""
 
-# the base's torsional wheelset (the preset's wheel is rigid): a metro wheelset's axle and motor
 TORSION = {
     "model.wheel_rotation": "torsion",
     "wheel.axle_torsional_stiffness": 5e6,  # N m/rad: first torsional mode ~70 Hz with the preset's inertia
     "wheel.axle_torsional_damping": 500.0,  # N m s/rad
     "wheel.drive_inertia": 50.0,  # kg m^2, motor and gear referred to the axle
 }
+"""The base's torsional wheelset (the preset's wheel is rigid): a metro wheelset's axle and motor."""
 
 
 def conditions():
