@@ -54,13 +54,12 @@ def surface_contact_matrix(track, omega, spacings):
     return interleave(surface_matrix(track, omega, x[:, None], x[None, :]))
 
 
-def contact_matrix(system, omega, spacings, vertical=None):
-    """The track matrix of the solve for `system`'s `model.rail_longitudinal`: `vertical_matrix` (or
-    `vertical`, the (..., N, N) vertical receptances if already evaluated, e.g. from a map's receptance
-    table) for `rigid`; `surface_contact_matrix` for `surface`."""
+def contact_matrix(system, omega, spacings):
+    """The track matrix of the solve for `system`'s `model.rail_longitudinal`: `vertical_matrix` for
+    `rigid`, `surface_contact_matrix` for `surface`."""
     if system.model.rail_longitudinal == "surface":
         return surface_contact_matrix(system.track, omega, spacings)
-    return vertical_matrix(system.track, omega, spacings) if vertical is None else vertical
+    return vertical_matrix(system.track, omega, spacings)
 
 
 __all__ = ["contact_matrix", "contact_positions", "surface_contact_matrix", "vertical_matrix"]

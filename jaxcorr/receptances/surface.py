@@ -16,8 +16,6 @@ so that reciprocity H_lv(x1, x2) = H_vl(x2, x1) holds by construction. For an Eu
 support, G_ψF = ∂G/∂x1, G_wM = ∂G/∂x2 and G_ψM = ∂²G/∂x1∂x2 of today's receptance G(x1 - x2).
 """
 
-import functools
-
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -103,13 +101,13 @@ def surface_receptance(track, omega, x_response, x_force):
     print(abs(H[:, 1, 1]))  # |longitudinal point receptance| (m/N)
     ```
     """
-    fun = track_model(_SURFACE, track, "surface receptance")
+    track_model(_SURFACE, track, "surface receptance")  # refuses an unknown track type
     check_positive("omega", omega, "rad/s")
     check_finite("x_response", x_response, "m")
     check_finite("x_force", x_force, "m")
     if isinstance(track, MeasuredTrack):
         _check_point(x_response, x_force)
-    return _surface(fun, track, omega, x_response, x_force)
+    return _surface(track, omega, x_response, x_force)
 
 
 def surface_matrix(track, omega, x_response, x_force):
@@ -139,6 +137,6 @@ def _check_point(x_response, x_force):
         )
 
 
-@functools.partial(jax.jit, static_argnums=0)
-def _surface(fun, track, omega, x_response, x_force):
+@jax.jit
+def _surface(track, omega, x_response, x_force):
     return surface_matrix(track, omega, x_response, x_force)
