@@ -19,7 +19,7 @@ from .contact import lag_factor, lag_phase  # noqa: F401 (lag_phase: still reach
 from .params import CREEP_OPTIONS
 from .receptances import receptance, wheel_receptance
 from .receptances.tabulate import hermite_interpolate
-from .track_matrix import contact_matrix
+from .track_matrix import contact_blocks
 
 ONE_CONTACT = (0.0,)  # the wheel's spacing behind itself: one contact at the wheel (track_matrix)
 
@@ -219,10 +219,13 @@ def response(system, speed, wavelength, table=None):
     check_positive("wavelength", wavelength, "m")
     x = linearised(system, speed, wavelength)
     if table is None:
-        h_track = contact_matrix(system, x.omega, ONE_CONTACT)
+        h_track = contact_blocks(system, x.omega, ONE_CONTACT)
     else:  # the map's table: the vertical point receptance, or the 2 x 2 surface one (model.rail_longitudinal)
         h = hermite_interpolate(table, x.omega)
-        h_track = h if system.model.rail_longitudinal == "surface" else h[..., None, None]
+        if system.model.rail_longitudinal == "surface":  # the four blocks: a stacked matrix slowed the map 3x
+            h_track = tuple(v[..., None, None] for v in (h[0], h[1], h[1], h[2]))
+        else:
+            h_track = h[..., None, None]
     r = solve_wheels(system, x, h_track, _each(system.ripple.amplitude))
     return Response(
         p1=r.p1[..., 0], q1=r.q1[..., 0], omega1=r.omega1[..., 0], w1=r.w1[..., 0], omega=x.omega, zeta=x.zeta

@@ -153,6 +153,21 @@ def _check_shapes(track, roughness, omega, radius):
     return n, longitudinal
 
 
+def _check_blocks(blocks, roughness, omega, radius):
+    n = jnp.shape(roughness)[-1] if jnp.ndim(roughness) else None
+    shapes = [jnp.shape(b) for b in blocks]
+    if len(blocks) != 4 or any(len(sh) < 2 or sh[-2:] != (n, n) for sh in shapes):
+        raise ValueError(
+            f"track blocks of shapes {shapes} must be four (H_vv, H_vl, H_lv, H_ll), each ending in "
+            f"(N, N) for the N = {n} contacts of roughness.shape = {jnp.shape(roughness)}"
+        )
+    if omega is None or radius is None:
+        raise ValueError(
+            f"omega = {omega!r} and radius = {radius!r}: a track with a longitudinal block needs "
+            "the angular frequency omega (rad/s, > 0) and the wheel radius (m, > 0)"
+        )
+
+
 def solve_contacts(
     track,
     roughness,
@@ -169,7 +184,8 @@ def solve_contacts(
     [`Solution`][jaxcorr.solve.Solution] (each field (..., N)).
 
     track: the track's receptance matrix between the contacts (m/N, complex), (..., N, N) vertical, or
-    (..., 2N, 2N) vertical and longitudinal ordered per contact (vertical, longitudinal); roughness: the
+    (..., 2N, 2N) vertical and longitudinal ordered per contact (vertical, longitudinal), or its four
+    blocks (H_vv, H_vl, H_lv, H_ll), each (..., N, N) (as a map's table gives them); roughness: the
     ripple's amplitude r_j under each contact (m, complex), (..., N); wheel_receptance: H_w (m/N);
     k_hertz: linearised Hertz stiffness (N/m); coefficients: the creep coefficients
     ([`jaxcorr.contact.Coefficients`][jaxcorr.contact.Coefficients]); rotation: the rotation factor g
@@ -178,14 +194,19 @@ def solve_contacts(
     (m), needed with a longitudinal block only. Every per-contact input broadcasts to (..., N) and the
     frequency axes of all inputs broadcast together.
     """
-    n, longitudinal = _check_shapes(track, roughness, omega, radius)
     unit = per_unit_load(coefficients, rotation, gains, lag)
+    if isinstance(track, tuple):  # the four blocks, as the map's table gives them
+        _check_blocks(track, roughness, omega, radius)
+        args = (roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit)
+        return _coupled_forces(track, *args)
+    n, longitudinal = _check_shapes(track, roughness, omega, radius)
     if not longitudinal:
         p1 = normal_forces(track, roughness, wheel_receptance, k_hertz)
         zero = jnp.zeros_like(p1)
         return Solution(p1=p1, q1=unit.q1 * p1, omega1=unit.omega1 * p1, w1=unit.w1 * p1, u1=zero)
+    blocks = track[..., 0::2, 0::2], track[..., 0::2, 1::2], track[..., 1::2, 0::2], track[..., 1::2, 1::2]
     return _coupled_forces(
-        track, roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit
+        blocks, roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit
     )
 
 
@@ -226,14 +247,14 @@ def _linear_solve(a, b):
 
 
 def _coupled_forces(
-    track, roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit
+    blocks, roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit
 ):
-    """The 2N-equation system (3) of the module docstring, then Omega1 and W1 from P, Q and u."""
+    """The 2N-equation system (3) of the module docstring, then Omega1 and W1 from P, Q and u; blocks:
+    (H_vv, H_vl, H_lv, H_ll), each (..., N, N)."""
     c, g = coefficients, rotation
     n = jnp.shape(roughness)[-1]
     ones = jnp.ones(n)
-    h_vv, h_vl = track[..., 0::2, 0::2], track[..., 0::2, 1::2]
-    h_lv, h_ll = track[..., 1::2, 0::2], track[..., 1::2, 1::2]
+    h_vv, h_vl, h_lv, h_ll = blocks
     k = k_hertz * ones  # (..., N)
     t = 1 + c.q_omega * g  # T = 1 / (1 - m Q_Omega)
     slip = 1j * jnp.asarray(omega)[..., None] / (radius * ones)  # i omega / R (1/(m s))

@@ -14,7 +14,7 @@ import jax.numpy as jnp
 from .params import DiscreteTrack, MeasuredTrack
 from .receptances import receptance
 from .receptances.rail_discrete import cross_receptance
-from .receptances.surface import surface_matrix
+from .receptances.surface import surface_matrix, surface_point_parts
 from .solve import interleave
 
 
@@ -62,4 +62,21 @@ def contact_matrix(system, omega, spacings):
     return vertical_matrix(system.track, omega, spacings)
 
 
-__all__ = ["contact_matrix", "contact_positions", "surface_contact_matrix", "vertical_matrix"]
+def contact_blocks(system, omega, spacings):
+    """`contact_matrix`, or for one contact with `surface` its four blocks (H_vv, H_vl, H_lv, H_ll), each
+    omega.shape + (1, 1) (m/N), from the point's own lattice sums
+    ([`surface_point_parts`][jaxcorr.receptances.surface.surface_point_parts]): the solve takes either,
+    and the blocks spare the map's exact points the general two-point sums and a stacked matrix."""
+    if system.model.rail_longitudinal == "surface" and jnp.shape(spacings)[0] == 1:
+        hvv, hvl, hll = surface_point_parts(system.track, jnp.asarray(omega, dtype=float))
+        return tuple(v[..., None, None] for v in (hvv, hvl, hvl, hll))
+    return contact_matrix(system, omega, spacings)
+
+
+__all__ = [
+    "contact_blocks",
+    "contact_matrix",
+    "contact_positions",
+    "surface_contact_matrix",
+    "vertical_matrix",
+]

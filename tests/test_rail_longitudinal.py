@@ -111,15 +111,18 @@ def test_the_map_table_of_the_surface_receptance_interpolates_it():
     log-frequency Hermite table (as the vertical one): against the exact point surface receptance between
     the nodes, 300-2000 Hz on the X2 track 0.15 m into the bay."""
     from jaxcorr.receptances import grid_table
-    from jaxcorr.receptances.surface import surface_point
+    from jaxcorr.receptances.surface import point_matrix, surface_point, surface_receptance
     from jaxcorr.receptances.tabulate import hermite_interpolate
 
     track = jc.replace(jc.load_preset("x2_uic60"), {"track.position": 0.15}).track
     w0, w1 = 2 * np.pi * 300.0, 2 * np.pi * 2000.0
     table = jax.jit(lambda t: grid_table(t, w0, w1, surface=True))(track)
     omega = jnp.asarray(np.exp(np.random.default_rng(3).uniform(np.log(w0), np.log(w1), 200)))
-    got = np.asarray(jax.jit(hermite_interpolate)(table, omega))
+    got = np.asarray(point_matrix(jax.jit(hermite_interpolate)(table, omega)))
     exact = np.asarray(jax.jit(surface_point)(track, omega))
+    # the point's own lattice sums (reciprocity, no bay offset) against the general two-point ones
+    general = np.asarray(surface_receptance(track, omega, 0.15, 0.15))
+    np.testing.assert_allclose(exact, general, rtol=1e-11, atol=1e-11 * np.abs(general).max())
     assert got.shape == (200, 2, 2)
     for a in range(2):
         for b in range(2):

@@ -11,7 +11,7 @@ from .measured_data import check_range, measured
 from .rail_continuous import continuous, euler_on_foundation, euler_tail, timoshenko_on_foundation
 from .rail_discrete import cross_receptance, discrete
 from .support import support_stiffness
-from .surface import surface_point, surface_receptance
+from .surface import surface_point_parts, surface_receptance
 from .wheel import rigid_wheel, wheel_receptance
 
 _TRACK_RECEPTANCES = {
@@ -76,13 +76,14 @@ _TABULATED = (DiscreteTrack,)
 def grid_table(track, omega_min, omega_max, surface=False):
     """A log-frequency Hermite table of the point receptance over [omega_min, omega_max] for costly
     track models ([`tabulate`][jaxcorr.receptances.tabulate]), or None where the exact receptance is cheap
-    enough for a map. surface: tabulate the 2 x 2 surface receptance at the wheel's position
-    ([`surface_point`][jaxcorr.receptances.surface.surface_point]) instead of the vertical one."""
+    enough for a map. surface: tabulate the 2 x 2 surface receptance at the wheel's position by its three distinct
+    entries ([`surface_point_parts`][jaxcorr.receptances.surface.surface_point_parts]) instead of the
+    vertical one."""
     if not isinstance(track, _TABULATED):
         return None
     from .tabulate import hermite_table
 
-    fun = (lambda w: surface_point(track, w)) if surface else (lambda w: receptance(track, w))
+    fun = (lambda w: surface_point_parts(track, w)) if surface else (lambda w: receptance(track, w))
     # a hair outside the range, so that rounding in log() never leaves the table
     return hermite_table(fun, omega_min * (1 - 1e-9), omega_max * (1 + 1e-9))
 

@@ -20,9 +20,32 @@ one Floquet multiplier |mu| < 1, and H(x, d) = -mu^m c(mu) b(mu) / (mu g'(mu)).
 import jax.numpy as jnp
 
 from .._numerics import ratio
-from .rail_discrete import DECAY_LIMIT, _inside_root, bay_coordinates, floquet, mirrored_sum
+from .rail_discrete import (
+    DECAY_LIMIT,
+    _inside_root,
+    _sum_over_floquet,
+    bay_coordinates,
+    floquet,
+    mirrored_sum,
+)
 from .rail_section import ODD, axial_wave, section_waves
 from .support import layer_stiffness
+
+
+def _pairs(track, omega, names):
+    """{name: the `pair` of `_sum_over_floquet` (None for "wF")} of the Green's functions `names`."""
+    _, amps = section_waves(track.rail, track.beam, omega, 0.0)
+    out = {}
+    for name in names:
+        response, load = name[:-1], name[-1]
+        out[name] = None
+        if name != "wF":
+            out[name] = (
+                (amps[response + "F"], ODD[response + "F"]),
+                (amps["w" + load], ODD["w" + load]),
+                amps[name],
+            )
+    return out
 
 
 def bending_cross(track, omega, x, d, names=("wF", "psiF", "wM", "psiM")):
@@ -32,17 +55,19 @@ def bending_cross(track, omega, x, d, names=("wF", "psiF", "wM", "psiM")):
     solved once for all of them."""
     omega = jnp.asarray(omega)
     lattice = floquet(track, omega)
-    _, amps = section_waves(track.rail, track.beam, omega, 0.0)
-    out = {}
-    for name in names:
-        response, load = name[:-1], name[-1]
-        pair = (
-            (amps[response + "F"], ODD[response + "F"]),
-            (amps["w" + load], ODD["w" + load]),
-            amps[name],
-        )
-        out[name] = mirrored_sum(track, omega, x, d, None if name == "wF" else pair, ODD[name], lattice)
-    return out
+    pairs = _pairs(track, omega, names)
+    return {name: mirrored_sum(track, omega, x, d, pairs[name], ODD[name], lattice) for name in names}
+
+
+def bending_point(track, omega, d, names=("wF", "psiF", "psiM")):
+    """{name: H_RL(d, d)}: [`bending_cross`][jaxcorr.receptances.rail_discrete_section.bending_cross] at one
+    point d (m from a support; a scalar), without the bay offset's power mu^m and with the wave factors
+    shared between response and load (as the vertical point receptance is evaluated)."""
+    omega = jnp.asarray(omega)
+    lattice = floquet(track, omega)
+    pairs = _pairs(track, omega, names)
+    d0 = jnp.mod(jnp.asarray(d, dtype=float), track.spacing)
+    return {name: _sum_over_floquet(track, omega, None, d0, d0, pairs[name], lattice) for name in names}
 
 
 def axial_support_stiffness(track, omega):
@@ -58,8 +83,20 @@ def axial_support_stiffness(track, omega):
 def axial_cross(track, omega, x, d):
     """Axial receptance u(x) per unit axial force at d (m/N) of the rail on discrete longitudinal pad
     springs (module docstring); positions from a support (m), broadcast with omega (rad/s)."""
-    omega, spacing = jnp.asarray(omega), track.spacing
-    _, m, xp, d0 = bay_coordinates(spacing, x, d)
+    _, m, xp, d0 = bay_coordinates(track.spacing, x, d)
+    return _axial(track, jnp.asarray(omega), m, xp, d0)
+
+
+def axial_point(track, omega, d):
+    """[`axial_cross`][jaxcorr.receptances.rail_discrete_section.axial_cross] at one point d (m from a
+    support), without the bay offset's power mu^m."""
+    d0 = jnp.mod(jnp.asarray(d, dtype=float), track.spacing)
+    return _axial(track, jnp.asarray(omega), None, d0, d0)
+
+
+def _axial(track, omega, m, xp, d0):
+    """The lattice sum of the axial bar, m >= 0 bays apart (None: the point itself, xp = d0)."""
+    spacing = track.spacing
     kappa, amp = axial_wave(track.rail, omega)
     kappa = jnp.real(kappa) + 1j * jnp.maximum(jnp.imag(kappa), -DECAY_LIMIT / spacing)
     big_k = axial_support_stiffness(track, omega)
@@ -78,5 +115,7 @@ def axial_cross(track, omega, x, d):
     c = amp * (wave(xp) * inv_minus + wave(spacing - xp) * inv_one)
     gap = mu + inv_mu - t
     term = ratio(c * b, -(mu - inv_mu) * ratio(ratio(ratio(e, gap), gap), mu))
+    if m is None:
+        return jnp.where(free, amp + 0 * term, -term)
     free_bar = amp * jnp.exp(-1j * kappa * (m * spacing + xp - d0))
     return jnp.where(free, free_bar, -(mu**m) * term)

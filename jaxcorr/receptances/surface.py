@@ -24,7 +24,13 @@ from .._checks import check_finite, check_positive, track_model
 from ..params import ContinuousTrack, DiscreteTrack, EulerTail, MeasuredTrack
 from .measured_data import measured
 from .rail_continuous import continuous, euler_tail, foundation_stiffness
-from .rail_discrete_section import axial_cross, axial_support_stiffness, bending_cross
+from .rail_discrete_section import (
+    axial_cross,
+    axial_point,
+    axial_support_stiffness,
+    bending_cross,
+    bending_point,
+)
 from .rail_section import ODD, axial_wave, greens, section_waves
 
 
@@ -122,8 +128,30 @@ def surface_point(track, omega):
     """The point surface receptance (..., 2, 2) (m/N) at the wheel: at `track.position` on a
     [`DiscreteTrack`][jaxcorr.params.DiscreteTrack] (as [`receptance`][jaxcorr.receptances.receptance] there),
     at any point of the other tracks."""
-    x = track.position if isinstance(track, DiscreteTrack) else 0.0
-    return surface_matrix(track, omega, x, x)
+    return point_matrix(surface_point_parts(track, omega))
+
+
+def surface_point_parts(track, omega):
+    """(H_vv, H_vl, H_ll) of [`surface_point`][jaxcorr.receptances.surface.surface_point], each of omega's
+    shape (m/N): at one point reciprocity gives H_lv = H_vl (G_wM(x, x) = G_ψF(x, x)), so three lattice
+    sums instead of four on the discrete track. Kept apart (not stacked into a matrix) for the map's
+    table: XLA fused the stacking with its producers and computed them again for each entry."""
+    if not isinstance(track, DiscreteTrack):
+        h = surface_matrix(track, omega, 0.0, 0.0)
+        return h[..., 0, 0], h[..., 0, 1], h[..., 1, 1]
+    omega = jnp.asarray(omega, dtype=float)
+    bend = bending_point(track, omega, track.position)
+    h = track.rail.head_height
+    hvv, hvl, hll = jnp.broadcast_arrays(
+        bend["wF"], h * bend["psiF"], axial_point(track, omega, track.position) + h * h * bend["psiM"]
+    )
+    return hvv, hvl, hll
+
+
+def point_matrix(parts):
+    """The symmetric 2 x 2 point receptance (..., 2, 2) from (H_vv, H_vl, H_ll) (m/N)."""
+    hvv, hvl, hll = parts
+    return jnp.stack([jnp.stack([hvv, hvl], -1), jnp.stack([hvl, hll], -1)], -2)
 
 
 def _check_point(x_response, x_force):

@@ -29,7 +29,8 @@ def hermite_table(fun, omega_min, omega_max, n=N_TABLE):
 
 def hermite_interpolate(table, omega):
     """Cubic Hermite interpolation of a [`hermite_table`][jaxcorr.receptances.tabulate.hermite_table] at
-    `omega` (inside the table range)."""
+    `omega` (inside the table range): of omega's shape, or a tuple of such for a table of a tuple of
+    receptances."""
     y, values, slopes = table
     n = y.shape[0]
     step = (y[-1] - y[0]) / (n - 1)
@@ -41,6 +42,9 @@ def hermite_interpolate(table, omega):
     h10 = t3 - 2 * t2 + t
     h01 = -2 * t3 + 3 * t2
     h11 = t3 - t2
-    # values (n,) or (n, ...) per node (a 2 x 2 surface receptance): the weights broadcast over the rest
-    h00, h10, h01, h11 = (h.reshape(h.shape + (1,) * (values.ndim - 1)) for h in (h00, h10, h01, h11))
+    if isinstance(values, tuple):  # several receptances (the surface one's entries): the same weights
+        return tuple(
+            h00 * v[k] + h10 * step * d[k] + h01 * v[k + 1] + h11 * step * d[k + 1]
+            for v, d in zip(values, slopes, strict=True)
+        )
     return h00 * values[k] + h10 * step * slopes[k] + h01 * values[k + 1] + h11 * step * slopes[k + 1]
