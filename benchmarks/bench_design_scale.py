@@ -41,6 +41,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from timing import interleaved_median_times
 
 from jaxcorr import design_study as ds
+from jaxcorr.design_search import SPENT, lbfgs_step
 
 OPTIMISERS = ("lbfgs_exact", "lbfgs_fd", "adam_exact", "adam_fd", "nelder_mead", "cma_es")
 # sizes: the study's first n variables; small: the optimisers run on the sizes below the largest, with
@@ -53,8 +54,6 @@ QUICK = {
     "small_seeds": 1,
 }
 FULL = {"sizes": (5, 10, 20, 31), "budget_s": 40.0, "seeds": 3, "small": OPTIMISERS, "small_seeds": 3}
-# after the budget, the L-BFGS line search gets this value (and a zero gradient) so it ends at once
-SPENT = 1e10
 
 
 class BudgetSpent(Exception):
@@ -107,55 +106,20 @@ class Recorder:
         return value, grad
 
 
-_LBFGS = {}  # n -> (compiled L-BFGS step, holder of the host objective of the current run)
-
-
-def _lbfgs_step(n):
-    """optax L-BFGS step (zoom line search) for n coordinates, compiled once per n: the host objective
-    enters through a callback with a custom VJP (its gradient: the current run's `value_and_grad`)."""
-    if n in _LBFGS:
-        return _LBFGS[n]
-    import optax
-
-    holder = {"fn": None}
-    shapes = (jax.ShapeDtypeStruct((), jnp.float64), jax.ShapeDtypeStruct((n,), jnp.float64))
-
-    def host(u):
-        try:
-            value, grad = holder["fn"](np.asarray(u))
-        except BudgetSpent:
-            value, grad = SPENT, np.zeros(n)
-        return np.float64(value), np.asarray(grad, dtype=np.float64)
-
-    @jax.custom_vjp
-    def f(u):
-        return jax.pure_callback(host, shapes, u)[0]
-
-    def fwd(u):
-        value, grad = jax.pure_callback(host, shapes, u)
-        return value, grad
-
-    f.defvjp(fwd, lambda grad, ct: (ct * grad,))
-    opt = optax.lbfgs()
-
-    def step(u, state):
-        value, grad = optax.value_and_grad_from_state(f)(u, state=state)
-        updates, state = opt.update(grad, state, u, value=value, grad=grad, value_fn=f)
-        return optax.apply_updates(u, updates), state
-
-    u = jnp.zeros(n)
-    compiled = jax.jit(step).lower(u, opt.init(u)).compile()
-    _LBFGS[n] = (compiled, holder, opt)
-    return _LBFGS[n]
-
-
 def lbfgs(rec, u0, value_and_grad, max_steps=None):
     """optax L-BFGS (zoom line search) on the host objective `value_and_grad` (the step compiled before
     the run's clock starts). The worst growth is a minimum over operating points, kinked where the worst
     point switches: where the line search finds no step (u unchanged) the memory is cleared and the next
     step is a steepest-descent one."""
-    step, holder, opt = _lbfgs_step(len(u0))
-    holder["fn"] = value_and_grad
+    step, holder, opt = lbfgs_step(len(u0))
+
+    def host(u):
+        try:
+            return value_and_grad(u)
+        except BudgetSpent:
+            return SPENT, np.zeros(len(u0))
+
+    holder["fn"] = host
     u = jnp.asarray(u0, dtype=float)
     state = opt.init(u)
     rec.restart()

@@ -45,7 +45,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .objectives import Conditions, worst_growth, worst_growth_and_grad
-from .optimisation import maximum_deflection, minimum_stability_margin
+from .optimisation import maximum_deflection, minimum_stability_margin, minimum_value
 from .params import ParameterError, check_value, get, replace
 from .presets import load_preset
 
@@ -59,17 +59,24 @@ START_MARGIN = 0.05
 """The start design is the preset's values moved to sigmoid(u) in [0.05, 0.95], off the map's flat ends."""
 
 
+TRANSFORMS = ("log", "box")
+"""The maps of a variable: log-logistic (`log`, lo > 0) and box-logistic (`box`)."""
+STABILITY_SCALE = 10.0
+"""Scale (1/s) of the stability-margin constraint: a margin 10 1/s short of the minimum counts as a violation 1."""
+
+
 @dataclasses.dataclass(frozen=True)
 class Variable:
     """One design variable: the parameter `path`, the entry `index` of a list-valued parameter (None for a
-    scalar), bounds lo < hi in the parameter's SI unit `unit`; log-logistic map when lo > 0, else
-    box-logistic."""
+    scalar), bounds lo < hi in the parameter's SI unit `unit`, the map `transform` (`log`: log-logistic,
+    needs lo > 0; `box`: box-logistic; None: log-logistic when lo > 0, else box-logistic)."""
 
     path: str
     index: int | None
     lo: float
     hi: float
     unit: str
+    transform: str | None = None
 
     @property
     def name(self):
@@ -78,8 +85,8 @@ class Variable:
 
     @property
     def log(self):
-        """Whether the map is log-logistic (lo > 0)."""
-        return self.lo > 0
+        """Whether the map is log-logistic (`transform` "log", or lo > 0 when it is None)."""
+        return self.lo > 0 if self.transform is None else self.transform == "log"
 
 
 def _v(path, lo, hi, unit, index=None):
@@ -142,7 +149,8 @@ class Study:
     """A design study: `base` System, `conditions`, `variables` (a tuple of
     [`Variable`][jaxcorr.design_study.Variable], n of them), `constraints` (callables c(system) -> scalar,
     feasible when >= 0), `u0` (n,) the start in transformed coordinates, `scale` |g0| (W),
-    `penalty_and_grad` the compiled (sum of squared violations, its gradient System). Not a pytree:
+    `penalty_and_grad` the compiled (sum of squared violations, its gradient System), `constraint_names`
+    one name per constraint (`deflection`, `stability_margin`, `traction`). Not a pytree:
     a fixed configuration; the functions below take the coordinates u (n,) as the argument."""
 
     base: Any
@@ -152,6 +160,7 @@ class Study:
     u0: Any
     scale: float
     penalty_and_grad: Any = dataclasses.field(repr=False, compare=False)
+    constraint_names: tuple = ()
 
     @property
     def size(self):
@@ -159,7 +168,10 @@ class Study:
         return len(self.variables)
 
 
-def _check_variables(base, variables):
+def check_variables(base, variables):
+    """ParameterError naming the variable for an index that does not fit its parameter's value, bounds not
+    0 <= lo < hi < inf or outside the parameter's valid range, an unknown transform, the log map with
+    lo <= 0, or a variable given twice."""
     for v in variables:
         value = get(base, v.path)
         if (v.index is None) != (np.ndim(value) == 0):
@@ -168,6 +180,10 @@ def _check_variables(base, variables):
             raise ParameterError(f"{v.name}: index {v.index} outside 0..{len(value) - 1}")
         if not (0 <= v.lo < v.hi and math.isfinite(v.hi)):
             raise ParameterError(f"bounds of {v.name}: need 0 <= LO < HI < inf, got {v.lo:g}:{v.hi:g}")
+        if v.transform not in (None, *TRANSFORMS):
+            raise ParameterError(f"{v.name}: transform {v.transform!r} is not one of {', '.join(TRANSFORMS)}")
+        if v.log and not v.lo > 0:
+            raise ParameterError(f"{v.name}: the log transform needs LO > 0, got LO = {v.lo:g}")
         check_value(v.path, v.lo)
         check_value(v.path, v.hi)
     names = [v.name for v in variables]
@@ -185,15 +201,48 @@ def make_study(n=None, stability_speeds=None):
         raise ValueError(f"n = {n!r} must be an integer in [1, {len(VARIABLES)}]")
     variables = VARIABLES if n is None else VARIABLES[:n]
     base = replace(load_preset(PRESET), TORSION)
-    _check_variables(base, variables)
+    return build_study(base, variables, conditions(), stability_speeds=stability_speeds)
+
+
+def build_study(
+    base,
+    variables,
+    conditions,
+    deflection_limit=DEFLECTION_LIMIT,
+    stability_speeds=None,
+    stability_minimum=0.0,
+    min_tractive_ratio=None,
+):
+    """A study of any `variables` (a sequence of [`Variable`][jaxcorr.design_study.Variable]) of the System
+    `base` over `conditions` (a [`Conditions`][jaxcorr.objectives.Conditions]), with the optional
+    constraints: the static rail deflection under the wheel load at most `deflection_limit` (m; None: no
+    limit), the stability margin of the wheel's rotational loop at least `stability_minimum` (1/s) at
+    every speed of `stability_speeds` (m/s; None: no stability constraint), the tractive ratio (the
+    traction share of the axle, -) at least `min_tractive_ratio` (None: none). The start design is the
+    base's values moved into the bounds (`START_MARGIN`)."""
+    variables = tuple(variables)
+    if not variables:
+        raise ParameterError("a design study needs at least one variable")
+    check_variables(base, variables)
+    if deflection_limit is not None and not (math.isfinite(deflection_limit) and deflection_limit > 0):
+        raise ParameterError(f"deflection_limit = {deflection_limit!r} must be > 0 and finite (m)")
+    if not math.isfinite(stability_minimum):
+        raise ParameterError(f"stability_minimum = {stability_minimum!r} must be finite (1/s)")
+    if min_tractive_ratio is not None:
+        check_value("contact.tractive_ratio", min_tractive_ratio)
     speeds = None if stability_speeds is None else tuple(float(v) for v in np.atleast_1d(stability_speeds))
-    constraints, penalty = _constraints(speeds)
+    limits = (
+        None if deflection_limit is None else float(deflection_limit),
+        speeds,
+        float(stability_minimum),
+        None if min_tractive_ratio is None else float(min_tractive_ratio),
+    )
+    names, constraints, penalty = _constraints(*limits)
     start = [_clip_value(v, _entry(base, v)) for v in variables]
     u0 = to_u(variables, np.array(start))
     base = system_at(base, variables, to_values(variables, u0))
-    cond = conditions()
-    scale = abs(float(worst_growth(base, cond)))
-    return Study(base, cond, tuple(variables), constraints, u0, max(scale, 1e-30), penalty)
+    scale = abs(float(worst_growth(base, conditions)))
+    return Study(base, conditions, variables, constraints, u0, max(scale, 1e-30), penalty, names)
 
 
 def _entry(system, v):
@@ -268,17 +317,23 @@ def system_at(base, variables, values):
 
 
 @functools.cache
-def _constraints(stability_speeds):
-    """(constraints, compiled value and gradient of their penalty): one program per set of speeds, shared
-    by the studies of every size."""
-    constraints = [maximum_deflection(DEFLECTION_LIMIT)]
+def _constraints(deflection_limit, stability_speeds, stability_minimum, min_tractive_ratio):
+    """(names, constraints, compiled value and gradient of their penalty): one program per set of limits,
+    shared by the studies of every size."""
+    named = []
+    if deflection_limit is not None:
+        named.append(("deflection", maximum_deflection(deflection_limit)))
     if stability_speeds is not None:
-        constraints.append(minimum_stability_margin(stability_speeds, 0.0, scale=10.0))
+        margin = minimum_stability_margin(stability_speeds, stability_minimum, scale=STABILITY_SCALE)
+        named.append(("stability_margin", margin))
+    if min_tractive_ratio is not None:
+        named.append(("traction", minimum_value("contact.tractive_ratio", min_tractive_ratio)))
+    constraints = tuple(c for _, c in named)
 
     def pen(system):
         return sum((jnp.minimum(c(system), 0.0) ** 2 for c in constraints), jnp.asarray(0.0))
 
-    return tuple(constraints), jax.jit(jax.value_and_grad(pen))
+    return tuple(n for n, _ in named), constraints, jax.jit(jax.value_and_grad(pen))
 
 
 def _from_system(variables, tree):
@@ -327,3 +382,30 @@ def variables_table(study, u=None):
         (v.name, v.unit, v.lo, v.hi, "log-logistic" if v.log else "box-logistic", float(p))
         for v, p in zip(study.variables, values, strict=True)
     ]
+
+
+def bound_positions(variables, values):
+    """Positions (..., n) of values p (..., n) in their bounds along their maps: 0 at lo, 1 at hi (log
+    or linear in p); sigmoid(u) of the coordinates."""
+    values = np.asarray(values, dtype=float)
+    out = np.empty_like(values)
+    for j, v in enumerate(variables):
+        p = values[..., j]
+        if v.log:
+            out[..., j] = (np.log(p) - math.log(v.lo)) / (math.log(v.hi) - math.log(v.lo))
+        else:
+            out[..., j] = (p - v.lo) / (v.hi - v.lo)
+    return out
+
+
+def bound_hits(study, u, tol=1e-3):
+    """Which bound each variable sits on at u (n,): "lower" or "upper" within `tol` of the span of its map
+    (sigmoid(u) below tol or above 1 - tol), else "" (a list of n strings)."""
+    s = 1.0 / (1.0 + np.exp(-np.asarray(u, dtype=float)))
+    return ["lower" if si < tol else "upper" if si > 1 - tol else "" for si in s]
+
+
+def constraint_values(study, u):
+    """{name: c} of the study's constraints at u (n,): c >= 0 feasible, c < 0 violated (scaled, -)."""
+    system = system_at(study.base, study.variables, to_values(study.variables, u))
+    return {n: float(c(system)) for n, c in zip(study.constraint_names, study.constraints, strict=True)}

@@ -402,6 +402,37 @@ def history_figure(history, paths):
 
 
 @styled
+def study_history_figure(history, positions, names, top=8):
+    """Convergence of a design-study search ([`jaxcorr.design_search.search`][jaxcorr.design_search.search]):
+    the worst growth g (W) against evaluation, and each variable's position in its bounds (0: lower,
+    1: upper; `positions` (evaluations, n), `names` (n,)), the `top` that moved most labelled."""
+    fig = new_figure(11.0, 3.8)
+    ax = fig.add_subplot(1, 2, 1)
+    it = np.asarray(history["iteration"])
+    g = np.asarray(history["worst_growth_w"])
+    feasible = np.asarray(history["violation"]) <= 1e-12
+    ax.plot(it, g, lw=1, label="each evaluation")
+    best = np.maximum.accumulate(np.where(feasible, g, -np.inf))
+    ax.plot(it[np.isfinite(best)], best[np.isfinite(best)], lw=1.5, label="best feasible")
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel(r"worst growth $g$ (W)")
+    ax.grid(True)
+    ax.legend()
+    ax = fig.add_subplot(1, 2, 2)
+    positions = np.asarray(positions)
+    moved = np.argsort(-np.abs(positions[-1] - positions[0]))[:top]
+    for j in range(positions.shape[1]):
+        label = names[j] if j in moved else None
+        ax.plot(it, positions[:, j], lw=1.2 if label else 0.6, color=None if label else "0.75", label=label)
+    ax.set_ylim(-0.03, 1.03)
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel("position in the bounds (0: lower, 1: upper)", fontsize=8)
+    ax.grid(True)
+    ax.legend(fontsize=6, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    return fig
+
+
+@styled
 def sweep_figure(sweep, title):
     """Growth -min Re(W1) at the worst speed and wavelength of a
     [`product_sweep`][jaxcorr.sweep.product_sweep] over one parameter (a line, zero marked) or two

@@ -114,9 +114,9 @@ def test_subsets_and_bad_sizes():
 def test_bad_variable_is_refused():
     base = ds.make_study(1).base
     with pytest.raises(ParameterError, match="index"):
-        ds._check_variables(base, (ds.Variable("wheel.mass", 0, 500.0, 900.0, "kg"),))
+        ds.check_variables(base, (ds.Variable("wheel.mass", 0, 500.0, 900.0, "kg"),))
     with pytest.raises(ParameterError, match="bounds"):
-        ds._check_variables(base, (ds.Variable("wheel.mass", None, 900.0, 500.0, "kg"),))
+        ds.check_variables(base, (ds.Variable("wheel.mass", None, 900.0, 500.0, "kg"),))
 
 
 def _bench():

@@ -142,6 +142,17 @@ def cmd_optimise(args) -> None:
         check_out(args.data, (".csv",), "--data")
     if args.plot:
         check_out(args.plot, FIGURE_EXTENSIONS, "--plot")
+    if args.study:
+        from .study import optimise_study
+
+        return optimise_study(args)
+    if args.variables:
+        raise UsageError("--variables is written by --study only")
+    if not args.vary:
+        raise UsageError("optimise needs --vary PATH=LO:HI (repeatable) or --study FILE.toml")
+    args.starts = 3 if args.starts is None else args.starts
+    args.max_iter = 150 if args.max_iter is None else args.max_iter
+    args.learning_rate = 0.1 if args.learning_rate is None else args.learning_rate
     if args.starts < 1 or args.max_iter < 1:
         raise UsageError(f"--starts = {args.starts} and --max-iter = {args.max_iter} must be >= 1")
     if not args.learning_rate > 0:
@@ -194,10 +205,20 @@ def cmd_optimise(args) -> None:
         f"g = {res.value:.5g} W (was {res.initial_value:.5g} W)",
     )
     fig = history_figure(res.history, list(bounds)) if args.plot else None
+    write_optimised(args, text, res.history, fig)
+
+
+def write_optimised(args, text, history, fig, tables=()) -> None:
+    """Write the outputs of `optimise`, everything computed before: the preset `text` to --out, each
+    (path, columns) of `tables` given a path, the `history` columns to --data and `fig` to --plot."""
     write_text(args.out, text)
     written = [args.out]
+    for path, columns in tables:
+        if path:
+            write_csv(path, columns)
+            written.append(path)
     if args.data:
-        write_csv(args.data, res.history)
+        write_csv(args.data, history)
         written.append(args.data)
     if fig is not None:
         save_figure(fig, args.plot)

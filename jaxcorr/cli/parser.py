@@ -201,9 +201,18 @@ def add_design_parsers(sub) -> None:
     p.add_argument(
         "--vary",
         action="append",
-        required=True,
         metavar="PATH=LO:HI",
-        help="a parameter to vary and its bounds (repeatable)",
+        help="a parameter to vary and its bounds (repeatable; or --study)",
+    )
+    p.add_argument(
+        "--study",
+        metavar="FILE.toml",
+        help="a design study file: base, parameters, conditions, constraints, optimiser (docs/design.md)",
+    )
+    p.add_argument(
+        "--variables",
+        metavar="FILE.csv",
+        help="with --study: start, optimum, bounds and bound hit per variable",
     )
     p.add_argument(
         "--constraint",
@@ -228,11 +237,15 @@ def add_design_parsers(sub) -> None:
         help="another preset (name or .toml) that gets the same design; the worst over all "
         "counts (repeatable; --set applies to each)",
     )
+    p.add_argument("--starts", type=int, help="number of starts (default 3; the first is the preset)")
     p.add_argument(
-        "--starts", type=int, default=3, help="number of starts (default 3; the first is the preset)"
+        "--max-iter", type=int, help="iterations per start (default 150; with --study: the file's iterations)"
     )
-    p.add_argument("--max-iter", type=int, default=150, help="iterations per start (default 150)")
-    p.add_argument("--learning-rate", type=float, default=0.1, help="Adam step in the bounded coordinate")
+    p.add_argument(
+        "--learning-rate",
+        type=float,
+        help="Adam step in the bounded coordinate (default 0.1, or the study's)",
+    )
     p.add_argument("--soft", type=float, metavar="T", help="use the soft-minimum with temperature T (W)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", required=True, help="the best design as a preset (.toml)")
