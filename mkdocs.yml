@@ -118,6 +118,8 @@ nav:
       - jaxcorr.sensitivities: api/sensitivities.md
       - jaxcorr.optimisation: api/optimisation.md
       - jaxcorr.design_study: api/design_study.md
+      - jaxcorr.design_toml: api/design_toml.md
+      - jaxcorr.design_search: api/design_search.md
       - jaxcorr.sweep: api/sweep.md
       - jaxcorr.processes: api/processes.md
       - jaxcorr.wear: api/wear.md

@@ -89,7 +89,7 @@ def optimise_study(args) -> None:
     )
     columns = variables_columns(study, res)
     hits = [(n, b) for n, b in zip(columns["name"], columns["bound"], strict=True) if b]
-    print(f"{study.size} variables, {len(hits)} on a bound" + (": " if hits else ""))
+    print(f"{study.size} variables, {len(hits)} on a bound" + (":" if hits else ""))
     for name, bound in hits:
         print(f"  {name} at its {bound} bound")
     final = ds.constraint_values(study, res.u)
