@@ -162,8 +162,8 @@ def _flatten(table, prefix=""):
     for key, value in table.items():
         if isinstance(value, dict):
             out.update(_flatten(value, f"{prefix}{key}."))
-        else:
-            out[f"{prefix}{key}"] = value
+        else:  # a TOML array is a list-valued parameter (a tuple, as the presets hold them)
+            out[f"{prefix}{key}"] = tuple(value) if isinstance(value, list) else value
     return out
 
 

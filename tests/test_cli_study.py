@@ -92,3 +92,12 @@ def test_bad_study_exits_2_and_writes_nothing(tmp_path, monkeypatch, capsys, tex
     err = capsys.readouterr().err
     assert re.search(match, err), err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+def test_optimise_needs_vary_or_study(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["optimise", "--out", "B.toml"]) == 2
+    assert "--vary PATH=LO:HI (repeatable) or --study FILE.toml" in capsys.readouterr().err
+    assert main(["optimise", "--vary", "wheel.inertia=10:40", "--variables", "v.csv", "--out", "B.toml"]) == 2
+    assert "--variables is written by --study only" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []

@@ -15,7 +15,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXAMPLE = os.path.join(ROOT, "examples", "design_study.toml")
 
 SMALL = {
-    "base": {"preset": "afferrante2009", "set": {"contact": {"tractive_ratio": 0.5}}},
+    "base": {
+        "preset": "afferrante2009",
+        "set": {
+            "contact": {"tractive_ratio": 0.5},
+            "wheel": {"modal_frequencies_hz": [200.0], "modal_damping": [0.02], "modal_masses": [300.0]},
+        },
+    },
     "conditions": {
         "speeds_m_per_s": {"lo": 20, "hi": 50, "n": 4},
         "wavelengths_mm": [30, 60, 90, 120],
@@ -51,6 +57,7 @@ def test_example_builds_the_study_of_make_study():
 def test_small_study_reads_every_entry():
     spec = dt.study_from_dict(copy.deepcopy(SMALL))
     assert float(spec.base.contact.tractive_ratio) == 0.5  # the nested [base.set] table, flattened
+    assert spec.base.wheel.modal_frequencies_hz == (200.0,)  # an array: a list-valued parameter
     np.testing.assert_allclose(spec.conditions.speeds, [20, 30, 40, 50])
     np.testing.assert_allclose(spec.conditions.wavelengths, [0.03, 0.06, 0.09, 0.12])
     np.testing.assert_allclose(spec.stability_speeds, [20.0])  # 72 km/h
@@ -167,3 +174,16 @@ def test_bad_files_are_refused(tmp_path):
     comments.write_text("# nothing but a comment\n")
     with pytest.raises(ParameterError, match="empty study"):
         dt.load_study(comments)
+
+
+def test_list_valued_parameters_take_an_index():
+    d = copy.deepcopy(SMALL)
+    d["parameters"].append({"path": "wheel.modal_frequencies_hz", "index": 0, "lo": 150.0, "hi": 250.0})
+    spec = dt.study_from_dict(d)
+    assert spec.variables[-1].name == "wheel.modal_frequencies_hz[0]" and spec.variables[-1].unit == "Hz"
+    for index, match in ((None, r"is a list; give index = 0..0"), (3, r"index 3 outside 0..0")):
+        d["parameters"][-1]["index"] = index
+        if index is None:
+            del d["parameters"][-1]["index"]
+        with pytest.raises(ParameterError, match=match):
+            dt.study_from_dict(d)
