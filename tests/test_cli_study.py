@@ -101,3 +101,16 @@ def test_optimise_needs_vary_or_study(tmp_path, monkeypatch, capsys):
     assert main(["optimise", "--vary", "wheel.inertia=10:40", "--variables", "v.csv", "--out", "B.toml"]) == 2
     assert "--variables is written by --study only" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_study_too_large_for_the_memory_is_refused_before_it_runs(tmp_path, monkeypatch, capsys):
+    from jaxcorr.cli import resources
+
+    monkeypatch.setattr(resources, "available_bytes", lambda: 1e9)
+    monkeypatch.chdir(tmp_path)
+    big = STUDY.replace("n = 4 }", "n = 30000 }").replace("n = 46 }", "n = 30000 }")
+    (tmp_path / "s.toml").write_text(big)
+    assert main(["optimise", "--study", "s.toml", "--out", "B.toml"]) == 2
+    err = capsys.readouterr().err
+    assert "optimise would need about" in err and "more than the 1 GB available" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
