@@ -159,6 +159,7 @@ def nelder_mead(rec, u0):
     """SciPy Nelder-Mead, simplex steps of 0.5 in u, restarted while the budget lasts."""
     from scipy.optimize import minimize
 
+    rec.restart()  # the first import of SciPy's optimiser (~1 s on a loaded machine) is not the run's
     u = np.asarray(u0, dtype=float)
     try:
         while True:
@@ -182,6 +183,7 @@ def cma_es(rec, u0, seed):
         raise SystemExit(
             "CMA-ES needs the cma package: pip install -e .[bench]  (or: pip install cma)"
         ) from None
+    rec.restart()  # nor the import of cma
     es = cma.CMAEvolutionStrategy(list(u0), 0.5, {"seed": seed + 1, "verbose": -9, "maxfevals": 10**9})
     try:
         while True:

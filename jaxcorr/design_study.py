@@ -409,3 +409,14 @@ def constraint_values(study, u):
     """{name: c} of the study's constraints at u (n,): c >= 0 feasible, c < 0 violated (scaled, -)."""
     system = system_at(study.base, study.variables, to_values(study.variables, u))
     return {n: float(c(system)) for n, c in zip(study.constraint_names, study.constraints, strict=True)}
+
+
+def elasticities(study, u):
+    """(g, dg/dp, elasticity) of the worst growth at u (n,): g (W), its exact gradient (n,) in W per the SI
+    unit of each variable, and the elasticities (p_i/g) dg/dp_i (n,; -): the relative change of g per
+    relative change of p_i (positive: raising p_i makes g more negative, faster growth)."""
+    values = to_values(study.variables, u)
+    g, dg = worst_growth_and_grad(system_at(study.base, study.variables, values), study.conditions)
+    g = float(g)
+    grad = _from_system(study.variables, dg)
+    return g, grad, values * grad / g

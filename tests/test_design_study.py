@@ -86,6 +86,16 @@ def test_gradient_equals_central_differences(study, exact):
         assert grad[i] == pytest.approx(fd, rel=1e-5), name
 
 
+def test_elasticities_chain_to_the_loss_gradient(study, exact):
+    g, grad_p, elasticity = ds.elasticities(study, study.u0)
+    assert g == pytest.approx(-study.scale, rel=1e-12)
+    # feasible start: dL/du = -(dg/dp)(dp/du) / |g0|
+    expected = -grad_p * ds.value_slopes(study.variables, study.u0) / study.scale
+    np.testing.assert_allclose(exact[1], expected, rtol=1e-10, atol=1e-14)
+    values = ds.to_values(study.variables, study.u0)
+    np.testing.assert_allclose(elasticity, values * grad_p / g, rtol=1e-12)
+
+
 def test_constraints_evaluate_and_penalise(study):
     system = study.base
     deflection = float(rail_deflection(system))
