@@ -150,6 +150,11 @@ def _every_figure(monkeypatch):
         "history": plots.history_figure(
             {"start": np.zeros(4), "iteration": np.arange(4), "worst_growth_w": -np.arange(4.0)}, []
         ),
+        "study_history": plots.study_history_figure(
+            {"iteration": np.arange(4), "worst_growth_w": -np.arange(4.0)[::-1], "violation": np.zeros(4)},
+            np.linspace(0.0, 1.0, 8).reshape(4, 2),
+            ["track.pad_stiffness", "wheel.inertia"],
+        ),
         "sweep": plots.sweep_figure(sweep2, "afferrante2009: worst growth"),
         "simulate": plots.simulation_figure(
             simulation_out(), "grassie_br_concrete: " + plots.quantity("V", 30)
