@@ -86,6 +86,16 @@ def test_gradient_equals_central_differences(study, exact):
         assert grad[i] == pytest.approx(fd, rel=1e-5), name
 
 
+def test_elasticities_chain_to_the_loss_gradient(study, exact):
+    g, grad_p, elasticity = ds.elasticities(study, study.u0)
+    assert g == pytest.approx(-study.scale, rel=1e-12)
+    # feasible start: dL/du = -(dg/dp)(dp/du) / |g0|
+    expected = -grad_p * ds.value_slopes(study.variables, study.u0) / study.scale
+    np.testing.assert_allclose(exact[1], expected, rtol=1e-10, atol=1e-14)
+    values = ds.to_values(study.variables, study.u0)
+    np.testing.assert_allclose(elasticity, values * grad_p / g, rtol=1e-12)
+
+
 def test_constraints_evaluate_and_penalise(study):
     system = study.base
     deflection = float(rail_deflection(system))
@@ -114,9 +124,9 @@ def test_subsets_and_bad_sizes():
 def test_bad_variable_is_refused():
     base = ds.make_study(1).base
     with pytest.raises(ParameterError, match="index"):
-        ds._check_variables(base, (ds.Variable("wheel.mass", 0, 500.0, 900.0, "kg"),))
+        ds.check_variables(base, (ds.Variable("wheel.mass", 0, 500.0, 900.0, "kg"),))
     with pytest.raises(ParameterError, match="bounds"):
-        ds._check_variables(base, (ds.Variable("wheel.mass", None, 900.0, 500.0, "kg"),))
+        ds.check_variables(base, (ds.Variable("wheel.mass", None, 900.0, 500.0, "kg"),))
 
 
 def _bench():
