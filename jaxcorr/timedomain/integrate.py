@@ -49,6 +49,7 @@ from .._checks import check_finite, check_nonnegative
 from ..bogie import check_spacings
 from ..params import DiscreteTrack, ParameterError, ParameterTypeError, System, validate
 from . import contact, patch, wheels
+from . import rail_surface as surf
 from . import track as trk
 
 STEPS_PER_PERIOD = 10
@@ -71,7 +72,9 @@ class Plan:
     `fastsim` and `transient_fastsim` ([`patch.PatchSpec`][jaxcorr.timedomain.patch.PatchSpec]; None for the
     scalar laws). `x_start` and [`positions`][jaxcorr.timedomain.integrate.Plan.positions] are the leading
     wheel's; wheel j is at x - s_j. torsion: whether the wheel turns on an elastic axle (`model.wheel_rotation
-    = "torsion"`); drive: whether that axle's drive has a finite inertia.
+    = "torsion"`); drive: whether that axle's drive has a finite inertia. rail_longitudinal: the
+    `model.rail_longitudinal` the plan was made for (`surface`: the rail's axial modes, the head term and a
+    residual surface coordinate per contact, [`rail_surface`][jaxcorr.timedomain.rail_surface]).
     """
 
     speed: float
@@ -92,6 +95,7 @@ class Plan:
     patch: Any = None
     torsion: bool = False
     drive: bool = False
+    rail_longitudinal: str = "rigid"
 
     @property
     def n_wheels(self):
@@ -143,7 +147,9 @@ class State(NamedTuple):
     om (rad/s); lagged creep force q (N); traction: the traction map of `transient_fastsim` at the
     previous step ([`patch.Traction`][jaxcorr.timedomain.patch.Traction], with a leading wheel axis for
     several wheels; None for the other laws); with the axle torsion model, the twist between the wheel and the
-    drive (rad) and the drive's angular speed om_drive (rad/s), else (0,). The wheel states are scalars ((1,)
+    drive (rad) and the drive's angular speed om_drive (rad/s), else (0,). With `model.rail_longitudinal =
+    "surface"`: the rail's axial modal u, ud (N,) and each contact's residual surface coordinate ur, urd
+    (m, m/s; [`rail_surface`][jaxcorr.timedomain.rail_surface]), else None. The wheel states are scalars ((1,)
     for zb, zbd) for one wheel, (n_wheels,) for several."""
 
     w: Any
@@ -161,6 +167,10 @@ class State(NamedTuple):
     traction: Any = None
     twist: Any = None
     om_drive: Any = None
+    u: Any = None
+    ud: Any = None
+    ur: Any = None
+    urd: Any = None
 
 
 class Record(NamedTuple):
@@ -204,6 +214,12 @@ def check_system(system):
         )
     if float(wheel.sprung_mass) > 0 and not float(wheel.suspension_stiffness) > 0:
         raise ParameterError("wheel.suspension_stiffness must be > 0 (N/m) with a sprung mass")
+    value = float(system.track.pad_longitudinal_loss_factor)
+    if system.model.rail_longitudinal == "surface" and value != 0:
+        raise ParameterError(
+            f"track.pad_longitudinal_loss_factor = {value:g}: hysteretic damping has no causal time-domain "
+            "form; give a viscous damping (track.pad_longitudinal_damping)"
+        )
 
 
 def _linear_rate(system, tm, length, x, speed, suspension, q_omega=None):
@@ -215,13 +231,27 @@ def _linear_rate(system, tm, length, x, speed, suspension, q_omega=None):
     wheel = system.wheel
     xs = np.atleast_1d(np.asarray(x, dtype=float))
     extra = 2 if suspension else 1
-    size = d + extra * xs.size
+    surface = tm.ka is not None  # then one residual surface coordinate per wheel, after the wheels
+    size = d + (extra + surface) * xs.size
     big_m = np.concatenate(
         [mass] + [[float(wheel.mass)] + [float(wheel.sprung_mass)] * (extra - 1)] * xs.size
     )
+    if q_omega is None and (surface or not math.isinf(float(wheel.inertia))):
+        q_omega = float(friction.steady_coefficients(system, speed).q_omega)
     big_k = np.zeros((size, size))
     big_c = np.zeros_like(big_k)
     big_k[:d, :d], big_c[:d, :d] = stiff, damp
+    if surface:
+        omega_r = surf.residual_frequency(system.track, length, n, xp=np)
+        k = np.asarray(tm.k)
+        g_t = np.array(
+            [
+                float(surf.tangential_residual(system.track, tm, length, xj, np.sin(k * xj), np.cos(k * xj)))
+                for xj in xs
+            ]
+        )
+        big_m = np.concatenate([big_m, 1 / (g_t * omega_r**2)])
+        big_k[size - xs.size :, size - xs.size :] = np.diag(1 / g_t)
     for j, xj in enumerate(xs):
         dw = d + extra * j
         phi = np.zeros(size)
@@ -233,13 +263,16 @@ def _linear_rate(system, tm, length, x, speed, suspension, q_omega=None):
             e[dw], e[dw + 1] = 1.0, -1.0
             big_k += float(wheel.suspension_stiffness) * np.outer(e, e)
             big_c += float(wheel.suspension_damping) * np.outer(e, e)
+        if surface:  # the creep law damps the surface's slip u_s' = (modal + residual)'
+            lon = np.zeros(size)
+            lon[:d] = np.asarray(surf.surface_shapes(tm, xj)[1])
+            lon[size - xs.size + j] = 1.0
+            big_c += abs(q_omega) / float(wheel.radius) * np.outer(lon, lon)
     s = 1 / np.sqrt(big_m)
     omega_max = math.sqrt(max(np.linalg.eigvalsh(s[:, None] * big_k * s[None, :]).max(), 0.0))
     damp_max = max(np.linalg.eigvalsh(s[:, None] * big_c * s[None, :]).max(), 0.0)
     rates = [omega_max, damp_max]
     if not math.isinf(float(wheel.inertia)):
-        if q_omega is None:
-            q_omega = float(friction.steady_coefficients(system, speed).q_omega)
         rates.append(abs(q_omega) * float(wheel.radius) / float(wheel.inertia))
         k_t, c_t = float(wheel.axle_torsional_stiffness), float(wheel.axle_torsional_damping)
         if system.model.wheel_rotation == "torsion":
@@ -327,7 +360,8 @@ def make_plan(
     else:
         x_start, length, n_supports = margin + s_max, travel + 2 * margin + s_max, None
     n_modes = trk.n_modes_for(track, length, 2 * f_max_hz)
-    tm = trk.modal_track(track, length, n_modes)
+    surface = system.model.rail_longitudinal == "surface"
+    tm = trk.modal_track(track, length, n_modes, longitudinal=surface)
     suspension = float(system.wheel.sprung_mass) > 0
     try:
         torsion = stability.torsion(system)
@@ -379,6 +413,7 @@ def make_plan(
         patch=spec,
         torsion=torsion,
         drive=not math.isinf(float(system.wheel.drive_inertia)),
+        rail_longitudinal=system.model.rail_longitudinal,
     )
 
 
@@ -408,12 +443,14 @@ def _fastsim_q_omega(system, speed, elements, cover):
 
 
 def _split(tm, vec):
+    """(w, psi, z) of the dense coordinates (and u, the axial modes, as a fourth with `longitudinal`)."""
     n, p = tm.k.shape[0], trk.n_points(tm)
     empty = jnp.zeros(0, vec.dtype)
     w = vec[:n]
     psi = vec[n : 2 * n] if tm.m_psi is not None else empty
-    z = vec[vec.shape[0] - p :] if tm.ms is not None else empty
-    return w, psi, z
+    end = vec.shape[0] - (0 if tm.ka is None else n)
+    z = vec[end - p : end] if tm.ms is not None else empty
+    return (w, psi, z) if tm.ka is None else (w, psi, z, vec[end:])
 
 
 def _start_positions(plan):
@@ -435,10 +472,19 @@ def initial_state(system, plan, profile):
 def _initial_state(system, plan, r0):
     """[`initial_state`][jaxcorr.timedomain.integrate.initial_state] from the profile height(s) r0 (m) under
     the wheel(s) at t = 0."""
-    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
+    tm = _modal(system, plan)
     p0 = system.contact.normal_load
     x0 = _start_positions(plan)
-    w, psi, z = _split(tm, trk.static_deflection(tm, p0, x0))
+    ones = 1.0 if plan.n_wheels == 1 else jnp.ones(plan.n_wheels)
+    q0 = wheels.mean_tangential_force(system, plan.speed) * ones
+    axial = {}
+    if tm.ka is None:
+        w, psi, z = _split(tm, trk.static_deflection(tm, p0, x0))
+    else:  # the static tangential force Q0 at the surface too
+        w, psi, z, u = _split(tm, surf.static_state(tm, p0, q0, x0))
+        kx = jnp.asarray(x0)[..., None] * tm.k
+        g_t = surf.tangential_residual(system.track, tm, plan.length, x0, jnp.sin(kx), jnp.cos(kx))
+        axial = dict(u=u, ud=jnp.zeros_like(u), ur=g_t * q0, urd=jnp.zeros_like(g_t * q0))
     phi = trk.mode_shapes(tm, x0)
     g = trk.residual_compliance(system.track, tm, plan.length, x0, phi)
     _, delta0 = contact.hertz_constant(system)
@@ -448,7 +494,6 @@ def _initial_state(system, plan, r0):
         zb = zb[None] if plan.n_wheels == 1 else zb
     else:
         zb = jnp.zeros(0)
-    ones = 1.0 if plan.n_wheels == 1 else jnp.ones(plan.n_wheels)
     om = fd_contact.steady_angular_speed(system, plan.speed) * ones
     traction = None
     if plan.patch is not None:
@@ -461,7 +506,6 @@ def _initial_state(system, plan, r0):
                 traction = jax.tree_util.tree_map(
                     lambda a: jnp.broadcast_to(a, (plan.n_wheels,) + jnp.shape(a)), traction
                 )
-    q0 = wheels.mean_tangential_force(system, plan.speed) * ones
     if plan.torsion:
         twist, om_drive = q0 * system.wheel.radius / system.wheel.axle_torsional_stiffness, om
     else:
@@ -482,7 +526,15 @@ def _initial_state(system, plan, r0):
         traction=traction,
         twist=twist,
         om_drive=om_drive,
+        **axial,
     )
+
+
+def _modal(system, plan):
+    """The plan's [`ModalTrack`][jaxcorr.timedomain.track.ModalTrack] of `system` (with the axial modes for
+    `model.rail_longitudinal = "surface"`)."""
+    surface = plan.rail_longitudinal == "surface"
+    return trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports, longitudinal=surface)
 
 
 def _half_step_positions(plan):
@@ -501,21 +553,32 @@ def _wheel_profiles(plan, profile):
     return jnp.interp(jnp.asarray(_half_step_positions(plan)), jnp.asarray(plan.profile_positions()), profile)
 
 
-def _contact(system, plan, tm, c_hertz, state, x, r, phi):
+def _contact(system, plan, tm, c_hertz, state, x, r, phi, cphi=None):
     g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
     w_modal = jnp.sum(phi * state.w, axis=-1)
     p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
-    eps = 1 - state.om * system.wheel.radius / plan.speed
+    if cphi is None:
+        eps = 1 - state.om * system.wheel.radius / plan.speed
+    else:  # the rail surface's longitudinal velocity reduces the slip
+        _, r_psi = surf.residual_terms(system.track, tm, plan.length, x, phi, cphi)
+        rail = (
+            surf.surface_velocity(tm, state, phi, cphi)
+            + state.urd
+            + surf.convected_slip(tm, plan.speed, r_psi, p)
+        )
+        eps = 1 - (state.om * system.wheel.radius + rail) / plan.speed
     return p, eps, w_modal + g * p
 
 
 def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
-    """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x), with the
+    """d state / dt at wheel position x (m), profile height r (m), mode shapes phi = sin(k x) (with
+    `model.rail_longitudinal = "surface"`, the pair (sin(k x), cos(k x))), with the
     sleepers of a discrete track in sleeper-mode coordinates
     ([`track.to_sleeper_modes`][jaxcorr.timedomain.track.to_sleeper_modes]); also returns (P, Q, eps, rail
     displacement at the contact, aux) for the record. creep: (P, eps) -> (Q, aux), the creep law of the stage
     (default: the plan's scalar law, aux None)."""
-    p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi)
+    phi, cphi = phi if isinstance(phi, tuple) else (phi, None)
+    p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi, cphi)
     if creep is None:
         q_steady, aux = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11), None
         q_steady = friction.factor(system, plan.speed * eps) * q_steady  # model.friction_law
@@ -541,6 +604,21 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
     else:
         om_rate = wheels.angular_acceleration(system, q, plan.speed)
         twist_rate, drive_rate = state.twist, state.om_drive
+    axial = {}
+    if cphi is not None:  # the head term: Q at the surface, an axial force and a moment h Q
+        on_u, on_rotation = surf.tangential_loads(tm, q, phi, cphi)
+        if f_psi is None:
+            a_w = a_w + on_rotation / tm.m_w
+        else:
+            a_psi = a_psi + on_rotation / tm.m_psi
+        g_t = surf.tangential_residual(system.track, tm, plan.length, x, phi, cphi)
+        omega_r = surf.residual_frequency(system.track, plan.length, plan.n_modes)
+        axial = dict(
+            u=state.ud,
+            ud=(surf.axial_forces(tm, state.u, state.ud) + on_u) / tm.m_w,
+            ur=state.urd,
+            urd=surf.residual_accelerations(system.track, g_t, omega_r, q, state.ur, state.urd),
+        )
     return State(
         w=state.wd,
         wd=a_w,
@@ -556,11 +634,13 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
         q=q_rate * jnp.ones_like(state.q),
         twist=twist_rate,
         om_drive=drive_rate,
+        **axial,
     ), (p, q, eps, w_rail, aux)
 
 
 def _pass(system, plan, profile, state0=None):
-    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
+    tm = _modal(system, plan)
+    surface = tm.ka is not None
     c_hertz, _ = contact.hertz_constant(system)
     dt = plan.dt
     profile = _wheel_profiles(plan, profile)
@@ -597,15 +677,16 @@ def _pass(system, plan, profile, state0=None):
         (x0, xh), (r0, rh), x1, r1 = inp
         sinh, cosh = sin0 * c_half + cos0 * s_half, cos0 * c_half - sin0 * s_half
         sin1, cos1 = sinh * c_half + cosh * s_half, cosh * c_half - sinh * s_half
-        k1, (p, q, eps, w_rail, aux) = deriv(y, x0, r0, sin0, laws(traction)[0])
+        shapes = ((sin0, cos0), (sinh, cosh), (sin1, cos1)) if surface else (sin0, sinh, sin1)
+        k1, (p, q, eps, w_rail, aux) = deriv(y, x0, r0, shapes[0], laws(traction)[0])
         forces = None
         if aux is not None:
             forces, marched = aux
             traction = traction if marched is None else marched
         _, half_stage, last = laws(traction)
-        k2, _ = deriv(y + dt / 2 * k1, xh, rh, sinh, half_stage)
-        k3, _ = deriv(y + dt / 2 * k2, xh, rh, sinh, half_stage)
-        k4, _ = deriv(y + dt * k3, x1, r1, sin1, last)
+        k2, _ = deriv(y + dt / 2 * k1, xh, rh, shapes[1], half_stage)
+        k3, _ = deriv(y + dt / 2 * k2, xh, rh, shapes[1], half_stage)
+        k4, _ = deriv(y + dt * k3, x1, r1, shapes[2], last)
         state = unravel(y)
         if forces is None:
             rec = (p, q, eps, state.om, plan.speed * eps * q, state.zw, w_rail)
@@ -688,6 +769,16 @@ def check_profile(plan, profile):
         check_finite("profile", profile, "m")
 
 
+def check_plan(system, plan):
+    """ParameterError unless `plan` was made for `system`'s `model.rail_longitudinal` (the step rule and the
+    state differ)."""
+    if plan.rail_longitudinal != system.model.rail_longitudinal:
+        raise ParameterError(
+            f"model.rail_longitudinal = {system.model.rail_longitudinal!r} but the plan was made for "
+            f"{plan.rail_longitudinal!r}: make the plan with this system"
+        )
+
+
 def simulate(system, plan, profile):
     """One pass of the wheel over the rail profile from static equilibrium: a
     [`Record`][jaxcorr.timedomain.integrate.Record].
@@ -716,6 +807,7 @@ def simulate(system, plan, profile):
     ([`check_profile`][jaxcorr.timedomain.integrate.check_profile]), before anything is compiled.
     """
     check_profile(plan, profile)
+    check_plan(system, plan)
     return _simulate(system, plan, profile)
 
 
@@ -728,6 +820,7 @@ def run_from(system, plan, profile, state0):
     """Like [`simulate`][jaxcorr.timedomain.integrate.simulate] from a given
     [`State`][jaxcorr.timedomain.integrate.State] `state0`; returns (final State, Record)."""
     check_profile(plan, profile)
+    check_plan(system, plan)
     return _run_from(system, plan, profile, state0)
 
 
@@ -740,12 +833,14 @@ def mechanical_energy(system, plan, state, profile_height=0.0, x=None):
     """Mechanical energy of track and wheel (J): kinetic + elastic energy of the track, wheel (and
     sprung mass) kinetic energy, the potential -P0 z of the static load, the Hertz energy
     (2/5) C_H delta^2.5 and the residual-compliance energy g P^2 / 2 at the contact (x: wheel position,
-    default x_start; with several wheels, summed over them, x their positions, default x_start - s_j).
-    Conserved when every damper is zero and the contact transmits no creep force."""
-    tm = trk.modal_track(system.track, plan.length, plan.n_modes, plan.n_supports)
+    default x_start; with several wheels, summed over them, x their positions, default x_start - s_j);
+    with `model.rail_longitudinal = "surface"` also the axial modes' and each residual surface coordinate's
+    energy. Conserved when every damper is zero and the contact transmits no creep force."""
+    tm = _modal(system, plan)
     mass, stiff, _ = trk.dense_matrices(tm)
-    q = jnp.concatenate([state.w, state.psi, state.z])
-    v = jnp.concatenate([state.wd, state.psid, state.zd])
+    axial = tm.ka is not None
+    q = jnp.concatenate([state.w, state.psi, state.z] + ([state.u] if axial else []))
+    v = jnp.concatenate([state.wd, state.psid, state.zd] + ([state.ud] if axial else []))
     energy = 0.5 * v @ (mass * v) + 0.5 * q @ (stiff @ q)
     wheel, p0 = system.wheel, system.contact.normal_load
     energy = energy + 0.5 * wheel.mass * jnp.sum(state.zwd**2)
@@ -764,4 +859,9 @@ def mechanical_energy(system, plan, state, profile_height=0.0, x=None):
     g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
     p = contact.normal_force(c_hertz, state.zw - phi @ state.w + profile_height, g)
     delta = (p / c_hertz) ** (2 / 3)
+    if axial:
+        kx = jnp.asarray(x)[..., None] * tm.k
+        g_t = surf.tangential_residual(system.track, tm, plan.length, x, jnp.sin(kx), jnp.cos(kx))
+        omega_r = surf.residual_frequency(system.track, plan.length, plan.n_modes)
+        energy = energy + jnp.sum(0.5 * state.urd**2 / (g_t * omega_r**2) + 0.5 * state.ur**2 / g_t)
     return energy + jnp.sum(0.4 * c_hertz * delta**2.5 + 0.5 * g * p**2)

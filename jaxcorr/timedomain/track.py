@@ -42,7 +42,11 @@ class ModalTrack(NamedTuple):
     (N,); m_psi, kwp, kpp, cwp, cpp: the Timoshenko rotation terms (None for Euler); proj: (N, n_pts)
     sin(k_n x_j) for discrete supports, None for continuous (identity); fold: the (S, S) block of
     which proj is the folded form (`_sine_block`), None for continuous; kp, cp: pad stiffness/damping
-    per point; ms, kb, cb: sleeper mass and ballast per point (None for one layer).
+    per point; ms, kb, cb: sleeper mass and ballast per point (None for one layer). The rail's axial modes
+    U_n sin(k_n x) (only with `longitudinal`, else None): head, the running surface's height h above the
+    neutral axis (m); ka, ca: axial modal stiffness EA k_n^2 L/2 and damping (N/m, N s/m; modal mass m_w);
+    kx, cx: the longitudinal pad stiffness/damping per point, to ground
+    ([`rail_surface`][jaxcorr.timedomain.rail_surface]).
     """
 
     k: Any
@@ -61,6 +65,11 @@ class ModalTrack(NamedTuple):
     ms: Any
     kb: Any
     cb: Any
+    head: Any = None
+    ka: Any = None
+    ca: Any = None
+    kx: Any = None
+    cx: Any = None
 
 
 def check_track(track):
@@ -108,17 +117,19 @@ def bending_frequencies(track, length, n_modes, xp=jnp):
     return xp.sqrt(2 * c / (b + xp.sqrt(b * b - 4 * a * c)))
 
 
-def modal_track(track, length, n_modes, n_supports=None):
+def modal_track(track, length, n_modes, n_supports=None, longitudinal=False):
     """The [`ModalTrack`][jaxcorr.timedomain.track.ModalTrack] of `track` on a rail of `length` (m) with
     `n_modes` modes and, for a discrete track, `n_supports` sleepers (default: length / spacing, which needs a
-    concrete spacing); the sizes are static, and it is differentiable in every parameter of `track`."""
+    concrete spacing); the sizes are static, and it is differentiable in every parameter of `track`.
+    longitudinal: also the rail's n_modes axial modes on the longitudinal pads and the head height
+    (`model.rail_longitudinal = "surface"`)."""
     if isinstance(track, DiscreteTrack) and n_supports is None:
         n_supports = int(round(length / float(track.spacing)))
-    return _modal_track(track, length, n_modes, n_supports)
+    return _modal_track(track, length, n_modes, n_supports, bool(longitudinal))
 
 
-@functools.partial(jax.jit, static_argnames=("n_modes", "n_supports"))
-def _modal_track(track, length, n_modes, n_supports):
+@functools.partial(jax.jit, static_argnames=("n_modes", "n_supports", "longitudinal"))
+def _modal_track(track, length, n_modes, n_supports, longitudinal=False):
     rail = track.rail
     half = length / 2
     k = jnp.arange(1, n_modes + 1) * jnp.pi / length
@@ -153,6 +164,17 @@ def _modal_track(track, length, n_modes, n_supports):
     if track.layers == 2:
         ms = track.sleeper_mass * scale
         kb, cb = track.ballast_stiffness * scale, track.ballast_damping * scale
+    axial = {}
+    if longitudinal:
+        # fixed ends (u = 0), the sine modes of the bending: the sleepers fold the same way
+        ka = rail.youngs_modulus * rail.area * k**2 * half
+        axial = dict(
+            head=rail.head_height,
+            ka=ka,
+            ca=eta * jnp.sqrt(ka * m_w),
+            kx=track.pad_longitudinal_stiffness * scale,
+            cx=track.pad_longitudinal_damping * scale,
+        )
     return ModalTrack(
         k=k,
         m_w=m_w,
@@ -170,6 +192,7 @@ def _modal_track(track, length, n_modes, n_supports):
         ms=ms,
         kb=kb,
         cb=cb,
+        **axial,
     )
 
 
@@ -301,8 +324,9 @@ def track_forces_in_sleeper_modes(tm, w, wd, psi, psid, zeta, zetad):
 @jax.jit
 def dense_matrices(tm):
     """Dense mass (diagonal, as a vector), stiffness and damping matrices of the track alone, ordered [W, Psi
-    (Timoshenko), Z (two layers)]. The same model as [`track_forces`][jaxcorr.timedomain.track.track_forces]
-    (tested)."""
+    (Timoshenko), Z (two layers), U (axial modes, with `longitudinal`)]. The same model as
+    [`track_forces`][jaxcorr.timedomain.track.track_forces] (tested); the axial modes are uncoupled from the
+    others here (they meet the bending only at the contacts, through the head height)."""
     n, p = tm.k.shape[0], n_points(tm)
     proj = jnp.eye(n) if tm.proj is None else tm.proj
     blocks_k = [[jnp.diag(tm.kww) + tm.kp * proj @ proj.T]]
@@ -322,7 +346,16 @@ def dense_matrices(tm):
             zero_psi = [jnp.zeros((p, n))] if tm.m_psi is not None else []
             blocks.append([-coef * proj.T] + zero_psi + [(coef + ground) * jnp.eye(p)])
         masses.append(jnp.full(p, tm.ms))
-    return jnp.concatenate(masses), jnp.block(blocks_k), jnp.block(blocks_c)
+    mass, stiff, damp = jnp.concatenate(masses), jnp.block(blocks_k), jnp.block(blocks_c)
+    if tm.ka is None:
+        return mass, stiff, damp
+    k_u, c_u = jnp.diag(tm.ka) + tm.kx * proj @ proj.T, jnp.diag(tm.ca) + tm.cx * proj @ proj.T
+    zero = jnp.zeros((stiff.shape[0], n))
+    return (
+        jnp.concatenate([mass, jnp.full(n, tm.m_w)]),
+        jnp.block([[stiff, zero], [zero.T, k_u]]),
+        jnp.block([[damp, zero], [zero.T, c_u]]),
+    )
 
 
 @jax.jit

@@ -75,7 +75,10 @@ class Validation(NamedTuple):
     ([`moving_bogie_response`][jaxcorr.timedomain.validate.moving_bogie_response]), same keys, complex (n,
     n_wheels), else None; reference: what `linear` is; patch: for the FASTSIM laws, sim / the law linearised
     on the plan's own grid ([`patch_linear.response`][jaxcorr.timedomain.patch_linear.response]), same keys,
-    complex (n,), else None."""
+    complex (n,), else None; convected: with `model.rail_longitudinal = "surface"` (one wheel, scalar
+    law), sim / the linear model with the convection of the rail's surface field by the moving load
+    ([`convected_response`][jaxcorr.timedomain.validate.convected_response]), same keys, complex (n,), else
+    None."""
 
     frequency_hz: Any
     wavelength: Any
@@ -88,6 +91,7 @@ class Validation(NamedTuple):
     moving: Any = None
     reference: str = "coupling.response, steady law, no lag"
     patch: Any = None
+    convected: Any = None
 
 
 def static_elements(system, spec) -> int:
@@ -221,6 +225,10 @@ def validation_table(
         h0 = np.asarray(receptance(system.track, 2 * np.pi * f))
         hv = moving_receptance(system.track, 2 * np.pi * f, speed)
         doppler = (np.abs(hv / h0) - 1, np.degrees(np.angle(hv / h0)))
+    convected = None
+    if system.model.rail_longitudinal == "surface" and plan.n_wheels == 1 and plan.patch is None:
+        conv = convected_response(steady_linear(system, amplitude), speed, wavelengths)
+        convected = {key: sim[key] / conv[key] for key in sim}
     moving = None
     if isinstance(system.track, ContinuousTrack) and plan.n_wheels > 1:
         mv = moving_bogie_response(steady_linear(system, amplitude), speed, wavelengths, plan.wheel_offsets)
@@ -238,6 +246,7 @@ def validation_table(
         moving=moving,
         reference=reference,
         patch=own_ratio,
+        convected=convected,
     )
 
 
@@ -350,6 +359,42 @@ def contact_loss_amplitude(system, speed, wavelength):
     predicts a negative contact force, i.e. the wheel must leave the rail."""
     lin = response(steady_linear(system, 1.0), speed, wavelength)
     return float(system.contact.normal_load) / abs(complex(lin.p1))
+
+
+def convected_response(system, speed, wavelength, step=1e-4, relative=1e-4):
+    """The one-wheel linear response (p1, q1, omega1, w1: complex (n,)) of `system` (with
+    `model.rail_longitudinal = "surface"`) to first order in the load's speed V (m/s) in the rail's surface
+    field. A load P e^{i omega t} moving at V on a uniform rail carries the field H_V(ξ) = H(ξ) + i V ∂²H/∂ξ∂omega
+    (ξ = x - V t: the expansion of [`moving_receptance`][jaxcorr.timedomain.validate.moving_receptance]), and
+    the rail's material under the load moves at (∂_t - V ∂_ξ) (H_V e^{i omega t}), so the surface slip per unit
+    load is i omega H - V ∂/∂ξ ∂/∂omega (omega H). The vertical point receptance is even in ξ and keeps no
+    first-order term (the normal contact sees a displacement, not a velocity); H_lv is odd (zero on the load)
+    but its slope is not: the rail's rotation under the moving wheel slips the surface, a term first order in
+    V that the stationary receptances of [`jaxcorr.coupling.response`][jaxcorr.coupling.response] leave out.
+    Here the longitudinal rows of the 2 x 2 surface receptance become H_l. + (V / (i omega)) ∂/∂x_force
+    ∂/∂omega (omega H_l.), by central differences (`step` in m, `relative` in omega). `system` as for
+    [`jaxcorr.coupling.response`][jaxcorr.coupling.response] (use
+    [`steady_linear`][jaxcorr.timedomain.validate.steady_linear] for the time domain's reference). Concrete
+    NumPy."""
+    from ..coupling import _each, linearised, solve_wheels
+    from ..params import DiscreteTrack
+    from ..receptances.surface import surface_matrix
+
+    lam = np.atleast_1d(np.asarray(wavelength, dtype=float))
+    x = linearised(system, jnp.asarray(speed), jnp.asarray(lam))
+    omega = np.asarray(x.omega)
+    x0 = float(system.track.position) if isinstance(system.track, DiscreteTrack) else 0.0
+
+    def omega_h(factor, d):
+        w = omega * factor
+        return w[:, None, None] * np.asarray(surface_matrix(system.track, w, x0, x0 + d))
+
+    slope = [(omega_h(f, step) - omega_h(f, -step)) / (2 * step) for f in (1 + relative, 1 - relative)]
+    convection = (slope[0] - slope[1]) / (2 * relative * omega[:, None, None])
+    h = np.array(surface_matrix(system.track, omega, x0, x0))
+    h[..., 1, :] += speed / (1j * omega[:, None]) * convection[..., 1, :]
+    r = solve_wheels(system, x, jnp.asarray(h), _each(system.ripple.amplitude))
+    return {key: np.asarray(getattr(r, key))[..., 0] for key in ("p1", "q1", "omega1", "w1")}
 
 
 def smeared(track):
