@@ -158,3 +158,16 @@ def test_surface_full_table_300_to_1500_hz(beam):
     for key in v.sim:
         assert np.max(np.abs(np.abs(v.convected[key]) - 1)) < 0.03, key
         assert np.max(np.abs(np.degrees(np.angle(v.convected[key])))) < 3.0, key
+
+
+def test_modal_surface_receptance_refuses_bad_input():
+    track = surface_system().track
+    tm, _ = modal(track, 12.0)
+    with pytest.raises(ValueError, match="omega"):
+        rs.modal_surface_receptance(track, tm, 12.0, -1.0, 6.0, 6.0)
+    with pytest.raises(ValueError, match="x_force = 13"):
+        rs.modal_surface_receptance(track, tm, 12.0, 100.0, 6.0, 13.0)
+    with pytest.raises(ValueError, match="x_response"):
+        rs.modal_surface_receptance(track, tm, 12.0, 100.0, np.nan, 6.0)
+    with pytest.raises(ValueError, match="no axial modes"):
+        rs.modal_surface_receptance(track, trk.modal_track(track, 12.0, 8), 12.0, 100.0, 6.0, 6.0)

@@ -553,14 +553,13 @@ def _wheel_profiles(plan, profile):
     return jnp.interp(jnp.asarray(_half_step_positions(plan)), jnp.asarray(plan.profile_positions()), profile)
 
 
-def _contact(system, plan, tm, c_hertz, state, x, r, phi, cphi=None):
+def _contact(system, plan, tm, c_hertz, state, x, r, phi, cphi=None, r_psi=None):
     g = trk.residual_compliance(system.track, tm, plan.length, x, phi)
     w_modal = jnp.sum(phi * state.w, axis=-1)
     p = contact.normal_force(c_hertz, state.zw - w_modal + r, g)
     if cphi is None:
         eps = 1 - state.om * system.wheel.radius / plan.speed
     else:  # the rail surface's longitudinal velocity reduces the slip
-        _, r_psi = surf.residual_terms(system.track, tm, plan.length, x, phi, cphi)
         rail = (
             surf.surface_velocity(tm, state, phi, cphi)
             + state.urd
@@ -578,7 +577,10 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
     displacement at the contact, aux) for the record. creep: (P, eps) -> (Q, aux), the creep law of the stage
     (default: the plan's scalar law, aux None)."""
     phi, cphi = phi if isinstance(phi, tuple) else (phi, None)
-    p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi, cphi)
+    g_t = r_psi = None
+    if cphi is not None:
+        g_t, r_psi = surf.residual_terms(system.track, tm, plan.length, x, phi, cphi)
+    p, eps, w_rail = _contact(system, plan, tm, c_hertz, state, x, r, phi, cphi, r_psi)
     if creep is None:
         q_steady, aux = contact.creep_force(system, p, eps, plan.creep_law, plan.kalker_c11), None
         q_steady = friction.factor(system, plan.speed * eps) * q_steady  # model.friction_law
@@ -611,7 +613,6 @@ def _derivative(system, plan, tm, c_hertz, state, x, r, phi, creep=None):
             a_w = a_w + on_rotation / tm.m_w
         else:
             a_psi = a_psi + on_rotation / tm.m_psi
-        g_t = surf.tangential_residual(system.track, tm, plan.length, x, phi, cphi)
         omega_r = surf.residual_frequency(system.track, plan.length, plan.n_modes)
         axial = dict(
             u=state.ud,

@@ -31,6 +31,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from .._checks import check_finite, check_positive
 from . import track as trk
 
 
@@ -192,7 +193,7 @@ def surface_shapes(tm, x):
     [`track.dense_matrices`][jaxcorr.timedomain.track.dense_matrices] (ordered [W, Ψ, Z, U]): two vectors of
     that length (..., d)."""
     x = jnp.asarray(x, dtype=float)
-    n, p = tm.k.shape[0], trk.n_points(tm)
+    p = trk.n_points(tm)
     sin, cos = jnp.sin(x[..., None] * tm.k), jnp.cos(x[..., None] * tm.k)
     zero = jnp.zeros_like(sin)
     rot = tm.head * rotation_shape(tm, cos)
@@ -203,7 +204,6 @@ def surface_shapes(tm, x):
     else:
         vert = [sin, zero] + z + [zero]
         lon = [zero, rot] + z + [sin]
-    del n
     return jnp.concatenate(vert, -1), jnp.concatenate(lon, -1)
 
 
@@ -225,9 +225,15 @@ def modal_surface_receptance(track, tm, length, omega, x_response, x_force, stat
     (vertical downward, longitudinal toward +x), from the dense matrices of `tm` (a
     [`ModalTrack`][jaxcorr.timedomain.track.ModalTrack] with `longitudinal`) plus, with `static_correction`,
     the static compliance of the left-out modes ([`static_residual`][jaxcorr.timedomain.rail_surface.static_residual]).
-    omega (rad/s), positions along the finite rail (m, 0 < x < length)."""
+    omega (rad/s, > 0), positions along the finite rail (m, 0 <= x <= length)."""
     if tm.ka is None:
         raise ValueError("tm has no axial modes: build it with track.modal_track(..., longitudinal=True)")
+    check_positive("omega", omega, "rad/s")
+    for name, x in (("x_response", x_response), ("x_force", x_force)):
+        check_finite(name, x, "m")
+        bad = np.asarray(x)[(np.asarray(x) < 0) | (np.asarray(x) > length)]
+        if bad.size:
+            raise ValueError(f"{name} = {bad.ravel()[0]:g} (m) must lie on the rail, in [0, {length:g}]")
     return _modal_surface(track, tm, length, omega, x_response, x_force, bool(static_correction))
 
 
