@@ -171,3 +171,41 @@ def test_modal_surface_receptance_refuses_bad_input():
         rs.modal_surface_receptance(track, tm, 12.0, 100.0, np.nan, 6.0)
     with pytest.raises(ValueError, match="no axial modes"):
         rs.modal_surface_receptance(track, trk.modal_track(track, 12.0, 8), 12.0, 100.0, 6.0, 6.0)
+
+
+def test_energy_with_the_axial_modes_undamped_contact_free():
+    """As the vertical energy test of the integrator: no dampers, the wheel clear of the rail (no contact
+    force, so no tangential force), the track released from a random deflection of its normal modes below
+    2 kHz, axial modes included: the energy of mechanical_energy (which now counts the axial modes) changes
+    as RK4's amplification predicts, to 1e-9 of it."""
+    from test_timedomain_integrate import _rk4_gain
+
+    s = jc.replace(
+        surface_system("euler"),
+        {"track.pad_damping": 0.0, "track.ballast_damping": 0.0, "track.pad_longitudinal_damping": 0.0},
+    )
+    plan = jc.make_plan(s, 30.0, 0.3, margin=3.0, chunk=50)
+    profile = jnp.zeros(2 * plan.n_steps + 1)
+    tm = trk.modal_track(s.track, plan.length, plan.n_modes, longitudinal=True)
+    mass, stiff, _ = (np.asarray(a) for a in trk.dense_matrices(tm))
+    lam, vec = np.linalg.eigh(stiff / np.sqrt(np.outer(mass, mass)))
+    amp = 1e-4 * np.random.default_rng(1).normal(size=lam.size) * (np.sqrt(lam) < 2 * np.pi * 2000)
+    q0 = (vec @ amp) / np.sqrt(mass)
+    n = plan.n_modes
+    state0 = jc.timedomain.initial_state(s, plan, profile)
+    state0 = state0._replace(
+        w=jnp.asarray(q0[:n]),
+        z=jnp.asarray(q0[n : q0.size - n]),
+        u=jnp.asarray(q0[q0.size - n :]),
+        ur=jnp.zeros(()),
+        zw=jnp.asarray(-0.2),
+    )
+    assert float(jnp.max(jnp.abs(state0.u))) > 0
+    final, rec = jc.timedomain.run_from(s, plan, profile, state0)
+    assert float(jnp.max(rec.normal_force)) == 0.0
+    wheel = lambda st: 0.5 * 350.0 * st.zwd**2 - 50e3 * st.zw  # noqa: E731
+    e0 = float(jc.timedomain.mechanical_energy(s, plan, state0) - wheel(state0))
+    e1 = float(jc.timedomain.mechanical_energy(s, plan, final) - wheel(final))
+    predicted = np.sum(0.5 * lam * amp**2 * _rk4_gain(np.sqrt(lam) * plan.dt) ** (2 * plan.n_steps))
+    assert e0 == pytest.approx(np.sum(0.5 * lam * amp**2), rel=1e-12)
+    assert abs(e1 - predicted) < 1e-9 * e0
