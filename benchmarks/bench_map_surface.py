@@ -6,6 +6,10 @@ Run from the repository root:  python benchmarks/bench_map_surface.py
 `jaxcorr.growth_map` on `x2_uic60` (30-70 m/s, 20-200 mm) with model.rail_longitudinal = rigid and
 surface: first call (compilation included), then the median of 9 rounds after compilation, the two maps
 called in turn in each round (benchmarks/timing.py). Target: surface / rigid <= 2.
+
+Then the objective and its gradient with the surface term: `worst_growth` and `worst_growth_and_grad`
+(every parameter of the System) on the same track at 30-70 m/s (5 speeds) x 20-200 mm (91 wavelengths),
+median of 9 interleaved rounds after compilation. Target: gradient / objective <= 3.
 """
 
 import os
@@ -24,6 +28,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from timing import interleaved_median_times  # noqa: E402
 
 import jaxcorr as jc  # noqa: E402
+from jaxcorr.objectives import worst_growth, worst_growth_and_grad  # noqa: E402
 
 
 def main():
@@ -40,6 +45,18 @@ def main():
     for option, seconds in t.items():
         print(f"{option:<8} {seconds * 1e3:.1f} ms after compilation")
     print(f"surface / rigid {t['surface'] / t['rigid']:.2f}")
+
+    cond = jc.Conditions(np.linspace(30.0, 70.0, 5), np.linspace(0.02, 0.2, 91))
+    s = jc.replace(system, {"model.rail_longitudinal": "surface"})
+    calls = {
+        "objective": lambda: jax.block_until_ready(worst_growth(s, cond)),
+        "gradient": lambda: jax.block_until_ready(worst_growth_and_grad(s, cond)),
+    }
+    for call in calls.values():
+        call()
+    t = interleaved_median_times(calls, 9)
+    print(f"surface objective {t['objective'] * 1e3:.2f} ms, gradient {t['gradient'] * 1e3:.2f} ms")
+    print(f"gradient / objective {t['gradient'] / t['objective']:.2f}")
 
 
 if __name__ == "__main__":
