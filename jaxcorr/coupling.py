@@ -62,7 +62,8 @@ def inertia_factor(system, omega, q_omega, q_omega_scale):
 class Response(NamedTuple):
     """First-order response to the ripple Delta exp(i k x): complex amplitudes of the normal force P1 (N),
     tangential force Q1 (N), wheel angular speed Omega1 (rad/s) and dissipated power W1 (W, including
-    the lag option), plus omega (rad/s) and zeta (-)."""
+    the lag option), plus omega (rad/s), zeta (-) and the longitudinal displacement u1 of the rail's
+    running surface at the contact (m; 0 with `model.rail_longitudinal = "rigid"`)."""
 
     p1: Any
     q1: Any
@@ -70,6 +71,7 @@ class Response(NamedTuple):
     w1: Any
     omega: Any
     zeta: Any
+    u1: Any = 0.0
 
 
 class Transfer(NamedTuple):
@@ -228,5 +230,11 @@ def response(system, speed, wavelength, table=None):
             h_track = h[..., None, None]
     r = solve_wheels(system, x, h_track, _each(system.ripple.amplitude))
     return Response(
-        p1=r.p1[..., 0], q1=r.q1[..., 0], omega1=r.omega1[..., 0], w1=r.w1[..., 0], omega=x.omega, zeta=x.zeta
+        p1=r.p1[..., 0],
+        q1=r.q1[..., 0],
+        omega1=r.omega1[..., 0],
+        w1=r.w1[..., 0],
+        omega=x.omega,
+        zeta=x.zeta,
+        u1=r.u1[..., 0],
     )

@@ -82,6 +82,9 @@ def wear_distribution(
     grid = strip_grid(system)
     r = coupling.response(system, speed, wavelength)
     radius = system.wheel.radius
+    # the slip's angular speed: the wheel's, and the rail's running surface moving with it (u1 = 0 on a
+    # longitudinally rigid rail), as in the coupled solve
+    slip = r.omega1 + 1j * r.omega * r.u1 / radius
     mu = system.contact.friction
     v = speed[..., None]
     per_watt = wear_coefficient / (mu * hardness * v * grid.dy)
@@ -97,7 +100,7 @@ def wear_distribution(
         to_watts = mu * HARDNESS / WEAR_COEFFICIENT * v * grid.dy
         w1 = to_watts * (
             t.load.wear_strips / p0 * r.p1[..., None]
-            - radius / v * t.creepage.wear_strips * inv_xi * r.omega1[..., None]
+            - radius / v * t.creepage.wear_strips * inv_xi * slip[..., None]
         )
         w0 = to_watts * t.mean.wear_strips
         return WearDistribution(
@@ -112,8 +115,7 @@ def wear_distribution(
         hw_p = hw_omega = jnp.ones_like(r.zeta)
     lag = contact.lag_factor(system.model.lag, r.zeta, system.contact.tractive_ratio)
     w1 = (
-        v * lin.strips_n * (hw_p * r.p1)[..., None]
-        - radius * lin.strips_xi * (hw_omega * r.omega1)[..., None]
+        v * lin.strips_n * (hw_p * r.p1)[..., None] - radius * lin.strips_xi * (hw_omega * slip)[..., None]
     ) * lag[..., None]
     w0 = v * lin.strips
     return WearDistribution(

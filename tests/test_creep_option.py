@@ -280,6 +280,21 @@ def test_wear_distribution_sums_to_w1_and_is_archard(transient):
     assert np.allclose(d.y, -d.y[::-1])
 
 
+@pytest.mark.parametrize("creep", ["fastsim", "transient_fastsim"])
+def test_wear_distribution_with_the_rails_surface_motion_sums_to_w1(creep):
+    """With the rail's running surface moving along the rail, the strips see the slip of the wheel and of
+    the surface together, as W1 does: their sum is W1 (it was not with the wheel's rotation alone)."""
+    s = jc.replace(
+        jc.load_preset("x2_uic60"),
+        {**SMALL, **SPIN, "model.creep": creep, "model.rail_longitudinal": "surface", "track.position": 0.15},
+    )
+    lam = jnp.array([0.04, 0.07])
+    r = jc.response(s, 50.0, lam)
+    assert np.all(np.abs(r.u1) > 0)
+    d = lateral_wear.wear_distribution(s, 50.0, lam)
+    np.testing.assert_allclose(jnp.sum(d.w1, axis=-1), r.w1, rtol=1e-10)
+
+
 # ---------------------------------------------------------------- transient FASTSIM
 
 
