@@ -34,7 +34,8 @@ def main():
     args = p.parse_args()
     seeds = tuple(int(s) for s in args.seeds.split(","))
     bands = case.BANDS
-    system, law = case.system(), case.wear_law()
+    # the time domain has no longitudinal surface motion: both sides on the rigid rail
+    system, law = case.system(**{"model.rail_longitudinal": "rigid"}), case.wear_law()
     t0 = time.perf_counter()
     result = roughness_forecast(
         system,

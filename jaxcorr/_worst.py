@@ -123,6 +123,8 @@ def grid_receptance_table(system, speeds, wavelengths):
     for the costly track models ([`jaxcorr.receptances.tabulated`][jaxcorr.receptances.tabulated]) on grids of
     many more points than the table has nodes; of the 2 x 2 surface receptance with
     `model.rail_longitudinal = "surface"`."""
+    if system.model.rail_longitudinal == "rotation":  # no table of the surface without its axial bar
+        return None
     if tabulated(system.track) and use_table_for_grid(jnp.shape(speeds)[0], jnp.shape(wavelengths)[0]):
         surface = system.model.rail_longitudinal == "surface"
         return receptance_table(system.track, speeds, wavelengths, surface)

@@ -139,8 +139,9 @@ def bogie_response(system, speed, wavelength, spacings):
     x = linearised(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    if system.model.rail_longitudinal == "surface":  # vertical and longitudinal, (..., 2n, 2n)
-        h = surface_contact_matrix(system.track, x.omega, s)
+    option = system.model.rail_longitudinal
+    if option in ("surface", "rotation"):  # vertical and longitudinal, (..., 2n, 2n)
+        h = surface_contact_matrix(system.track, x.omega, s, axial=option == "surface")
     else:
         h = _receptance_matrix(system.track, x.omega, s)
     r = solve_wheels(system, x, h, system.ripple.amplitude * jnp.exp(-1j * k * s))

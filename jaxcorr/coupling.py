@@ -218,6 +218,11 @@ def response(system, speed, wavelength, table=None):
     check_positive("speed", speed, "m/s")
     check_positive("wavelength", wavelength, "m")
     x = linearised(system, speed, wavelength)
+    if table is not None and system.model.rail_longitudinal == "rotation":
+        raise ValueError(
+            "table: model.rail_longitudinal = 'rotation' takes the exact receptances (table = None); a "
+            "table holds the vertical or the full surface receptance"
+        )
     if table is None:
         h_track = contact_matrix(system, x.omega, ONE_CONTACT)
     else:  # the map's table: the vertical point receptance, or the 2 x 2 surface one (model.rail_longitudinal)

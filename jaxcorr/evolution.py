@@ -262,7 +262,13 @@ def _forecast_arrays(traffic, components, initial_levels, years, threshold, law)
     # one call of the growth exponent for every component of every band: shape (n_c, n_b, n)
     n_b, n = components.shape
     per_class = _class_exponents(traffic, components.reshape(-1), law).reshape(-1, n_b, n)
-    per_year = _passes(traffic)
+    return _levels_from_exponents(per_class, _passes(traffic), initial_levels, years, threshold)
+
+
+@jax.jit
+def _levels_from_exponents(per_class, per_year, initial_levels, years, threshold):
+    # per_class (n_c, n_b, n): each class's exponent per wheelset passage at every component
+    n = per_class.shape[-1]
     rates = jnp.tensordot(per_year, per_class, 1)  # (n_b, n), 1/year
     level0, shares = component_shares(initial_levels, n)
     levels = band_levels(level0, shares, rates, years)
@@ -274,6 +280,75 @@ def _forecast_arrays(traffic, components, initial_levels, years, threshold, law)
     # inf years stay inf passes (also for a mix with no passes at all, where inf * 0 would be nan)
     passes = jnp.where(jnp.isinf(to_go), jnp.inf, to_go * total)
     return exponents, annual, levels, to_go, passes, total, passages, rates, shares
+
+
+def _checked(bands, initial_levels, years, threshold, band_reading, components):
+    check_reading(band_reading, components)
+    bands = np.atleast_1d(np.asarray(bands, dtype=int))
+    lam = band_wavelengths(bands)
+    comp = component_wavelengths(lam, components, band_reading)
+    initial_levels = np.asarray(initial_levels, dtype=float)
+    _check_levels(initial_levels, bands.size, "band", comp.shape[1])
+    if not (np.isfinite(years) and int(years) == years and years >= 1):
+        raise ValueError(f"years = {years} must be an integer >= 1")
+    check_positive("threshold", threshold, "m")
+    return bands, lam, comp, initial_levels, jnp.arange(int(years) + 1, dtype=float)
+
+
+def _as_forecast(bands, lam, t, threshold, comp, band_reading, arrays):
+    exponents, annual, levels, to_go, passes, total, passages, rates, shares = arrays
+    return Forecast(
+        bands=bands,
+        wavelengths=lam,
+        years=t,
+        levels=levels,
+        exponents=exponents,
+        growth_rate_gf=growth_rate_gf(exponents),
+        annual=annual,
+        rate_db_per_year=DB_PER_NEPER * annual,
+        years_to_threshold=to_go,
+        passes_to_threshold=passes,
+        threshold=threshold,
+        passes_per_year=total,
+        passages=passages,
+        component_wavelengths=comp,
+        component_annual=rates,
+        component_shares=shares,
+        band_reading=band_reading,
+    )
+
+
+def forecast_from_exponents(
+    exponent,
+    passes_per_year,
+    bands,
+    initial_levels,
+    years,
+    threshold=DEFAULT_THRESHOLD,
+    band_reading="energy",
+    components=DEFAULT_COMPONENTS,
+):
+    """The [`forecast`][jaxcorr.evolution.forecast] of classes whose growth exponents per wheelset passage
+    come from elsewhere (e.g. the wear read on the centre line of the running band,
+    [`jaxcorr.lateral_wear.centre_line`][jaxcorr.lateral_wear.centre_line]): exponent(wavelengths) returns
+    them, shape (n_c, n) for the n component wavelengths (m, 1-D) it is given (-; > 0 grows);
+    passes_per_year (n_c,) wheelset passages of each class a year. The rest as in
+    [`forecast`][jaxcorr.evolution.forecast]; returns a [`Forecast`][jaxcorr.evolution.Forecast]."""
+    bands, lam, comp, initial_levels, t = _checked(
+        bands, initial_levels, years, threshold, band_reading, components
+    )
+    per_year = np.atleast_1d(np.asarray(passes_per_year, dtype=float))
+    if per_year.ndim != 1 or not np.all(np.isfinite(per_year) & (per_year >= 0)):
+        raise ValueError(f"passes_per_year = {passes_per_year!r} must be finite numbers >= 0, one per class")
+    per_class = jnp.asarray(exponent(jnp.asarray(comp.ravel()))).reshape((-1,) + comp.shape)
+    if per_class.shape[0] != per_year.size:
+        raise ValueError(
+            f"exponent gives {per_class.shape[0]} classes, passes_per_year has {per_year.size}: one each"
+        )
+    arrays = _levels_from_exponents(
+        per_class, jnp.asarray(per_year), jnp.asarray(initial_levels), t, threshold
+    )
+    return _as_forecast(bands, lam, t, threshold, comp, band_reading, arrays)
 
 
 def forecast(
@@ -309,39 +384,14 @@ def forecast(
     print(f.levels[-1])  # dB re 1 um per band after two years
     ```
     """
-    check_reading(band_reading, components)
-    bands = np.atleast_1d(np.asarray(bands, dtype=int))
-    lam = band_wavelengths(bands)
-    comp = component_wavelengths(lam, components, band_reading)
-    initial_levels = np.asarray(initial_levels, dtype=float)
-    _check_levels(initial_levels, bands.size, "band", comp.shape[1])
-    if not (np.isfinite(years) and int(years) == years and years >= 1):
-        raise ValueError(f"years = {years} must be an integer >= 1")
-    check_positive("threshold", threshold, "m")
+    bands, lam, comp, initial_levels, t = _checked(
+        bands, initial_levels, years, threshold, band_reading, components
+    )
     check_traffic(traffic, comp.ravel())
-    t = jnp.arange(int(years) + 1, dtype=float)
-    exponents, annual, levels, to_go, passes, total, passages, rates, shares = _forecast_arrays(
+    arrays = _forecast_arrays(
         tuple(traffic), jnp.asarray(comp), jnp.asarray(initial_levels), t, threshold, law
     )
-    return Forecast(
-        bands=bands,
-        wavelengths=lam,
-        years=t,
-        levels=levels,
-        exponents=exponents,
-        growth_rate_gf=growth_rate_gf(exponents),
-        annual=annual,
-        rate_db_per_year=DB_PER_NEPER * annual,
-        years_to_threshold=to_go,
-        passes_to_threshold=passes,
-        threshold=threshold,
-        passes_per_year=total,
-        passages=passages,
-        component_wavelengths=comp,
-        component_annual=rates,
-        component_shares=shares,
-        band_reading=band_reading,
-    )
+    return _as_forecast(bands, lam, t, threshold, comp, band_reading, arrays)
 
 
 # ---- traffic files -------------------------------------------------------------------------------
@@ -468,6 +518,7 @@ __all__ = [
     "class_exponents",
     "example_traffic_path",
     "forecast",
+    "forecast_from_exponents",
     "read_traffic",
     "years_to_threshold",
 ]

@@ -43,12 +43,16 @@ CREEP_PRESSURE_OPTIONS = ("elliptic", "parabolic")
 CREEP_PATCH_OPTIONS = ("hertz", "fixed")
 FRICTION_LAWS = ("constant", "polach")
 WHEEL_ROTATIONS = ("rigid", "torsion")
-RAIL_LONGITUDINAL_OPTIONS = ("rigid", "surface")
+RAIL_LONGITUDINAL_OPTIONS = ("rigid", "surface", "rotation")
 """The values of `model.rail_longitudinal`: `rigid`, the running surface moves only vertically (the
 Afferrante & Ciavarella 2009 model); `surface`, it also moves along the rail, by the section's rotation
 times `rail.head_height` and by the rail's axial motion on the pads
 ([`surface_receptance`][jaxcorr.receptances.surface.surface_receptance]), and that motion enters each
-contact's creepage in the coupled solve ([`jaxcorr.solve`][jaxcorr.solve])."""
+contact's creepage in the coupled solve ([`jaxcorr.solve`][jaxcorr.solve]); `rotation`, the same with the
+rail's axial motion held at zero (u = 0, u_s = h ψ: the section rotates, the rail does not move along
+itself; the track of Johansson & Nielsen 2007, "Rail corrugation growth — influence of powered wheelsets
+with wheel tread irregularities", Wear 262, Sec 3.1, whose longitudinal track displacements are
+constrained to zero). Large maps take the exact receptances with `rotation` (no table)."""
 GEOMETRIC_FILTER_OPTIONS = ("none", "muller")
 
 _META_KEY = "jaxcorr"
@@ -542,7 +546,8 @@ class Model:
         choices=RAIL_LONGITUDINAL_OPTIONS,
         doc="the running surface along the rail: rigid (moves only vertically), or surface (it also moves "
         "longitudinally, by the section rotation times rail.head_height and the rail's axial motion on "
-        "the pads; that slip enters every contact's creepage)",
+        "the pads; that slip enters every contact's creepage), or rotation (the section rotation alone, "
+        "the rail's axial motion held at zero)",
     )
     geometric_filter: str = option(
         "none",

@@ -45,20 +45,22 @@ def vertical_matrix(track, omega, spacings):
     return jnp.where(diagonal, receptance(track, omega), receptance(track, omega, distance))
 
 
-def surface_contact_matrix(track, omega, spacings):
+def surface_contact_matrix(track, omega, spacings, axial=True):
     """The (..., 2N, 2N) surface receptances between the contacts (m/N), per contact (vertical,
     longitudinal): [`surface_matrix`][jaxcorr.receptances.surface.surface_matrix] of every pair,
-    interleaved ([`interleave`][jaxcorr.solve.interleave])."""
+    interleaved ([`interleave`][jaxcorr.solve.interleave]); axial: False holds the rail's axial motion at
+    zero (`model.rail_longitudinal = "rotation"`)."""
     x = contact_positions(track, spacings)
     omega = jnp.asarray(omega)[..., None, None]
-    return interleave(surface_matrix(track, omega, x[:, None], x[None, :]))
+    return interleave(surface_matrix(track, omega, x[:, None], x[None, :], axial))
 
 
 def contact_matrix(system, omega, spacings):
     """The track matrix of the solve for `system`'s `model.rail_longitudinal`: `vertical_matrix` for
-    `rigid`, `surface_contact_matrix` for `surface`."""
-    if system.model.rail_longitudinal == "surface":
-        return surface_contact_matrix(system.track, omega, spacings)
+    `rigid`, `surface_contact_matrix` for `surface` and, without the axial bar, for `rotation`."""
+    option = system.model.rail_longitudinal
+    if option in ("surface", "rotation"):
+        return surface_contact_matrix(system.track, omega, spacings, axial=option == "surface")
     return vertical_matrix(system.track, omega, spacings)
 
 

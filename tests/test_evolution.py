@@ -359,3 +359,30 @@ def test_bad_reading_is_refused_before_any_computation(base, kwargs, match):
         ValueError, match=rf"one per band or \(4, {be.DEFAULT_COMPONENTS}\), one per component"
     ):
         ev.forecast(mix, BANDS, np.zeros((4, 3)), 1)
+
+
+def test_forecast_from_exponents_is_the_forecast_of_the_same_exponents(base):
+    mix = _mix(base)
+    levels0 = np.array([-6.2, -5.0, -1.1, 2.9])
+    f = ev.forecast(mix, BANDS, levels0, 3, components=5)
+    g = ev.forecast_from_exponents(
+        lambda lam: ev.class_exponents(mix, lam),
+        [c.passes_per_year for c in mix],
+        BANDS,
+        levels0,
+        3,
+        components=5,
+    )
+    for name in (
+        "levels",
+        "exponents",
+        "annual",
+        "years_to_threshold",
+        "component_annual",
+        "component_shares",
+    ):
+        np.testing.assert_allclose(np.asarray(getattr(g, name)), np.asarray(getattr(f, name)), rtol=1e-12)
+    with pytest.raises(ValueError, match="passes_per_year"):
+        ev.forecast_from_exponents(lambda lam: ev.class_exponents(mix, lam), [1.0], BANDS, levels0, 3)
+    with pytest.raises(ValueError, match="passes_per_year"):
+        ev.forecast_from_exponents(lambda lam: ev.class_exponents(mix, lam), [-1.0, 2.0], BANDS, levels0, 3)

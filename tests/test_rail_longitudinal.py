@@ -125,3 +125,47 @@ def test_the_map_table_of_the_surface_receptance_interpolates_it():
         for b in range(2):
             scale = np.max(np.abs(exact[:, a, b]))
             assert np.max(np.abs(got[:, a, b] - exact[:, a, b])) < 1e-6 * scale
+
+
+def test_rotation_holds_the_rails_axial_motion_at_zero():
+    """model.rail_longitudinal = rotation: the surface receptance without the axial bar (u = 0, u_s = h
+    psi), the track of Johansson & Nielsen (2007) whose longitudinal displacements are held; between the
+    rigid rail and the full surface term."""
+    from jaxcorr.receptances.rail_discrete_section import axial_cross
+
+    system = jc.replace(jc.load_preset("x2_uic60"), {"model.rail_longitudinal": "rotation"})
+    spacings = (0.0, 2.9)
+    omega = 2 * np.pi * 55.6 / WAVES
+    full = np.asarray(track_matrix.surface_contact_matrix(system.track, omega, spacings))
+    held = np.asarray(track_matrix.contact_matrix(system, omega, spacings))
+    x = np.asarray(track_matrix.contact_positions(system.track, spacings))
+    bar = np.asarray(axial_cross(system.track, omega[:, None, None], x[:, None], x[None, :]))
+    np.testing.assert_allclose(held[:, 1::2, 1::2], full[:, 1::2, 1::2] - bar, rtol=1e-12, atol=1e-25)
+    np.testing.assert_array_equal(held[:, 0::2, :], full[:, 0::2, :])
+    np.testing.assert_array_equal(held[:, 1::2, 0::2], full[:, 1::2, 0::2])
+    w = {
+        o: np.asarray(
+            jc.bogie_response(
+                jc.replace(system, {"model.rail_longitudinal": o}), 55.6, WAVES, spacings
+            ).w1_rail
+        )
+        for o in ("rigid", "surface", "rotation")
+    }
+    assert np.max(np.abs(w["rotation"] - w["surface"])) > 1e-3 * np.max(np.abs(w["rigid"]))
+    assert np.max(np.abs(w["rotation"] - w["rigid"])) > 1e-3 * np.max(np.abs(w["rigid"]))
+    # without a head height the rotation moves no surface: the rigid rail's W1
+    flat = jc.replace(system, {"rail.head_height": 0.0})
+    np.testing.assert_allclose(
+        np.asarray(jc.bogie_response(flat, 55.6, WAVES, spacings).w1_rail), w["rigid"], rtol=1e-10
+    )
+
+
+def test_rotation_maps_take_the_exact_receptance():
+    from jaxcorr._worst import grid_receptance_table, receptance_table
+
+    system = jc.replace(jc.load_preset("x2_uic60"), {"model.rail_longitudinal": "rotation"})
+    speeds, waves = np.linspace(30.0, 70.0, 64), np.linspace(0.02, 0.2, 512)
+    assert grid_receptance_table(system, speeds, waves) is None
+    table = receptance_table(system.track, speeds, waves, True)
+    with pytest.raises(ValueError, match="rotation"):
+        jc.response(system, 55.6, 0.05, table=table)

@@ -11,10 +11,10 @@ import pytest
 
 import jaxcorr as jc
 from jaxcorr import band_energy as be
-from jaxcorr import cli
+from jaxcorr import cli, contact, lateral_wear
 from jaxcorr.curving_cases import x2_creepages
 from jaxcorr.outputs import write_csv
-from jaxcorr.roughness import band_wavelengths, profile_levels
+from jaxcorr.roughness import band_wavelengths, contact_filter_db, profile_levels
 from jaxcorr.validation import x2, x2_case
 from jaxcorr.validation.peaks import local_maxima
 from jaxcorr.wear import bogie_growth_exponent, growth_exponent
@@ -41,8 +41,38 @@ def test_setup_values_are_the_papers():
     t = s.track
     assert (float(t.pad_stiffness), float(t.pad_damping)) == (120e6, 16e3)
     assert (float(t.ballast_stiffness), float(t.ballast_damping)) == (140e6, 165e3)
-    assert (float(t.sleeper_mass), float(t.spacing)) == (125.0, 0.65)
+    # Sec 5.1: the simulations' sleeper distance 0.645 m; the line's nominal 0.65 m stays in the preset
+    assert (float(t.sleeper_mass), float(t.spacing)) == (125.0, 0.645)
+    assert float(jc.load_preset("x2_uic60").track.spacing) == 0.65
     assert s.model.creep == "transient_fastsim"
+    # Sec 3.1: the sections rotate, the rail's longitudinal displacement is held at zero
+    assert s.model.rail_longitudinal == "rotation"
+
+
+def test_table_values_are_the_papers_where_the_model_has_them():
+    rows = x2_case.table_check()
+    assert len(rows) == len(x2_case.PAPER_TABLE_VALUES) == 19
+    modelled = [r for r in rows if r[-1] is not None]
+    assert len(modelled) == 12 and all(r[-1] is True for r in modelled), modelled
+    # the rotational support terms of Table A.2 and the lateral and torsional stiffness are not modelled
+    assert {r[1] for r in rows if r[-1] is None} >= {"pad stiffness k_p, phi_Y", "sleeper inertia m_s, phi_Y"}
+
+
+def test_hertz_ellipse_of_the_radii():
+    n = x2_case.hertz_d_over_a(0.551, 0.3)
+    assert n == pytest.approx(2 * (0.3 / 0.551) ** (2 / 3), rel=1e-12)
+    s = x2_case.system()
+    assert float(s.contact.d_over_a) == pytest.approx(
+        x2_case.hertz_d_over_a(float(s.wheel.radius)), rel=1e-12
+    )
+    g = contact.geometry(s)
+    # the model's Hertz: R_e = sqrt(R R_r), the rail head radius 300 mm, a0 / b = (R / R_r)^(2/3)
+    assert float(g.r_e) == pytest.approx(math.sqrt(float(s.wheel.radius) * 0.3), rel=1e-12)
+    assert float(g.a0 / g.b) == pytest.approx((float(s.wheel.radius) / 0.3) ** (2 / 3), rel=1e-12)
+    assert x2_case.contact_length(s) == pytest.approx(2 * float(g.a0), rel=1e-12)
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="rail_head_radius"):
+            x2_case.hertz_d_over_a(0.551, bad)
 
 
 def test_spin_is_the_tread_cone_of_the_inclined_rail():
@@ -66,11 +96,39 @@ def test_system_updates_and_bands():
 
 def test_initial_levels_are_iso3095_and_the_profile_carries_them():
     # ISO 3095:2013 limit, dB re 1 um, at 31.5, 40, 50 and 63 mm
-    np.testing.assert_array_equal(x2_case.initial_levels(x2_case.KEY_BANDS), [-5.0, -3.2, -1.1, 0.9])
+    raw = x2_case.initial_levels(x2_case.KEY_BANDS, contact_filtered=False)
+    np.testing.assert_array_equal(raw, [-5.0, -3.2, -1.1, 0.9])
     x, z = x2_case.initial_profile(seed=3, length=8.0, spacing=2e-3)
     assert x.shape == z.shape == (4000,)
     got = np.asarray(profile_levels(x, z, x2_case.BANDS, detrend="none"))
     np.testing.assert_allclose(got, x2_case.initial_levels(), atol=1e-9)
+
+
+def test_initial_levels_are_contact_filtered_over_the_patch_length():
+    """Sec 3.2: the profile averaged over the Hertz patch length 2 a0, transfer |sinc(2 a0 / lambda)|."""
+    length = x2_case.contact_length()
+    comp = x2_case.initial_component_levels()
+    lam = be.component_wavelengths(band_wavelengths(x2_case.BANDS))
+    h2 = np.sinc(length / lam) ** 2
+    expected = (
+        x2_case.initial_levels(contact_filtered=False)[:, None]
+        - 10 * np.log10(lam.shape[1])
+        + 10 * np.log10(h2)
+    )
+    np.testing.assert_allclose(comp, expected, rtol=0, atol=1e-9)
+    band = x2_case.initial_levels()
+    np.testing.assert_allclose(
+        band, x2_case.initial_levels(contact_filtered=False) + 10 * np.log10(h2.mean(1)), atol=1e-9
+    )
+    # about the band filter of jaxcorr.roughness (64 points across each band)
+    np.testing.assert_allclose(
+        band - x2_case.initial_levels(contact_filtered=False),
+        np.asarray(contact_filter_db(x2_case.BANDS, length)),
+        atol=0.02,
+    )
+    assert band[0] < x2_case.initial_levels(contact_filtered=False)[0] - 9  # 20 mm: about -9.7 dB
+    with pytest.raises(ValueError, match="contact_filtered"):
+        x2_case.initial_levels(contact_filtered="yes")
 
 
 def test_csv_text_with_commas_reads_back(tmp_path):
@@ -97,7 +155,7 @@ def carter():
 
 def test_linear_forecast_is_the_closed_form_of_the_growth_exponent(carter):
     """At the band centre (the ablation row's reading)."""
-    fc, levels = x2.linear_spectra(carter, band_reading="centre")
+    fc, levels = x2.linear_spectra(carter, band_reading="centre", wear_reading="patch_mean")
     lam = band_wavelengths(x2_case.BANDS)
     r = (
         np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, lam, x2_case.SPACINGS, x2_case.wear_law()))
@@ -116,7 +174,7 @@ def test_linear_forecast_is_the_closed_form_of_the_growth_exponent(carter):
 def test_linear_forecast_reads_the_band_energy(carter):
     """By default each band is the energy sum of its components, each growing with its own exponent, and
     growth_per_pass is the exponent of the band energy over the study's 6 years of passages."""
-    fc, levels = x2.linear_spectra(carter)
+    fc, levels = x2.linear_spectra(carter, wear_reading="patch_mean", contact_filtered=False)
     lam = be.component_wavelengths(band_wavelengths(x2_case.BANDS))
     law = x2_case.wear_law()
     r = np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, lam.ravel(), x2_case.SPACINGS, law)) / 2
@@ -124,18 +182,57 @@ def test_linear_forecast_reads_the_band_energy(carter):
     n = x2_case.passes_per_year() * np.arange(x2_case.YEARS + 1)
     gain = np.mean(np.exp(2 * r[None] * n[:, None, None]), axis=2)
     np.testing.assert_allclose(
-        levels.levels, x2_case.initial_levels() + 10 * np.log10(gain), rtol=1e-10, atol=1e-10
+        levels.levels,
+        x2_case.initial_levels(contact_filtered=False) + 10 * np.log10(gain),
+        rtol=1e-10,
+        atol=1e-10,
     )
     big_n = x2.study_passages()
     assert big_n == n[-1] and float(fc.passages) == big_n
     np.testing.assert_allclose(levels.growth_per_pass, np.log(gain[-1]) / (2 * big_n), rtol=1e-9)
     # the key bands of the study's one-shot evaluation read the same way
     key = [x2_case.BANDS.index(k) for k in x2_case.KEY_BANDS]
-    np.testing.assert_allclose(x2.growth_per_pass(carter), levels.growth_per_pass[key], rtol=1e-9)
-    centre = x2.growth_per_pass(carter, band_reading="centre")
+    patch = dict(wear_reading="patch_mean", contact_filtered=False)
+    np.testing.assert_allclose(x2.growth_per_pass(carter, **patch), levels.growth_per_pass[key], rtol=1e-9)
+    centre = x2.growth_per_pass(carter, band_reading="centre", **patch)
     assert np.max(np.abs(centre - levels.growth_per_pass[key])) > 0  # the ablation row differs
     rows = [row for row in x2.ablation_cases(quick=True) if row[0] == "band centre instead of band energy"]
-    assert len(rows) == 1 and rows[0][-1] == "centre"
+    assert len(rows) == 1 and rows[0][-1]["band_reading"] == "centre"
+    # the filtered start weights the components by |H|^2: the band's energy exponent follows
+    filtered, _ = x2.linear_spectra(carter, wear_reading="patch_mean")
+    w = 10 ** (x2_case.initial_component_levels(sys=carter) / 10)
+    expected = np.log(np.sum(w * np.exp(2 * r * big_n), 1) / np.sum(w, 1)) / (2 * big_n)
+    np.testing.assert_allclose(np.asarray(filtered.exponents)[0], expected, rtol=1e-9)
+
+
+def test_the_reference_ablations_switch_off_one_input_each():
+    rows = x2.ablation_cases(quick=True)
+    assert rows[0][-1] == x2.PAPER_READING and rows[0][1] == {}
+    changed = {r[0]: (r[1], r[-1]) for r in rows}
+    assert changed["head term off: rigid rail (model.rail_longitudinal = rigid)"][0] == {
+        "model.rail_longitudinal": "rigid"
+    }
+    assert changed["(a) off: ISO 3095 start not contact-filtered"][1]["contact_filtered"] is False
+    assert changed["(b) off: contact shape d/a0 = 3 (the earlier assumption)"][0] == {"contact.d_over_a": 3.0}
+    assert changed["(c) off: wear read as the mean over the patch width"][1]["wear_reading"] == "patch_mean"
+    with pytest.raises(ValueError, match="wear_reading"):
+        x2.growth_per_pass(x2_case.system(), wear_reading="middle")
+
+
+def test_centre_line_exponent_is_the_middle_strips_wear():
+    """The study's centre-line reading against the bogie's strips of jaxcorr.lateral_wear (8 x 8 grid)."""
+    s = x2_case.system(**{"model.creep_grid": 8})
+    lam = np.array([0.04, 0.063])
+    law = x2_case.wear_law()
+    d = lateral_wear.bogie_wear_distribution(
+        s, x2_case.SPEED, lam, x2_case.SPACINGS, law.wear_coefficient, law.hardness
+    )
+    mid = 0.5 * (np.asarray(d.depth1)[:, 3] + np.asarray(d.depth1)[:, 4])
+    got = np.asarray(x2._exponents(s, lam, x2_case.SPACINGS, "centre_line"))[0]
+    np.testing.assert_allclose(got, -mid.real / float(s.ripple.amplitude) / 2, rtol=1e-10)
+    mean = np.asarray(x2._exponents(s, lam, x2_case.SPACINGS, "patch_mean"))[0]
+    bog = np.asarray(bogie_growth_exponent(s, x2_case.SPEED, lam, x2_case.SPACINGS, law)) / 2
+    np.testing.assert_allclose(mean, bog, rtol=1e-9)
 
 
 @pytest.mark.slow
@@ -144,9 +241,10 @@ def test_core_growth_is_the_library_growth(carter):
     key = band_wavelengths(x2_case.KEY_BANDS)
     law = x2_case.wear_law()
     bog = np.asarray(bogie_growth_exponent(carter, x2_case.SPEED, key, x2_case.SPACINGS, law)) / 2
-    np.testing.assert_allclose(x2.growth_per_pass(carter, band_reading="centre"), bog, rtol=1e-10)
+    patch = dict(wear_reading="patch_mean")
+    np.testing.assert_allclose(x2.growth_per_pass(carter, band_reading="centre", **patch), bog, rtol=1e-10)
     one = np.asarray(growth_exponent(carter, x2_case.SPEED, key, law))
-    np.testing.assert_allclose(x2.growth_per_pass(carter, None, "centre"), one, rtol=1e-8)
+    np.testing.assert_allclose(x2.growth_per_pass(carter, None, "centre", **patch), one, rtol=1e-8)
 
 
 # --- the whole study (transient FASTSIM: compiling it takes minutes on a loaded machine) --------------
@@ -164,7 +262,9 @@ def test_study_spectra_and_statements(study):
     assert (s.model, s.rail) == ("linear", "") and (td.model, td.rail) == ("time_domain", "")
     assert td.levels.shape == s.levels.shape[:1] + (len(x2_case.KEY_BANDS),)  # quick: the key bands
     assert s.levels.shape == (x2_case.YEARS + 1, len(x2_case.BANDS))
-    np.testing.assert_array_equal(s.levels[0], jc.iso3095_limit(x2_case.BANDS))
+    np.testing.assert_allclose(
+        s.levels[0], x2_case.initial_levels(sys=x2_case.system(**{"model.creep_grid": 16})), atol=1e-9
+    )
     # the band energy's level is convex in the years (a log-sum-exp of lines)
     assert np.all(np.diff(s.levels, 2, axis=0) >= -1e-12)
     assert len(study.statements) >= 7

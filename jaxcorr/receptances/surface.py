@@ -40,27 +40,26 @@ def _vertical_only(hvv):
     return jnp.stack([jnp.stack([hvv, zero], -1), jnp.stack([zero, zero], -1)], -2)
 
 
-def _continuous(track, omega, x1, x2):
+def _continuous(track, omega, x1, x2, axial=True):
     y = x1 - x2
     ks, amps = section_waves(track.rail, track.beam, omega, foundation_stiffness(track, omega))
     kappa, amp = axial_wave(track.rail, omega, axial_support_stiffness(track, omega) / track.spacing)
     bend = {name: greens(ks, amps[name], ODD[name], y) for name in ("psiF", "wM", "psiM")}
-    axial = amp * jnp.exp(-1j * kappa * jnp.abs(y))
+    axial = amp * jnp.exp(-1j * kappa * jnp.abs(y)) if axial else 0.0
     return _assemble(track.rail, continuous(track, omega, y), bend["psiF"], bend["wM"], bend["psiM"], axial)
 
 
-def _discrete(track, omega, x1, x2):
+def _discrete(track, omega, x1, x2, axial=True):
     bend = bending_cross(track, omega, x1, x2)
-    return _assemble(
-        track.rail, bend["wF"], bend["psiF"], bend["wM"], bend["psiM"], axial_cross(track, omega, x1, x2)
-    )
+    bar = axial_cross(track, omega, x1, x2) if axial else 0.0
+    return _assemble(track.rail, bend["wF"], bend["psiF"], bend["wM"], bend["psiM"], bar)
 
 
-def _euler_tail(track, omega, x1, x2):
+def _euler_tail(track, omega, x1, x2, axial=True):
     return _vertical_only(euler_tail(track, omega, x1 - x2))
 
 
-def _measured(track, omega, x1, x2):
+def _measured(track, omega, x1, x2, axial=True):
     return _vertical_only(measured(track, omega, 0.0) + 0 * (x1 - x2))
 
 
@@ -110,12 +109,13 @@ def surface_receptance(track, omega, x_response, x_force):
     return _surface(track, omega, x_response, x_force)
 
 
-def surface_matrix(track, omega, x_response, x_force):
+def surface_matrix(track, omega, x_response, x_force, axial=True):
     """[`surface_receptance`][jaxcorr.receptances.surface.surface_receptance] without the argument checks,
     for use inside compiled programs (the coupled solve): shape broadcast(omega, x_response, x_force) +
-    (2, 2) (m/N). A measured track gives its point receptance whatever the positions."""
+    (2, 2) (m/N). A measured track gives its point receptance whatever the positions. axial: False holds
+    the rail's axial motion at zero (H_ll = h^2 G_ψM; `model.rail_longitudinal = "rotation"`)."""
     omega, x1, x2 = (jnp.asarray(v, dtype=float) for v in (omega, x_response, x_force))
-    return _SURFACE[type(track)](track, omega, x1, x2)
+    return _SURFACE[type(track)](track, omega, x1, x2, axial)
 
 
 def surface_point(track, omega):

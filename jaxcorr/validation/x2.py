@@ -27,11 +27,13 @@ import numpy as np
 
 from .. import bogie
 from ..band_energy import DEFAULT_COMPONENTS, component_wavelengths, energy_exponent, years_to_level
-from ..evolution import DB_PER_NEPER, forecast
+from ..evolution import DB_PER_NEPER, forecast, forecast_from_exponents
+from ..lateral_wear import bogie_wear_distribution, centre_line
 from ..params import System, replace
 from ..receptances import receptance
 from ..roughness import band_wavelengths
 from ..wear import wear_factor
+from ..wear_budget import wear_budget
 from . import x2_case as case
 from . import x2_timedomain
 from .common import Ablation, BandLevels, Statement, Study
@@ -59,21 +61,52 @@ TRACK_FREQ_HZ = np.arange(20.0, 1500.0, 0.5)
 """Frequencies (Hz) of the mid-span track receptance whose peaks are the track resonances."""
 
 
-@partial(jax.jit, static_argnames=("spacings",))
-def _core(system, lam_f, lam_key, omega_track, spacings):
-    # one bogie response for both wavelength sets: the transient FASTSIM table is traced once
-    nf = lam_f.shape[0]
-    resp = bogie.bogie_response(system, case.SPEED, jnp.concatenate([lam_f, lam_key]), spacings)
+def _bogie_exponent(system, lam, spacings, wear_reading):
+    # growth exponent per wheelset passage of the bogie at lam (m), the wear read by `wear_reading`
+    if wear_reading == "centre_line":
+        law = case.wear_law()
+        d = bogie_wear_distribution(system, case.SPEED, lam, spacings, law.wear_coefficient, law.hardness)
+        return -jnp.real(centre_line(d)) / system.ripple.amplitude / len(spacings)
+    resp = bogie.bogie_response(system, case.SPEED, lam, spacings)
     kappa = wear_factor(system, case.SPEED, case.wear_law())
-    r = -kappa * jnp.real(resp.w1_rail) / system.ripple.amplitude / len(spacings)  # as bogie_growth_exponent
+    return (
+        -kappa * jnp.real(resp.w1_rail) / system.ripple.amplitude / len(spacings)
+    )  # as bogie_growth_exponent
+
+
+@partial(jax.jit, static_argnames=("spacings", "wear_reading"))
+def _core(system, lam_f, lam_key, omega_track, spacings, wear_reading):
+    # one evaluation for both wavelength sets: the transient FASTSIM table is traced once
+    nf = lam_f.shape[0]
+    lam = jnp.concatenate([lam_f, lam_key])
+    resp = bogie.bogie_response(system, case.SPEED, lam_f, spacings)
+    r = _bogie_exponent(system, lam, spacings, wear_reading)
     mid = dataclasses.replace(system.track, position=system.track.spacing / 2)
     return {
-        "p1": resp.p1[:nf],
+        "p1": resp.p1,
         "m": bogie.contact_force_matrix(system, 2 * jnp.pi * case.SPEED / lam_f, spacings),
         "r_f": r[:nf],
         "r_key": r[nf:],
         "track_mid": jnp.abs(receptance(mid, omega_track)),
     }
+
+
+@partial(jax.jit, static_argnames=("spacings", "wear_reading"))
+def _exponents(system, lam, spacings, wear_reading):
+    return _bogie_exponent(system, lam, spacings, wear_reading)[None, :]
+
+
+def check_wear_reading(wear_reading):
+    """Refuse a `wear_reading` that is not one of
+    [`case.WEAR_READINGS`][jaxcorr.validation.x2_case.WEAR_READINGS], naming it and the valid values."""
+    if wear_reading not in case.WEAR_READINGS:
+        raise ValueError(
+            f"wear_reading = {wear_reading!r} must be one of {', '.join(map(repr, case.WEAR_READINGS))}"
+        )
+
+
+def _spacings(spacings):
+    return (0.0,) if spacings is None else tuple(float(x) for x in spacings)
 
 
 def study_passages() -> float:
@@ -90,6 +123,8 @@ def core(
     key_bands=case.KEY_BANDS,
     band_reading="energy",
     components=DEFAULT_COMPONENTS,
+    wear_reading="centre_line",
+    contact_filtered=True,
 ) -> dict:
     """One jitted evaluation of everything the study needs from one system at
     [`case.SPEED`][jaxcorr.validation.x2_case.SPEED]: p1 (n_f, n) the contact force of each wheel per ripple
@@ -97,12 +132,16 @@ def core(
     growth exponents per wheelset passage (-) at V / freq_hz, r_key_components (n_key, n_c) those at the
     components of the key bands ([`jaxcorr.band_energy.component_wavelengths`][jaxcorr.band_energy.component_wavelengths]
     of `band_reading` and `components`), r_key (n_key,) the key bands' exponents as read (energy: of the band
-    energy over [`study_passages`][jaxcorr.validation.x2.study_passages], components sharing the band's energy
-    equally; centre: at the centre), track_mid (n_t,) |receptance| at mid-span (m/N) on
+    energy over [`study_passages`][jaxcorr.validation.x2.study_passages], the components weighted by their
+    initial energy, [`case.initial_component_levels`][jaxcorr.validation.x2_case.initial_component_levels]
+    with `contact_filtered`; centre: at the centre), track_mid (n_t,) |receptance| at mid-span (m/N) on
     [`TRACK_FREQ_HZ`][jaxcorr.validation.x2.TRACK_FREQ_HZ]. spacings: the wheelsets (m); None is one wheelset
-    (spacings (0,), the bogie formulas of one wheel). Recompiled once per model option set, spacings and
-    component count."""
-    sp = (0.0,) if spacings is None else tuple(float(x) for x in spacings)
+    (spacings (0,), the bogie formulas of one wheel). wear_reading: where the rail's wear is read
+    ([`case.WEAR_READINGS`][jaxcorr.validation.x2_case.WEAR_READINGS]: "centre_line", the FASTSIM creep laws
+    only, or "patch_mean"). Recompiled once per model option set, spacings, wear reading and component
+    count."""
+    check_wear_reading(wear_reading)
+    sp = _spacings(spacings)
     key = component_wavelengths(band_wavelengths(key_bands), components, band_reading)
     out = _core(
         system,
@@ -110,36 +149,86 @@ def core(
         jnp.asarray(key.ravel()),
         jnp.asarray(2 * np.pi * TRACK_FREQ_HZ),
         sp,
+        wear_reading,
     )
     out = {k: np.asarray(v) for k, v in out.items()}
     out["r_key_components"] = out["r_key"].reshape(key.shape)
     rk = out["r_key_components"]
-    out["r_key"] = np.asarray(energy_exponent(jnp.asarray(rk), jnp.ones(rk.shape), study_passages()))
+    if band_reading == "energy":
+        levels = case.initial_component_levels(key_bands, contact_filtered, system, components)
+        shares = 10 ** ((levels - levels.max(axis=1, keepdims=True)) / 10)
+    else:
+        shares = np.ones(rk.shape)
+    out["r_key"] = np.asarray(energy_exponent(jnp.asarray(rk), jnp.asarray(shares), study_passages()))
     return out
 
 
 def growth_per_pass(
-    system: System, spacings=case.SPACINGS, band_reading="energy", components=DEFAULT_COMPONENTS
+    system: System,
+    spacings=case.SPACINGS,
+    band_reading="energy",
+    components=DEFAULT_COMPONENTS,
+    wear_reading="centre_line",
+    contact_filtered=True,
 ) -> np.ndarray:
     """Growth exponent per wheelset passage (-; > 0 grows) in
     [`case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS] at
     [`case.SPEED`][jaxcorr.validation.x2_case.SPEED] with Archard's law of the study; spacings: the wheelsets
     of the bogie (m), None for one wheelset; band_reading: "energy" (the exponent of the band's energy over
-    the study's passages, `components` components per band) or "centre" (at the band centre)."""
-    return core(system, spacings, band_reading=band_reading, components=components)["r_key"]
-
-
-def linear_spectra(system: System, years: int = case.YEARS, band_reading="energy"):
-    """The linear forecast of the study: ([`jaxcorr.evolution.Forecast`][jaxcorr.evolution.Forecast], its
-    BandLevels); band_reading: of [`jaxcorr.evolution.forecast`][jaxcorr.evolution.forecast]."""
-    fc = forecast(
-        [case.vehicle_class(system)],
-        case.BANDS,
-        case.initial_levels(case.BANDS),
-        years,
-        law=case.wear_law(),
+    the study's passages, `components` components per band, weighted by their initial energy, contact-filtered
+    with `contact_filtered`) or "centre" (at the band centre); wear_reading: "centre_line" or "patch_mean"
+    ([`core`][jaxcorr.validation.x2.core])."""
+    return core(
+        system,
+        spacings,
         band_reading=band_reading,
-    )
+        components=components,
+        wear_reading=wear_reading,
+        contact_filtered=contact_filtered,
+    )["r_key"]
+
+
+def linear_spectra(
+    system: System,
+    years: int = case.YEARS,
+    band_reading="energy",
+    wear_reading="centre_line",
+    contact_filtered=True,
+    passes_per_year=None,
+):
+    """The linear forecast of the study: ([`jaxcorr.evolution.Forecast`][jaxcorr.evolution.Forecast], its
+    BandLevels) from [`case.initial_levels`][jaxcorr.validation.x2_case.initial_levels] (per component with
+    the energy reading) with `contact_filtered`; band_reading: of
+    [`jaxcorr.evolution.forecast`][jaxcorr.evolution.forecast]; wear_reading: "centre_line" (the growth
+    exponent of the wear on the centre line of the running band,
+    [`jaxcorr.evolution.forecast_from_exponents`][jaxcorr.evolution.forecast_from_exponents]) or
+    "patch_mean" (the library's exponent, [`jaxcorr.evolution.forecast`][jaxcorr.evolution.forecast]);
+    passes_per_year: wheelset passages a year (default
+    [`case.passes_per_year`][jaxcorr.validation.x2_case.passes_per_year])."""
+    check_wear_reading(wear_reading)
+    n = case.passes_per_year() if passes_per_year is None else passes_per_year
+    if band_reading == "energy":
+        initial = case.initial_component_levels(case.BANDS, contact_filtered, system)
+    else:
+        initial = case.initial_levels(case.BANDS, contact_filtered, system)
+    if wear_reading == "patch_mean":
+        fc = forecast(
+            [case.vehicle_class(system, passes_per_year=n)],
+            case.BANDS,
+            initial,
+            years,
+            law=case.wear_law(),
+            band_reading=band_reading,
+        )
+    else:
+        fc = forecast_from_exponents(
+            lambda lam: _exponents(system, lam, case.SPACINGS, wear_reading),
+            [n],
+            case.BANDS,
+            initial,
+            years,
+            band_reading=band_reading,
+        )
     levels = BandLevels(
         model="linear",
         rail="",
@@ -201,8 +290,9 @@ def _years_to(level: float, fc, bands: np.ndarray) -> str:
     return f"{np.min(years):.0f}"
 
 
-def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
-    """The paper's statements with our numbers beside them."""
+def statements(system: System, fc, spectra: dict, **options) -> tuple[Statement, ...]:
+    """The paper's statements with our numbers beside them; options: the wear_reading and
+    contact_filtered of [`linear_spectra`][jaxcorr.validation.x2.linear_spectra] that made `fc`."""
     f = spectra["frequency_hz"]
     period = case.SPEED / case.SPACINGS[1]  # Hz: the interference of the two wheels' wear, V / s
     modes = local_maxima(f, spectra["mode_force_per_roughness"])
@@ -292,6 +382,49 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
             "exponent is far below it",
         )
     )
+    key_r_all = np.asarray(fc.exponents)[0][(lam >= 0.03) & (lam <= 0.07)]
+    mean_r = float(np.mean(key_r_all))
+    in_fast = (lam >= 0.03) & (lam <= 0.08)
+    fastest = int(np.argmax(np.where(in_fast, np.asarray(fc.exponents)[0], -np.inf)))
+    r_fast = float(np.asarray(fc.exponents)[0][fastest])
+    rows.append(
+        Statement(
+            "the 30-70 mm bands grow on average, the fastest at 30-80 mm by >= 1e-6 per wheelset passage "
+            "(the field's target for the linear forecast by band energy)",
+            "mean exponent at 30-70 mm > 0; fastest band at 30-80 mm, >= 1e-6 per passage",
+            f"mean at 30-70 mm {mean_r:+.1e} ({', '.join(f'{x:+.1e}' for x in key_r_all)}); fastest band in "
+            f"30-80 mm: {1e3 * lam[fastest]:.0f} mm at {r_fast:+.1e}",
+            bool(mean_r > 0 and r_fast >= 1e-6),
+            "growth exponent per wheelset passage of each band's energy over the 6 years",
+        )
+    )
+    budget = wear_budget(
+        system,
+        case.SPEED,
+        case.wear_law(),
+        case.passes_per_year(),
+        case.YEARS,
+        levels[0][in_peak],
+        FIELD_LEVEL_DB,
+    )
+    worn = budget.over_years_mean if budget.over_years_centre is None else budget.over_years_centre
+    rows.append(
+        Statement(
+            "the rail wears deep enough for the 3-7 cm ripple to reach the field level in 6 years",
+            f"amplitude growth {1e6 * np.min(budget.growth_needed):.1f} to {1e6 * np.max(budget.growth_needed):.1f} um "
+            f"a band ({1e6 * budget.growth_needed_together:.0f} um the four together)",
+            f"mean wear in 6 years {1e6 * budget.over_years_mean:.1f} um over the patch width, "
+            + (
+                f"{1e6 * budget.over_years_centre:.1f} um on the centre line"
+                if budget.over_years_centre is not None
+                else "no centre line (Carter's law)"
+            )
+            + f" ({1e9 * budget.depth_mean:.3f} nm a wheelset passage)",
+            bool(worn >= np.max(budget.growth_needed)),
+            "a ripple cannot grow deeper than the rail wears (jaxcorr.wear_budget): the steady wear of the "
+            "contact, 22,000 wheelset passages a year",
+        )
+    )
     band = (lam >= 0.08) & (lam <= 0.16)
     rows.append(
         Statement(
@@ -322,12 +455,8 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
         )
     )
     # one year against half a year of traffic per iteration: the exact exponential forecast
-    half = forecast(
-        [case.vehicle_class(system, passes_per_year=case.passes_per_year() / 2)],
-        case.BANDS,
-        case.initial_levels(case.BANDS),
-        case.YEARS,
-        law=case.wear_law(),
+    half, _ = linear_spectra(
+        system, case.YEARS, fc.band_reading, passes_per_year=case.passes_per_year() / 2, **options
     )  # half a year per step: step 2j is year j
     diff = float(np.max(np.abs(np.asarray(half.levels)[::2] - levels[: case.YEARS // 2 + 1])))
     rows.append(
@@ -343,31 +472,96 @@ def statements(system: System, fc, spectra: dict) -> tuple[Statement, ...]:
     return tuple(rows)
 
 
+PREVIOUS_SETUP = {"model.rail_longitudinal": "rigid", "contact.d_over_a": 3.0, "track.spacing": 0.65}
+"""The system updates that restore the study's earlier set-up (with `contact_filtered=False` and
+`wear_reading="patch_mean"`): the rigid rail, the assumed contact shape d/a0 = 3 and the nominal sleeper
+distance."""
+
+PAPER_READING = {"band_reading": "energy", "wear_reading": "centre_line", "contact_filtered": True}
+"""The reading options of the reference row: band energy, wear on the centre line, contact-filtered start."""
+
+
 def ablation_cases(quick: bool) -> list[tuple]:
-    """(ingredient, updates of the study's system, spacings, note[, band_reading]) of each ablation row;
-    band_reading "energy" where not given."""
+    """(ingredient, updates of the study's system, spacings, note, reading options) of each ablation row;
+    the options are the band_reading, wear_reading and contact_filtered of
+    [`growth_per_pass`][jaxcorr.validation.x2.growth_per_pass] ([`PAPER_READING`][jaxcorr.validation.x2.PAPER_READING]
+    unless the row changes them). The first rows switch off, one at a time, the rail's rotation and the
+    three inputs taken from the paper (contact filter, Hertz ellipse of the radii, wear on the centre line),
+    then all of them together (the earlier set-up)."""
     base = case.system()
     p0, mu = float(base.contact.normal_load), float(base.contact.friction)
+    paper, patch = dict(PAPER_READING), {**PAPER_READING, "wear_reading": "patch_mean"}
     rows = [
-        ("the study (transient FASTSIM, spin, two wheelsets)", {}, case.SPACINGS, "the reference row"),
+        ("the study (transient FASTSIM, spin, two wheelsets)", {}, case.SPACINGS, "the reference row", paper),
+        (
+            "head term off: rigid rail (model.rail_longitudinal = rigid)",
+            {"model.rail_longitudinal": "rigid"},
+            case.SPACINGS,
+            "the running surface moves only vertically (Afferrante & Ciavarella)",
+            paper,
+        ),
+        (
+            "axial motion on too (model.rail_longitudinal = surface)",
+            {"model.rail_longitudinal": "surface"},
+            case.SPACINGS,
+            "the rail also slides along itself on pads of k_x = 20 MN/m (ours), which the paper holds",
+            paper,
+        ),
+        (
+            "(a) off: ISO 3095 start not contact-filtered",
+            {},
+            case.SPACINGS,
+            "the band's components weighted by the unfiltered spectrum; the levels start higher",
+            {**paper, "contact_filtered": False},
+        ),
+        (
+            "(b) off: contact shape d/a0 = 3 (the earlier assumption)",
+            {"contact.d_over_a": 3.0},
+            case.SPACINGS,
+            "a wide patch (b = 1.5 a0) instead of the ellipse of the radii (d/a0 = 1.33)",
+            paper,
+        ),
+        (
+            "(c) off: wear read as the mean over the patch width",
+            {},
+            case.SPACINGS,
+            "the library's growth exponent, the wear spread evenly over 2b",
+            patch,
+        ),
+        (
+            "sleeper distance 0.65 m (the line's nominal; the paper simulates 0.645 m)",
+            {"track.spacing": 0.65},
+            case.SPACINGS,
+            "the sleeper bay 0.8 % longer",
+            paper,
+        ),
+        (
+            "all off: the earlier set-up (rigid, d/a0 = 3, 0.65 m, unfiltered, patch mean)",
+            PREVIOUS_SETUP,
+            case.SPACINGS,
+            "the study before these inputs were taken from the paper",
+            {**patch, "contact_filtered": False},
+        ),
         (
             "band centre instead of band energy",
             {},
             case.SPACINGS,
             "each band read at its centre wavelength alone, not as the energy of its components",
-            "centre",
+            {**paper, "band_reading": "centre"},
         ),
         (
             "spin off (lateral creepage is 0 already)",
             {"contact.spin": 0.0},
             case.SPACINGS,
             "the tread-cone spin's share of the slip and wear",
+            paper,
         ),
         (
             "one wheelset",
             {},
             None,
             "without the second wheelset: no local rail bending modes between the wheels",
+            paper,
         ),
     ]
     if quick:
@@ -379,54 +573,63 @@ def ablation_cases(quick: bool) -> list[tuple]:
             {"model.creep": "fastsim", "model.transient": False},
             case.SPACINGS,
             "quasi-steady creep: the patch's memory of the load removed",
+            paper,
         ),
         (
             "steady FASTSIM times Carter/Barber functions (fastsim, transient = true, lag = paper)",
             {"model.creep": "fastsim"},
             case.SPACINGS,
             "the transient functions of the Carter model on the FASTSIM creep coefficients",
+            paper,
         ),
         (
             "Carter's law, lag = paper",
             {"model.creep": "carter", "model.lag": "paper"},
             case.SPACINGS,
             "Afferrante & Ciavarella's model, wear at the patch centre shifted by exp(-i phi)",
+            patch,
         ),
         (
             "Carter's law, lag = none",
             {"model.creep": "carter", "model.lag": "none"},
             case.SPACINGS,
             "Carter's law without a lag of the wear",
+            patch,
         ),
         (
             "Carter's law, lag = trailing_edge",
             {"model.creep": "carter", "model.lag": "trailing_edge"},
             case.SPACINGS,
             "Carter's law with the wear lagging to the trailing edge, exp(+i phi)",
+            patch,
         ),
         (
             "wheel inertia I_w -> inf (constant creepage)",
             {"wheel.inertia": float("inf")},
             case.SPACINGS,
             "the wheel's rotation cannot follow the force: the creepage is fixed by the drive",
+            paper,
         ),
         (
             f"wheel inertia I_w = M R^2 / 2 = {inertia:.0f} kg m^2 (a uniform disc)",
             {"wheel.inertia": inertia},
             case.SPACINGS,
             "another rotational inertia, assumption (ours): the wheel's mass as a uniform disc",
+            paper,
         ),
         (
             "contact patch fixed at its mean size (model.creep_patch = fixed)",
             {"model.creep_patch": "fixed"},
             case.SPACINGS,
             "the patch size does not follow the load: only the pressure does",
+            paper,
         ),
         (
             "half the traction (27.5 kN per power unit)",
             {"contact.tractive_ratio": case.TRACTIVE_FORCE_PER_WHEEL / 2 / (mu * p0)},
             case.SPACINGS,
             "the paper's down-slope argument (Sec 2.2): less traction, less corrugation",
+            paper,
         ),
         (
             f"static wheel load 90 kN (same traction force; ours is {p0 / 1e3:.0f} kN)",
@@ -436,18 +639,14 @@ def ablation_cases(quick: bool) -> list[tuple]:
             },
             case.SPACINGS,
             "the load is an assumption (ours): a heavier axle (18.3 t), a larger patch",
-        ),
-        (
-            "contact shape d/a0 = 1.5 (ours is 3)",
-            {"contact.d_over_a": 1.5},
-            case.SPACINGS,
-            "the patch shape is an assumption (ours): a narrower, longer patch at the same load",
+            paper,
         ),
         (
             "friction mu = 0.3 (same traction force)",
             {"contact.friction": 0.3, "contact.tractive_ratio": case.TRACTIVE_FORCE_PER_WHEEL / (0.3 * p0)},
             case.SPACINGS,
             "a lower friction coefficient, the slip zone larger for the same force",
+            paper,
         ),
     ]
 
@@ -457,18 +656,21 @@ def ablations(system: System, quick: bool, progress, base_key: np.ndarray) -> tu
     [`case.KEY_BANDS`][jaxcorr.validation.x2_case.KEY_BANDS]. system: the study's (with its grid); base_key:
     its own key-band growth (the first row, not recomputed)."""
     out = []
-    for ingredient, updates, spacings, note, *reading in ablation_cases(quick):
-        reading = reading[0] if reading else "energy"
-        if not updates and spacings == case.SPACINGS and reading == "energy":
+    for ingredient, updates, spacings, note, reading in ablation_cases(quick):
+        if not updates and spacings == case.SPACINGS and reading == PAPER_READING:
             out.append(Ablation(ingredient, base_key, note))
             continue
         progress(f"ablation: {ingredient}")
-        out.append(Ablation(ingredient, growth_per_pass(replace(system, updates), spacings, reading), note))
+        out.append(Ablation(ingredient, growth_per_pass(replace(system, updates), spacings, **reading), note))
     return tuple(out)
 
 
-def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> Study:
-    """The X2 study. quick: a 16 x 16 FASTSIM grid (instead of 32 x 32) and three ablations."""
+def run(
+    quick: bool = False, progress: Callable[[str], None] | None = None, time_domain: bool = True
+) -> Study:
+    """The X2 study. quick: a 16 x 16 FASTSIM grid (instead of 32 x 32) and the first eleven ablations (the
+    inputs from the paper switched off one at a time, the band reading, the spin, one wheelset);
+    time_domain: False leaves out the time-domain forecast (the linear study alone)."""
     progress = progress or (lambda msg: None)
     system = case.system()
     if quick:
@@ -480,11 +682,15 @@ def run(quick: bool = False, progress: Callable[[str], None] | None = None) -> S
     progress("comparison")
     rows = statements(system, fc, spectra)
     abl = ablations(system, quick, progress, spectra["key_growth_per_pass"])
-    progress("time domain")
-    td_spectra, td_rows, td_extra = x2_timedomain.run(quick, progress, years=case.YEARS)
+    td_spectra, td_rows, td_extra = (), (), {}
+    if time_domain:
+        progress("time domain")
+        td_spectra, td_rows, td_extra = x2_timedomain.run(quick, progress, years=case.YEARS)
     return Study(
         name="x2",
-        title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear and time-domain forecasts, years 0-6",
+        title="X2 line, 200 km/h, power bogie 2.9 m (Johansson & Nielsen 2007): linear"
+        + (" and time-domain forecasts" if time_domain else " forecast")
+        + ", years 0-6",
         spectra=(levels, *td_spectra),
         statements=tuple(
             r._replace(ours=f"{model}: {r.ours}")

@@ -73,7 +73,9 @@ def run(
     bands = tuple(case.KEY_BANDS if quick else case.BANDS) if bands is None else tuple(bands)
     seeds = SEEDS[:1] if quick else SEEDS
     grid = QUICK_GRID if quick else GRID
-    system, law, n = case.system(), case.wear_law(), case.passes_per_year()
+    # the time domain's rail has no longitudinal surface motion: it and its linear reference run rigid
+    system = case.system(**{"model.rail_longitudinal": "rigid"})
+    law, n = case.wear_law(), case.passes_per_year()
     levels0 = case.initial_levels(bands)
 
     def report(label):
