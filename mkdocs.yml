@@ -121,6 +121,7 @@ nav:
       - jaxcorr.sweep: api/sweep.md
       - jaxcorr.processes: api/processes.md
       - jaxcorr.wear: api/wear.md
+      - jaxcorr.wear_budget: api/wear_budget.md
       - jaxcorr.roughness: api/roughness.md
       - jaxcorr.geometric_filter: api/geometric_filter.md
       - jaxcorr.evolution: api/evolution.md
