@@ -261,6 +261,12 @@ def force_spectra(system: System, freq_hz=FREQ_HZ) -> dict:
     }
 
 
+def _hz_list(values) -> str:
+    """'584, 815 Hz' of frequencies (Hz), or 'none'."""
+    text = ", ".join(f"{v:.0f}" for v in values)
+    return f"{text} Hz" if text else "none"
+
+
 def _window_mean(f: np.ndarray, y: np.ndarray, centre: float, width: float) -> float:
     sel = np.abs(f - centre) <= width / 2
     return float(np.mean(y[sel]))
@@ -332,10 +338,10 @@ def statements(system: System, fc, spectra: dict, **options) -> tuple[Statement,
             "the contact force grows after 4 years at the bogie modes (Sec 5.2.2, Fig 7)",
             "grows at all of " + ", ".join(f"{p:.0f}" for p in PAPER_BOGIE_MODES_HZ) + " Hz",
             "grows at "
-            + (", ".join(f"{o:.0f}" for o, g in zip(ours_modes, grows_at, strict=True) if g) or "none")
-            + " Hz; falls at "
-            + (", ".join(f"{o:.0f}" for o, g in zip(ours_modes, grows_at, strict=True) if not g) or "none")
-            + f" Hz; the force grows over {grow_ranges} Hz (mean over V / s)",
+            + _hz_list(o for o, g in zip(ours_modes, grows_at, strict=True) if g)
+            + "; falls at "
+            + _hz_list(o for o, g in zip(ours_modes, grows_at, strict=True) if not g)
+            + f"; the force grows over {grow_ranges} Hz (mean over V / s)",
             bool(all(grows_at)),
             "the linear model's force in a band scales with the roughness there (coupled receptances, "
             f"bogie_response), so it grows where the growth exponent is > 0; mean over one {period:.1f} Hz "
@@ -350,7 +356,14 @@ def statements(system: System, fc, spectra: dict, **options) -> tuple[Statement,
             "a broad peak grows at 3-7 cm in 6 years (Sec 5.2.2, Fig 13)",
             "broad peak at 3-7 cm, shape as measured",
             f"3-7 cm bands change by {np.min(rate[in_peak]) * case.YEARS:+.2f} to "
-            f"{np.max(rate[in_peak]) * case.YEARS:+.2f} dB in 6 years (worn down)",
+            f"{np.max(rate[in_peak]) * case.YEARS:+.2f} dB in 6 years "
+            + (
+                "(all grow)"
+                if np.all(rate[in_peak] > 0)
+                else "(worn down)"
+                if np.all(rate[in_peak] < 0)
+                else "(some grow)"
+            ),
             bool(np.all(rate[in_peak] > 0)),
             "rate_db_per_year times 6 in the bands 31.6, 39.8, 50.1, 63.1 mm",
         )
