@@ -395,20 +395,25 @@ def statements(system: System, fc, spectra: dict, **options) -> tuple[Statement,
             "exponent is far below it",
         )
     )
-    key_r_all = np.asarray(fc.exponents)[0][(lam >= 0.03) & (lam <= 0.07)]
+    r_bands = np.asarray(fc.exponents)[0]
+    key_r_all = r_bands[(lam >= 0.03) & (lam <= 0.07)]
     mean_r = float(np.mean(key_r_all))
-    in_fast = (lam >= 0.03) & (lam <= 0.08)
-    fastest = int(np.argmax(np.where(in_fast, np.asarray(fc.exponents)[0], -np.inf)))
-    r_fast = float(np.asarray(fc.exponents)[0][fastest])
+    fastest = int(np.argmax(r_bands))
+    parts = {
+        "mean at 30-70 mm > 0": mean_r > 0,
+        "fastest band at 30-80 mm": bool(0.03 <= lam[fastest] <= 0.08),
+        "its exponent >= 1e-6": bool(r_bands[fastest] >= 1e-6),
+    }
     rows.append(
         Statement(
-            "the 30-70 mm bands grow on average, the fastest at 30-80 mm by >= 1e-6 per wheelset passage "
-            "(the field's target for the linear forecast by band energy)",
-            "mean exponent at 30-70 mm > 0; fastest band at 30-80 mm, >= 1e-6 per passage",
-            f"mean at 30-70 mm {mean_r:+.1e} ({', '.join(f'{x:+.1e}' for x in key_r_all)}); fastest band in "
-            f"30-80 mm: {1e3 * lam[fastest]:.0f} mm at {r_fast:+.1e}",
-            bool(mean_r > 0 and r_fast >= 1e-6),
-            "growth exponent per wheelset passage of each band's energy over the 6 years",
+            "the 30-70 mm bands grow on average, the fastest-growing band lies at 30-80 mm and grows by >= 1e-6 "
+            "per wheelset passage (the field's target for the linear forecast by band energy)",
+            "mean exponent at 30-70 mm > 0; fastest band at 30-80 mm; >= 1e-6 per passage",
+            f"mean at 30-70 mm {mean_r:+.1e} ({', '.join(f'{x:+.1e}' for x in key_r_all)}); fastest band "
+            f"{1e3 * lam[fastest]:.0f} mm at {r_bands[fastest]:+.1e}; met: "
+            + ", ".join(f"{k} {'yes' if v else 'no'}" for k, v in parts.items()),
+            bool(all(parts.values())),
+            "growth exponent per wheelset passage of each band's energy over the 6 years, all 13 bands",
         )
     )
     budget = wear_budget(
