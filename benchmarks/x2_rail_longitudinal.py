@@ -14,9 +14,9 @@ sleepers 0.645 m apart, the running surface moving along the rail by the section
 and the preset; the statements table; the ablation table (growth per wheelset passage in the key bands 31.6,
 39.8, 50.1 and 63.1 mm, and the largest level at 3-7 cm after 6 years); the band levels after 6 years; the
 wear budget; the wall time of a one-year forecast after compilation. --quick: the 16 x 16 FASTSIM grid and
-the first eleven ablations (the full run: 32 x 32 and all of them, about 25 minutes on the shared 2-core
-machine). --figures DIR: also write x2_spectra.png and x2_bands.csv there (the files of `jaxcorr validate
-x2`, linear rows only).
+the first eleven ablations (813 s on the shared 2-core machine; the full run, 32 x 32 and all 22 rows, did
+not finish in 34 minutes there: the steady-FASTSIM rows compile slowly). --figures DIR: also write
+x2_spectra.png and x2_bands.csv there (the files of `jaxcorr validate x2`, linear rows only).
 """
 
 import argparse
