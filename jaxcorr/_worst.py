@@ -104,13 +104,14 @@ def grid(system, speeds, wavelengths, table=None):
     return point_re_w1(system, speeds[None, :], wavelengths[:, None], table)
 
 
-@functools.partial(jax.jit, static_argnames="surface")
-def receptance_table(track, speeds, wavelengths, surface=False):
+@functools.partial(jax.jit, static_argnames=("surface", "axial"))
+def receptance_table(track, speeds, wavelengths, surface=False, axial=True):
     """The receptance table covering every frequency 2 pi V / lambda of the grid (surface: of the 2 x 2
-    surface receptance, for `model.rail_longitudinal = "surface"`)."""
+    surface receptance, for `model.rail_longitudinal = "surface"`, or without the rail's axial bar
+    (axial = False) for `"rotation"`)."""
     omega_min = 2 * jnp.pi * jnp.min(speeds) / jnp.max(wavelengths)
     omega_max = 2 * jnp.pi * jnp.max(speeds) / jnp.min(wavelengths)
-    return grid_table(track, omega_min, omega_max, surface)
+    return grid_table(track, omega_min, omega_max, surface, axial)
 
 
 def use_table_for_grid(n_speeds, n_wavelengths):
@@ -122,10 +123,11 @@ def grid_receptance_table(system, speeds, wavelengths):
     """The receptance table `grid` uses for this system and grid, or None (exact receptance): only
     for the costly track models ([`jaxcorr.receptances.tabulated`][jaxcorr.receptances.tabulated]) on grids of
     many more points than the table has nodes; of the 2 x 2 surface receptance with
-    `model.rail_longitudinal = "surface"`."""
+    `model.rail_longitudinal = "surface"` or `"rotation"`."""
     if tabulated(system.track) and use_table_for_grid(jnp.shape(speeds)[0], jnp.shape(wavelengths)[0]):
-        surface = system.model.rail_longitudinal == "surface"
-        return receptance_table(system.track, speeds, wavelengths, surface)
+        option = system.model.rail_longitudinal
+        surface, axial = option != "rigid", option == "surface"
+        return receptance_table(system.track, speeds, wavelengths, surface, axial)
     return None
 
 

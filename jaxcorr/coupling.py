@@ -224,7 +224,7 @@ def response(system, speed, wavelength, table=None):
         h_track = contact_blocks(system, x.omega, ONE_CONTACT)
     else:  # the map's table: the vertical point receptance, or the 2 x 2 surface one (model.rail_longitudinal)
         h = hermite_interpolate(table, x.omega)
-        if system.model.rail_longitudinal == "surface":  # the four blocks: a stacked matrix slowed the map 3x
+        if system.model.rail_longitudinal != "rigid":  # the four blocks: a stacked matrix slowed the map 3x
             h_track = tuple(v[..., None, None] for v in (h[0], h[1], h[1], h[2]))
         else:
             h_track = h[..., None, None]

@@ -106,7 +106,8 @@ def _short_pass(system):
 def test_rigid_ignores_the_longitudinal_parameters_and_plans_are_kept_apart():
     """model.rail_longitudinal = "rigid" runs the vertical model alone: the records are equal bit for bit
     whether or not the head height and the longitudinal pads are given; a plan made for one option is
-    refused with the other; a hysteretic longitudinal pad is refused with the surface option."""
+    refused with the other; a hysteretic longitudinal pad is refused with the surface option, and the
+    linear model's `rotation` is refused."""
     surface = surface_system()
     rigid = jc.replace(surface, {"model.rail_longitudinal": "rigid"})
     plan, a = _short_pass(rigid)
@@ -118,6 +119,9 @@ def test_rigid_ignores_the_longitudinal_parameters_and_plans_are_kept_apart():
         jc.simulate(surface, plan, np.zeros(2 * plan.n_steps + 1))
     with pytest.raises(jc.ParameterError, match="pad_longitudinal_loss_factor"):
         jc.make_plan(jc.replace(surface, {"track.pad_longitudinal_loss_factor": 0.1}), 30.0, 0.05)
+    # the linear model's 'rotation' (no axial motion) has no modal-rail counterpart: refused, not run rigid
+    with pytest.raises(jc.ParameterError, match="'rotation'"):
+        jc.make_plan(jc.replace(surface, {"model.rail_longitudinal": "rotation"}), 30.0, 0.05)
 
 
 def test_surface_pass_moves_the_surface_and_changes_the_creep_force():

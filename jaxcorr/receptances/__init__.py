@@ -73,17 +73,18 @@ def receptance_curves(track, omega):
 _TABULATED = (DiscreteTrack,)
 
 
-def grid_table(track, omega_min, omega_max, surface=False):
+def grid_table(track, omega_min, omega_max, surface=False, axial=True):
     """A log-frequency Hermite table of the point receptance over [omega_min, omega_max] for costly
     track models ([`tabulate`][jaxcorr.receptances.tabulate]), or None where the exact receptance is cheap
     enough for a map. surface: tabulate the 2 x 2 surface receptance at the wheel's position by its three distinct
     entries ([`surface_point_parts`][jaxcorr.receptances.surface.surface_point_parts]) instead of the
-    vertical one."""
+    vertical one; axial: False holds the rail's axial motion at zero (`model.rail_longitudinal =
+    "rotation"`)."""
     if not isinstance(track, _TABULATED):
         return None
     from .tabulate import hermite_table
 
-    fun = (lambda w: surface_point_parts(track, w)) if surface else (lambda w: receptance(track, w))
+    fun = (lambda w: surface_point_parts(track, w, axial)) if surface else (lambda w: receptance(track, w))
     # a hair outside the range, so that rounding in log() never leaves the table
     return hermite_table(fun, omega_min * (1 - 1e-9), omega_max * (1 + 1e-9))
 

@@ -214,6 +214,12 @@ def check_system(system):
         )
     if float(wheel.sprung_mass) > 0 and not float(wheel.suspension_stiffness) > 0:
         raise ParameterError("wheel.suspension_stiffness must be > 0 (N/m) with a sprung mass")
+    if system.model.rail_longitudinal not in ("rigid", "surface"):
+        raise ParameterError(
+            f"model.rail_longitudinal = {system.model.rail_longitudinal!r}: the time-domain modal rail has "
+            "'rigid' and 'surface' (the section rotation and the rail's axial modes); 'rotation' (the axial "
+            "motion held at zero) is a linear-model option only"
+        )
     value = float(system.track.pad_longitudinal_loss_factor)
     if system.model.rail_longitudinal == "surface" and value != 0:
         raise ParameterError(
