@@ -15,7 +15,7 @@ from ..optimisation import (
     optimise,
     rail_deflection,
 )
-from ..outputs import write_csv, write_npz, write_text
+from ..outputs import write_csv, write_npz
 from ..params import ParameterError, get
 from ..plots import history_figure, save_figure, sweep_figure, tornado_figure
 from ..presets import preset_toml
@@ -36,6 +36,7 @@ from .args import (
     start_processes,
     usage_errors,
 )
+from .optimised import write_optimised
 from .report import sensitivity_columns, sensitivity_table
 
 
@@ -206,24 +207,6 @@ def cmd_optimise(args) -> None:
     )
     fig = history_figure(res.history, list(bounds)) if args.plot else None
     write_optimised(args, text, res.history, fig)
-
-
-def write_optimised(args, text, history, fig, tables=()) -> None:
-    """Write the outputs of `optimise`, everything computed before: the preset `text` to --out, each
-    (path, columns) of `tables` given a path, the `history` columns to --data and `fig` to --plot."""
-    write_text(args.out, text)
-    written = [args.out]
-    for path, columns in tables:
-        if path:
-            write_csv(path, columns)
-            written.append(path)
-    if args.data:
-        write_csv(args.data, history)
-        written.append(args.data)
-    if fig is not None:
-        save_figure(fig, args.plot)
-        written.append(args.plot)
-    print("wrote " + ", ".join(written))
 
 
 def cmd_sweep(args) -> None:

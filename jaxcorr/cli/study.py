@@ -64,7 +64,7 @@ def optimise_study(args) -> None:
     from ..design_toml import build, load_study
     from ..plots import study_history_figure
     from ..presets import preset_toml
-    from .design import write_optimised
+    from .optimised import write_optimised
 
     with usage_errors("--study: "):
         spec = load_study(args.study)
