@@ -35,7 +35,7 @@ from . import contact
 from ._checks import check_positive
 from .coupling import linearised, solve_wheels
 from .receptances import wheel_receptance
-from .track_matrix import surface_contact_matrix, vertical_matrix
+from .track_matrix import contact_matrix, vertical_matrix
 
 
 def check_spacings(spacings, name="spacings"):
@@ -139,9 +139,8 @@ def bogie_response(system, speed, wavelength, spacings):
     x = linearised(system, speed, wavelength)
     s = jnp.asarray(spacings)
     k = 2 * jnp.pi / wavelength[..., None]
-    option = system.model.rail_longitudinal
-    if option in ("surface", "rotation"):  # vertical and longitudinal, (..., 2n, 2n)
-        h = surface_contact_matrix(system.track, x.omega, s, axial=option == "surface")
+    if system.model.rail_longitudinal != "rigid":  # vertical and longitudinal, (..., 2n, 2n)
+        h = contact_matrix(system, x.omega, s)
     else:
         h = _receptance_matrix(system.track, x.omega, s)
     r = solve_wheels(system, x, h, system.ripple.amplitude * jnp.exp(-1j * k * s))

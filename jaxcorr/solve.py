@@ -145,11 +145,8 @@ def _check_shapes(track, roughness, omega, radius):
             f"per contact) for the N = {n} contacts of roughness.shape = {jnp.shape(roughness)}"
         )
     longitudinal = shape[-1] == 2 * n
-    if longitudinal and (omega is None or radius is None):
-        raise ValueError(
-            f"omega = {omega!r} and radius = {radius!r}: a track matrix with a longitudinal block needs "
-            "the angular frequency omega (rad/s, > 0) and the wheel radius (m, > 0)"
-        )
+    if longitudinal:
+        _check_longitudinal_inputs(omega, radius)
     return n, longitudinal
 
 
@@ -161,9 +158,13 @@ def _check_blocks(blocks, roughness, omega, radius):
             f"track blocks of shapes {shapes} must be four (H_vv, H_vl, H_lv, H_ll), each ending in "
             f"(N, N) for the N = {n} contacts of roughness.shape = {jnp.shape(roughness)}"
         )
+    _check_longitudinal_inputs(omega, radius)
+
+
+def _check_longitudinal_inputs(omega, radius):
     if omega is None or radius is None:
         raise ValueError(
-            f"omega = {omega!r} and radius = {radius!r}: a track with a longitudinal block needs "
+            f"omega = {omega!r} and radius = {radius!r}: a track matrix with a longitudinal block needs "
             "the angular frequency omega (rad/s, > 0) and the wheel radius (m, > 0)"
         )
 
@@ -197,14 +198,19 @@ def solve_contacts(
     unit = per_unit_load(coefficients, rotation, gains, lag)
     if isinstance(track, tuple):  # the four blocks, as the map's table gives them
         _check_blocks(track, roughness, omega, radius)
-        args = (roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit)
-        return _coupled_forces(track, *args)
-    n, longitudinal = _check_shapes(track, roughness, omega, radius)
-    if not longitudinal:
-        p1 = normal_forces(track, roughness, wheel_receptance, k_hertz)
-        zero = jnp.zeros_like(p1)
-        return Solution(p1=p1, q1=unit.q1 * p1, omega1=unit.omega1 * p1, w1=unit.w1 * p1, u1=zero)
-    blocks = track[..., 0::2, 0::2], track[..., 0::2, 1::2], track[..., 1::2, 0::2], track[..., 1::2, 1::2]
+        blocks = track
+    else:
+        _, longitudinal = _check_shapes(track, roughness, omega, radius)
+        if not longitudinal:
+            p1 = normal_forces(track, roughness, wheel_receptance, k_hertz)
+            zero = jnp.zeros_like(p1)
+            return Solution(p1=p1, q1=unit.q1 * p1, omega1=unit.omega1 * p1, w1=unit.w1 * p1, u1=zero)
+        blocks = (
+            track[..., 0::2, 0::2],
+            track[..., 0::2, 1::2],
+            track[..., 1::2, 0::2],
+            track[..., 1::2, 1::2],
+        )
     return _coupled_forces(
         blocks, roughness, wheel_receptance, k_hertz, coefficients, rotation, gains, lag, omega, radius, unit
     )
